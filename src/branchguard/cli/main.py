@@ -1,0 +1,50 @@
+"""Entry point of the `branchguard` command; sub-commands are grouped by concern."""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+from rich.console import Console
+
+from branchguard import __version__
+from branchguard.cli import models as models_cli
+from branchguard.errors import BranchguardError
+
+app = typer.Typer(
+    name="branchguard",
+    help="Secure split (edge-fog) inference for nano-drones with random-branch verification.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+app.add_typer(models_cli.app, name="models", help="Build models and account for their costs.")
+
+err_console = Console(stderr=True)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"branchguard {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="Print the version and exit."),
+) -> None:
+    """Secure split (edge-fog) inference for nano-drones with random-branch verification."""
+
+
+def main() -> None:
+    """Run the CLI; a user error is printed as one line and exits with status 2."""
+    try:
+        app()
+    except BranchguardError as exc:
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,80 @@
+"""`branchguard models ...`: cost summaries of the float models."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from branchguard.errors import BranchguardError
+
+app = typer.Typer(no_args_is_help=True)
+console = Console()
+
+
+def build_float_model(arch: str, branches: int, trunk_cut: int, head_cut: int,
+                      branch_width: str, config: str):
+    """Construct a float model from CLI options (torch is imported only here)."""
+    if arch == "mbv2":
+        from branchguard.models import MultiBranchMobileNetV2
+
+        return MultiBranchMobileNetV2(branches, trunk_cut, head_cut, branch_width)
+    if arch == "frontnet":
+        from branchguard.models import Frontnet
+
+        return Frontnet(config)
+    raise BranchguardError(f"unknown arch {arch!r}: choose mbv2 or frontnet")
+
+
+def _mmac(n: int) -> str:
+    return f"{n / 1e6:.3f}"
+
+
+@app.command()
+def summary(
+    arch: str = typer.Option("mbv2", help="mbv2 (multi-branch MobileNetV2) or frontnet."),
+    branches: int = typer.Option(8, help="Number of branches N (mbv2)."),
+    trunk_cut: int = typer.Option(3, help="Trunk cut ID 0..7 (mbv2)."),
+    head_cut: int = typer.Option(8, help="Head cut ID 1..8, after the trunk cut (mbv2)."),
+    branch_width: str = typer.Option("budget", help="budget (~1/N MACs each) or split (C/N)."),
+    config: str = typer.Option("160x32", help="Frontnet config: 160x32, 160x16 or 80x32."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of a table."),
+    layers: bool = typer.Option(False, "--layers", help="Include per-layer costs (JSON) / rows."),
+) -> None:
+    """MACs, parameters and int8 tensor sizes per stage, measured on the modules."""
+    from branchguard.models import summarize
+
+    s = summarize(build_float_model(arch, branches, trunk_cut, head_cut, branch_width, config))
+    if not layers:
+        s.pop("layers")
+    if as_json:
+        typer.echo(json.dumps(s, indent=2))
+        return
+    if arch == "frontnet":
+        title = f"PULP-Frontnet {config}"
+        stages = [("total", s["macs"]["total"], s["params"]["total"], "")]
+    else:
+        title = (f"MobileNetV2, {branches} branch(es) ({branch_width}), "
+                 f"trunk cut {trunk_cut}, head cut {head_cut}")
+        sh = s["shapes"]
+        stages = [
+            ("trunk (edge)", s["macs"]["trunk"], s["params"]["trunk"],
+             f"T {'x'.join(map(str, sh['trunk_output']))} = {s['bytes']['trunk_output']:,} B"),
+            ("one branch", s["macs"]["branch"], s["params"]["branch"],
+             f"{'x'.join(map(str, sh['branch_output']))} = {s['bytes']['branch_output']:,} B"),
+            (f"backbone ({branches} branches, fog)", s["macs"]["backbone"],
+             s["params"]["backbone"], f"concat = {s['bytes']['branches_output']:,} B"),
+            ("head (edge)", s["macs"]["head"], s["params"]["head"], ""),
+            ("total", s["macs"]["total"], s["params"]["total"], ""),
+        ]
+    table = Table(title=title)
+    for col, justify in (("stage", "left"), ("MMAC", "right"), ("params", "right"),
+                         ("int8 output", "left")):
+        table.add_column(col, justify=justify)
+    for name, macs, params, out in stages:
+        table.add_row(name, _mmac(macs), f"{params:,}", out)
+    console.print(table)
+    console.print(f"input: {s['bytes']['input']:,} B (1x96x160 uint8)" if arch == "mbv2"
+                  else f"input: {s['bytes']['input']:,} B")

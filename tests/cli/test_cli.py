@@ -1,0 +1,44 @@
+"""The command line as a user runs it: a real subprocess, exit codes and output."""
+
+import json
+import subprocess
+import sys
+
+from branchguard import __version__
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "branchguard", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_version_and_help():
+    assert run("--version").stdout.strip() == f"branchguard {__version__}"
+    out = run("--help").stdout
+    assert "models" in out
+
+
+def test_summary_json_schema():
+    r = run("models", "summary", "--arch", "mbv2", "--branches", "8", "--trunk-cut", "3",
+            "--head-cut", "8", "--json")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    for key in ("arch", "branches", "trunk_cut", "head_cut", "branch_width"):
+        assert key in s
+    for group, keys in (("macs", ("trunk", "branch", "backbone", "head", "total")),
+                        ("params", ("trunk", "branch", "backbone", "head", "total")),
+                        ("bytes", ("input", "trunk_output", "branch_output", "branches_output"))):
+        assert all(isinstance(s[group][k], int) for k in keys)
+    assert s["bytes"]["trunk_output"] == 7680
+
+
+def test_summary_table_and_frontnet():
+    r = run("models", "summary", "--arch", "frontnet", "--config", "160x32")
+    assert r.returncode == 0 and "14.139" in r.stdout
+
+
+def test_invalid_configuration_is_one_line_without_traceback():
+    r = run("models", "summary", "--trunk-cut", "4", "--head-cut", "2")
+    assert r.returncode == 2
+    assert "head cut 2 must be after trunk cut 4" in r.stderr
+    assert "Traceback" not in r.stderr
