@@ -8,7 +8,10 @@ import typer
 from rich.console import Console
 
 from branchguard import __version__
+from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import models as models_cli
+from branchguard.cli import quantize as quantize_cli
+from branchguard.cli import train as train_cli
 from branchguard.errors import BranchguardError
 
 app = typer.Typer(
@@ -19,6 +22,11 @@ app = typer.Typer(
     add_completion=False,
 )
 app.add_typer(models_cli.app, name="models", help="Build models and account for their costs.")
+app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; inspect datasets.")
+app.command("train")(train_cli.train_command)
+app.command("evaluate")(train_cli.evaluate_command)
+app.command("quantize")(quantize_cli.quantize_command)
+models_cli.app.command("inspect")(quantize_cli.inspect_command)
 
 err_console = Console(stderr=True)
 

@@ -1,0 +1,76 @@
+"""`branchguard train` and `branchguard evaluate`."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import typer
+from rich.console import Console
+
+from branchguard.errors import BranchguardError
+
+console = Console()
+
+
+def train_command(
+    arch: str = typer.Option("mbv2", help="mbv2 or frontnet."),
+    branches: int = typer.Option(8, help="mbv2: number of branches N."),
+    trunk_cut: int = typer.Option(3, help="mbv2: trunk cut ID."),
+    head_cut: int = typer.Option(8, help="mbv2: head cut ID."),
+    branch_width: str = typer.Option("budget", help="mbv2: budget or split."),
+    config: str = typer.Option("160x32", help="frontnet: 160x32, 160x16 or 80x32."),
+    data: str = typer.Option(..., help="Training dataset file."),
+    val: str | None = typer.Option(None, help="Validation file (default: 10 % of --data)."),
+    max_train: int | None = typer.Option(None, help="Use only the first N training frames."),
+    epochs: int = typer.Option(100, help="Maximum epochs (early stopping may end sooner)."),
+    batch_size: int = typer.Option(64, help="Batch size."),
+    lr: float = typer.Option(1e-3, help="Adam learning rate."),
+    seed: int = typer.Option(0, help="Seed for init, split, shuffling and augmentation."),
+    threads: int | None = typer.Option(None, help="torch CPU threads."),
+    out: str = typer.Option(..., help="Run folder: config.json, log.csv, best.pt, last.pt."),
+    resume: bool = typer.Option(False, help="Continue from OUT/last.pt."),
+) -> None:
+    """Train with the PULP-Frontnet recipe (docs/models.md)."""
+    from branchguard.train.trainer import TrainConfig, train
+
+    cfg = TrainConfig(arch=arch, branches=branches, trunk_cut=trunk_cut, head_cut=head_cut,
+                      branch_width=branch_width, frontnet_config=config, data=data, val=val,
+                      max_train=max_train, epochs=epochs, batch_size=batch_size, lr=lr,
+                      seed=seed, threads=threads, out=out)
+    if resume and os.path.exists(os.path.join(out, "config.json")):
+        with open(os.path.join(out, "config.json")) as f:
+            saved = json.load(f)
+        saved["epochs"] = epochs
+        cfg = TrainConfig(**saved)
+    metrics = train(cfg, resume=resume)
+    console.print(f"best validation R2: {metrics['r2']} -> {out}/best.pt")
+
+
+def evaluate_command(
+    model: str = typer.Option(..., help="Checkpoint (.pt) or quantized model (.bgm)."),
+    data: str = typer.Option(..., help="Test dataset file."),
+    json_out: str | None = typer.Option(None, "--json", help="Write metrics JSON here."),
+    plot: str | None = typer.Option(None, help="Scatter figure path (default: beside --json "
+                                               "or MODEL's folder)."),
+) -> None:
+    """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
+    from branchguard.data.loaders import load_dataset
+    from branchguard.train.evaluate import evaluate_predictions, predict_any, scatter_figure
+
+    ds = load_dataset(data)
+    pred = predict_any(model, ds)
+    metrics = evaluate_predictions(ds.poses, pred)
+    if json_out:
+        os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
+        with open(json_out, "w") as f:
+            json.dump(metrics, f, indent=2)
+    plot = plot or os.path.join(os.path.dirname(os.path.abspath(json_out or model)),
+                                "scatter.png")
+    scatter_figure(ds.poses, pred, plot, title=os.path.basename(model))
+    for key in ("r2", "mae"):
+        console.print(f"{key.upper():>3}: " + "  ".join(f"{k} {v:.3f}"
+                                                       for k, v in metrics[key].items()))
+    console.print(f"n = {metrics['n']}; scatter figure: {plot}")
+    if not len(ds):
+        raise BranchguardError(f"{data}: no frames to evaluate")

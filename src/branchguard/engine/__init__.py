@@ -1,0 +1,9 @@
+"""Integer-only inference: ops, the normative reference backend, fast backends, model files.
+
+Imports NumPy only; torch is an optional backend.
+"""
+
+from branchguard.engine.fileformat import load_model, parse_model, save_model
+from branchguard.engine.model import BACKENDS, Engine, IntegerModel
+
+__all__ = ["BACKENDS", "Engine", "IntegerModel", "load_model", "parse_model", "save_model"]

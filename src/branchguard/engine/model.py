@@ -1,0 +1,102 @@
+"""The integer model (trunk, branches, head, fallback) and the backends that run it."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from branchguard.engine import reference
+from branchguard.engine.ops import Stage, check_bounds, merge_branches
+
+BACKENDS = ("reference", "fast", "torch")
+
+
+@dataclass(eq=False)
+class IntegerModel:
+    """Everything the edge and the fog need; ``fingerprint`` names it exactly (fileformat)."""
+
+    config: dict                  # architecture of the split model and of the fallback
+    trunk: Stage
+    branches: list[Stage]
+    head: Stage
+    head_scale: np.ndarray        # float64 (4,): pose = head int32 output * head_scale
+    fallback: Stage | None = None
+    fallback_scale: np.ndarray | None = None
+    fingerprint: str = ""
+    extra: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for stage in (self.trunk, *self.branches, self.head,
+                      *([self.fallback] if self.fallback else [])):
+            check_bounds(stage)
+
+    @property
+    def num_branches(self) -> int:
+        return len(self.branches)
+
+    def pose(self, head_out: np.ndarray) -> np.ndarray:
+        """Dequantise the head's int32 output to (x, y, z, phi): the only float step."""
+        return head_out.astype(np.float64) * self.head_scale
+
+    def fallback_pose(self, out: np.ndarray) -> np.ndarray:
+        return out.astype(np.float64) * self.fallback_scale
+
+
+class Engine:
+    """Same calls on every backend: trunk, branch i, all branches, head, fallback (batched).
+
+    Images are uint8 (B, 96, 160); T and branch tensors int8 NCHW; head/fallback int32 (B, 4).
+    """
+
+    def __init__(self, model: IntegerModel, backend: str = "fast", device: str = "cpu"):
+        if backend not in BACKENDS:
+            raise ValueError(f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+        self.model, self.backend = model, backend
+        merged = merge_branches(model.branches)
+        stages = {"trunk": model.trunk, "branches": merged, "head": model.head}
+        stages.update({f"branch{i}": b for i, b in enumerate(model.branches)})
+        if model.fallback is not None:
+            stages["fallback"] = model.fallback
+        if backend == "reference":
+            self._run = {k: functools.partial(reference.run_stage, s) for k, s in stages.items()}
+        elif backend == "fast":
+            from branchguard.engine.fast import FastStage
+
+            self._run = {k: FastStage(s) for k, s in stages.items()}
+        else:
+            from branchguard.engine.torch_backend import TorchStage
+
+            self._run = {k: TorchStage(s, device) for k, s in stages.items()}
+
+    def trunk(self, images: np.ndarray) -> np.ndarray:
+        return self._run["trunk"](reference.image_to_int8(_batch(images, 3)))
+
+    def branch(self, t: np.ndarray, i: int) -> np.ndarray:
+        if not 0 <= i < self.model.num_branches:
+            raise ValueError(f"branch {i} out of range 0..{self.model.num_branches - 1}")
+        return self._run[f"branch{i}"](_batch(t, 4))
+
+    def branches(self, t: np.ndarray) -> np.ndarray:
+        """All N branches as one grouped computation: (B, N*C_B, H_B, W_B)."""
+        return self._run["branches"](_batch(t, 4))
+
+    def head(self, b: np.ndarray) -> np.ndarray:
+        return self._run["head"](_batch(b, 4))
+
+    def fallback(self, images: np.ndarray) -> np.ndarray:
+        if "fallback" not in self._run:
+            raise ValueError("this model file has no fallback network")
+        return self._run["fallback"](reference.image_to_int8(_batch(images, 3)))
+
+    def infer(self, images: np.ndarray) -> np.ndarray:
+        """Whole split model in one place (no verification): pose (B, 4) float64."""
+        return self.model.pose(self.head(self.branches(self.trunk(images))))
+
+
+def _batch(x: np.ndarray, ndim: int) -> np.ndarray:
+    x = np.asarray(x)
+    if x.ndim != ndim:
+        raise ValueError(f"expected a batched array with {ndim} dimensions, got shape {x.shape}")
+    return x

@@ -1,0 +1,327 @@
+"""Post-training quantization of a trained float model into the engine's integer ops.
+
+Steps: fold BatchNorm into convolutions; run the float graph on calibration images to find
+each activation's range; quantize weights per output channel; derive every multiplier and
+shift as integers (docs/integer-spec.md). All branch outputs share one scale, so the
+head reads one int8 tensor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from branchguard.engine.model import IntegerModel
+from branchguard.engine.ops import (
+    BIAS_LIMIT,
+    Conv,
+    Flatten,
+    GlobalAvgPool,
+    Linear,
+    MaxPool,
+    Residual,
+    Stage,
+)
+from branchguard.errors import BranchguardError
+
+INPUT_SCALE = 1.0 / 128.0  # int8 input = uint8 - 128 (spec section 1)
+PERCENTILE = 99.99          # activation range for outputs without a ReLU6 cap
+
+
+# ---- float graph: the engine's op structure with float weights ---------------------------
+
+@dataclass(eq=False)
+class FConv:
+    weight: torch.Tensor
+    bias: torch.Tensor
+    stride: int
+    padding: int
+    groups: int
+    act: str | None           # "relu6", "relu" or None
+    range: float = 0.0
+
+
+@dataclass(eq=False)
+class FResidual:
+    body: list
+    range: float = 0.0
+
+
+@dataclass(eq=False)
+class FMaxPool:
+    kernel: int
+    stride: int
+
+
+@dataclass(eq=False)
+class FGap:
+    range: float = 0.0
+    hw: int = 0               # pooled positions, seen during calibration
+
+
+@dataclass(eq=False)
+class FFlatten:
+    pass
+
+
+@dataclass(eq=False)
+class FLinear:
+    weight: torch.Tensor
+    bias: torch.Tensor
+    final: bool
+    range: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+def _fold(conv: nn.Conv2d, bn: nn.BatchNorm2d) -> tuple[torch.Tensor, torch.Tensor]:
+    std = torch.sqrt(bn.running_var.double() + bn.eps)
+    gamma = bn.weight.double() / std
+    w = conv.weight.double() * gamma[:, None, None, None]
+    b = bn.bias.double() - bn.running_mean.double() * gamma
+    if conv.bias is not None:
+        b = b + conv.bias.double() * gamma
+    return w, b
+
+
+def _fconv(conv: nn.Conv2d, bn: nn.BatchNorm2d, act: str | None) -> FConv:
+    w, b = _fold(conv, bn)
+    return FConv(w, b, conv.stride[0], conv.padding[0], conv.groups, act)
+
+
+def _graph_of_sequence(modules: list[nn.Module]) -> list:
+    """Conv/BN/activation runs, MobileNetV2 blocks, pooling, linear -> float graph ops."""
+    from branchguard.models.mobilenetv2 import InvertedResidual
+
+    ops, i = [], 0
+    while i < len(modules):
+        m = modules[i]
+        if isinstance(m, nn.Sequential):
+            modules = modules[:i] + list(m) + modules[i + 1:]
+            continue
+        if isinstance(m, nn.Conv2d):
+            bn = modules[i + 1]
+            act = None
+            if i + 2 < len(modules) and isinstance(modules[i + 2], nn.ReLU6):
+                act = "relu6"
+            elif i + 2 < len(modules) and isinstance(modules[i + 2], nn.ReLU):
+                act = "relu"
+            ops.append(_fconv(m, bn, act))
+            i += 3 if act else 2
+            continue
+        if isinstance(m, InvertedResidual):
+            body = _graph_of_sequence(list(m.conv))
+            ops += [FResidual(body)] if m.use_res_connect else body
+        elif isinstance(m, nn.MaxPool2d):
+            ops.append(FMaxPool(int(m.kernel_size), int(m.stride)))
+        elif isinstance(m, nn.AdaptiveAvgPool2d):
+            ops.append(FGap())
+        elif isinstance(m, nn.Linear):
+            ops.append(FLinear(m.weight.double(), m.bias.double(), final=True))
+        elif isinstance(m, (nn.Dropout, nn.Flatten)):
+            pass
+        else:
+            raise BranchguardError(f"cannot quantize layer {type(m).__name__}")
+        i += 1
+    return ops
+
+
+def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
+    for op in ops:
+        if isinstance(op, FConv):
+            x = F.conv2d(x, op.weight, op.bias, op.stride, op.padding, 1, op.groups)
+            if op.act == "relu6":
+                x = x.clamp(0.0, 6.0)
+            elif op.act == "relu":
+                x = x.clamp_min(0.0)
+        elif isinstance(op, FResidual):
+            x = x + _fforward(op.body, x, record)
+        elif isinstance(op, FMaxPool):
+            x = F.max_pool2d(x, op.kernel, op.stride)
+        elif isinstance(op, FGap):
+            op.hw = x.shape[2] * x.shape[3]
+            x = x.mean(dim=(2, 3))
+        elif isinstance(op, FLinear):
+            x = x.flatten(1) @ op.weight.T + op.bias
+        if record and hasattr(op, "range"):
+            a = x.abs().flatten()
+            if getattr(op, "act", None) == "relu6":
+                r = float(a.max())
+            else:
+                sample = a[::max(1, len(a) // 1_000_000)].float()
+                k = max(1, int(round(len(sample) * PERCENTILE / 100.0)))
+                r = float(sample.kthvalue(k).values)
+            op.range = max(op.range, r, 1e-6)
+    return x
+
+
+# ---- integer constants -------------------------------------------------------------------
+
+def multiplier_shift(real: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Integers (M < 2^31, 1 <= S <= 62) with M / 2^S closest to each positive ``real``."""
+    real = np.atleast_1d(np.asarray(real, np.float64))
+    mult, shift = np.zeros(real.shape, np.int64), np.zeros(real.shape, np.int64)
+    for k, r in enumerate(real):
+        if not r > 0 or not math.isfinite(r):
+            raise BranchguardError(f"requantization factor {r} must be positive and finite")
+        m, e = math.frexp(r)
+        q, s = int(round(m * 2**31)), 31 - e
+        if q == 2**31:
+            q, s = q // 2, s - 1
+        if s > 62:
+            q, s = int(round(q / 2 ** (s - 62))), 62
+        if s < 1:
+            raise BranchguardError(f"requantization factor {r} is too large")
+        mult[k], shift[k] = q, s
+    return mult, shift
+
+
+def _weights(w: torch.Tensor, b: torch.Tensor | None = None,
+             s_in: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Per-output-channel int8 weights; a channel's scale grows if its bias would not fit."""
+    w = w.detach().numpy().astype(np.float64)
+    amax = np.abs(w.reshape(len(w), -1)).max(axis=1)
+    scale = np.where(amax > 0, amax / 127.0, 1.0)
+    if b is not None:
+        scale = np.maximum(scale, np.abs(b.detach().numpy()) / (s_in * (BIAS_LIMIT - 1)))
+    q = np.clip(np.rint(w / scale.reshape(-1, *([1] * (w.ndim - 1)))), -127, 127).astype(np.int8)
+    return q, scale
+
+
+def _bias(b: torch.Tensor, acc_scale: np.ndarray) -> np.ndarray:
+    q = np.rint(b.detach().numpy().astype(np.float64) / acc_scale)
+    return np.clip(q, -BIAS_LIMIT, BIAS_LIMIT).astype(np.int32)
+
+
+def _act_scale(op) -> float:
+    r = op.range
+    if getattr(op, "act", None) == "relu6":
+        r = min(r, 6.0)
+    return r / 127.0
+
+
+def _quantize_ops(ops: list, s_in: float, out_override: float | None = None,
+                  in_channels: int = 0) -> tuple[tuple, float, dict]:
+    """Integer ops for a float graph reading scale ``s_in``; returns (ops, s_out, extra)."""
+    out, extra = [], {}
+    for idx, op in enumerate(ops):
+        last = idx == len(ops) - 1
+        if isinstance(op, FConv):
+            s_out = out_override if (last and out_override) else _act_scale(op)
+            qw, sw = _weights(op.weight, op.bias, s_in)
+            mult, shift = multiplier_shift(s_in * sw / s_out)
+            lo = 0 if op.act else -128
+            out.append(Conv(qw, _bias(op.bias, s_in * sw), mult, shift, op.stride, op.padding,
+                            op.groups, lo, 127))
+        elif isinstance(op, FResidual):
+            body, s_body, _ = _quantize_ops(op.body, s_in)
+            s_out = out_override if (last and out_override) else op.range / 127.0
+            rx, rb = s_in / s_out, s_body / s_out
+            e = max(math.frexp(rx)[1], math.frexp(rb)[1])
+            s = 31 - e
+            c = body[-1].weight.shape[0]
+            mx, mb = int(round(rx * 2**s)), int(round(rb * 2**s))
+            if max(mx, mb) >= 2**31:
+                s -= 1
+                mx, mb = int(round(rx * 2**s)), int(round(rb * 2**s))
+            full = np.full(c, 0, np.int64)
+            out.append(Residual(body, full + mx, full + mb, full + s))
+        elif isinstance(op, FMaxPool):
+            out.append(MaxPool(op.kernel, op.stride))
+            s_out = s_in
+        elif isinstance(op, FGap):
+            s_out = out_override if (last and out_override) else op.range / 127.0
+            c = _channels(out) if out else in_channels
+            mult, shift = multiplier_shift(np.full(c, s_in / (op.hw * s_out)))
+            out.append(GlobalAvgPool(mult, shift))
+        elif isinstance(op, FLinear):
+            if out and not isinstance(out[-1], (GlobalAvgPool, Flatten)):
+                out.append(Flatten())
+            qw, sw = _weights(op.weight, op.bias, s_in)
+            out.append(Linear(qw, _bias(op.bias, s_in * sw), requant=False))
+            extra["out_scale"] = s_in * sw
+            s_out = float("nan")
+        else:
+            raise BranchguardError(f"cannot quantize {type(op).__name__}")
+        s_in = s_out
+    return tuple(out), s_in, extra
+
+
+def _channels(ops: tuple | list) -> int:
+    for op in reversed(ops):
+        if isinstance(op, Conv):
+            return op.weight.shape[0]
+        if isinstance(op, Residual):
+            return op.mult_x.shape[0]
+    raise BranchguardError("global pooling without a preceding convolution")
+
+
+def _shape_of(ops, in_shape):
+    x = torch.zeros((1, *in_shape), dtype=torch.float64)
+    return tuple(_fforward(ops, x, record=False).shape[1:])
+
+
+def _stage(ops: tuple, in_shape, out_shape, out_dtype="int8") -> Stage:
+    return Stage(ops, tuple(in_shape), tuple(out_shape), out_dtype)
+
+
+def _calibration_input(images: np.ndarray) -> torch.Tensor:
+    return (torch.from_numpy(images).double().unsqueeze(1) - 128.0) / 128.0
+
+
+def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32) -> dict:
+    """Integer trunk, branches and head of a MultiBranchMobileNetV2 (eval mode)."""
+    model = model.eval()
+    trunk = _graph_of_sequence(list(model.trunk))
+    branches = [_graph_of_sequence(list(b)) for b in model.branches]
+    head = _graph_of_sequence(list(model.head.features) + [model.head.pool, model.head.linear])
+    with torch.no_grad():
+        for s in range(0, len(images), batch):
+            x = _calibration_input(images[s:s + batch])
+            t = _fforward(trunk, x, record=True)
+            outs = [_fforward(b, t, record=True) for b in branches]
+            _fforward(head, torch.cat(outs, 1), record=True)
+    in_shape = (1, *images.shape[1:])
+    t_shape = _shape_of(trunk, in_shape)
+    b_shape = _shape_of(branches[0], t_shape)
+    q_trunk, s_t, _ = _quantize_ops(trunk, INPUT_SCALE)
+    # one shared scale for every branch output, so the concatenation is one tensor
+    s_b = max(_act_scale(b[-1]) if isinstance(b[-1], FConv) else b[-1].range / 127.0
+              for b in branches)
+    q_branches = [_quantize_ops(b, s_t, out_override=s_b)[0] for b in branches]
+    head_in = (len(branches) * b_shape[0], *b_shape[1:])
+    q_head, _, extra = _quantize_ops(head, s_b, in_channels=head_in[0])
+    return {"trunk": _stage(q_trunk, in_shape, t_shape),
+            "branches": [_stage(b, t_shape, b_shape) for b in q_branches],
+            "head": _stage(q_head, head_in, (4,), "int32"),
+            "head_scale": extra["out_scale"]}
+
+
+def quantize_frontnet(model: nn.Module, images: np.ndarray, batch: int = 64) -> dict:
+    model = model.eval()
+    ops = _graph_of_sequence(list(model.features) + [model.linear])
+    with torch.no_grad():
+        for s in range(0, len(images), batch):
+            _fforward(ops, _calibration_input(images[s:s + batch]), record=True)
+    q, _, extra = _quantize_ops(ops, INPUT_SCALE)
+    return {"fallback": _stage(q, (1, *images.shape[1:]), (4,), "int32"),
+            "fallback_scale": extra["out_scale"]}
+
+
+def quantize_models(split_model: nn.Module, fallback: nn.Module | None, calib: np.ndarray,
+                    config: dict, extra: dict | None = None) -> IntegerModel:
+    """IntegerModel from a float MultiBranchMobileNetV2 and (optionally) a Frontnet."""
+    if calib.ndim != 3 or calib.dtype != np.uint8 or len(calib) == 0:
+        raise BranchguardError("calibration images must be a non-empty uint8 (n, H, W) array")
+    parts = quantize_mbv2(split_model, calib)
+    fb = quantize_frontnet(fallback, calib) if fallback is not None else {}
+    return IntegerModel(config=config, trunk=parts["trunk"], branches=parts["branches"],
+                        head=parts["head"], head_scale=np.asarray(parts["head_scale"], np.float64),
+                        fallback=fb.get("fallback"),
+                        fallback_scale=None if not fb else np.asarray(fb["fallback_scale"],
+                                                                      np.float64),
+                        extra=extra or {})

@@ -1,0 +1,48 @@
+"""Evaluation: predictions from a checkpoint, metrics, and the paper's scatter figure."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from branchguard.data.loaders import PoseDataset
+from branchguard.errors import BranchguardError
+from branchguard.train.metrics import OUTPUT_NAMES, pose_metrics
+
+
+def predict_any(model_path: str, ds: PoseDataset) -> np.ndarray:
+    """Predictions of a float checkpoint (.pt)."""
+    if model_path.endswith(".pt"):
+        from branchguard.train.trainer import load_checkpoint, predict
+
+        model, _ = load_checkpoint(model_path)
+        return predict(model, ds.images)
+    raise BranchguardError(f"{model_path}: expected a .pt checkpoint")
+
+
+def evaluate_predictions(y_true: np.ndarray, y_pred: np.ndarray) -> dict:
+    return pose_metrics(y_true, y_pred)
+
+
+def scatter_figure(y_true: np.ndarray, y_pred: np.ndarray, path: str, title: str = "") -> None:
+    """Prediction vs truth per output, with the identity line and R2 in each panel."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    m = pose_metrics(y_true, y_pred)
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4))
+    units = ("m", "m", "m", "rad")
+    for i, ax in enumerate(axes):
+        t, p = y_true[:, i], y_pred[:, i]
+        ax.scatter(t, p, s=3, alpha=0.4)
+        lo, hi = float(min(t.min(), p.min())), float(max(t.max(), p.max()))
+        ax.plot([lo, hi], [lo, hi], "k--", lw=1)
+        name = OUTPUT_NAMES[i]
+        ax.set_title(f"{name}: R2 = {m['r2'][name]:.3f}, MAE = {m['mae'][name]:.3f}")
+        ax.set_xlabel(f"true {name} [{units[i]}]")
+        ax.set_ylabel(f"predicted {name} [{units[i]}]")
+    fig.suptitle(f"{title} (n = {m['n']}, mean R2 = {m['r2']['mean']:.3f})")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

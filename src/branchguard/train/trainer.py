@@ -1,0 +1,229 @@
+"""Train a pose model with the PULP-Frontnet recipe; resumable, logged, checkpointed.
+
+Recipe: Adam lr 1e-3, summed L1 loss over (x, y, z, phi), batch 64, ReduceLROnPlateau
+(factor sqrt(0.1), patience 5), early stopping (patience 10), horizontal flip p = 0.5
+negating y and phi, 90/10 train/validation split unless a validation file is given.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import time
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+import torch
+from torch import nn
+
+from branchguard.data.loaders import PoseDataset, load_dataset
+from branchguard.errors import BranchguardError
+from branchguard.train.metrics import pose_metrics
+
+
+@dataclass
+class TrainConfig:
+    arch: str = "mbv2"              # mbv2 | frontnet
+    branches: int = 8               # mbv2: number of branches N
+    trunk_cut: int = 3              # mbv2: cut IDs (docs/models.md)
+    head_cut: int = 8
+    branch_width: str = "budget"    # mbv2: budget | split
+    frontnet_config: str = "160x32"
+    data: str = "data/synth-train.h5"
+    val: str | None = None          # validation file; None -> split off val_fraction
+    val_fraction: float = 0.1
+    max_train: int | None = None    # use only the first N training frames
+    epochs: int = 100
+    batch_size: int = 64
+    lr: float = 1e-3
+    lr_factor: float = math.sqrt(0.1)
+    lr_patience: int = 5
+    early_stop_patience: int = 10
+    flip_probability: float = 0.5
+    seed: int = 0
+    threads: int | None = None      # torch intra-op threads; None = torch's default
+    out: str = "runs/default"
+
+
+def build_model(model_config: dict) -> nn.Module:
+    """A float model from the ``config`` dict every branchguard model carries."""
+    from branchguard.models import Frontnet, MultiBranchMobileNetV2
+
+    cfg = dict(model_config)
+    arch = cfg.pop("arch", None)
+    if arch == "mbv2":
+        return MultiBranchMobileNetV2(**cfg)
+    if arch == "frontnet":
+        return Frontnet(**cfg)
+    raise BranchguardError(f"unknown arch {arch!r}: choose mbv2 or frontnet")
+
+
+def model_config_of(cfg: TrainConfig) -> dict:
+    if cfg.arch == "mbv2":
+        return {"arch": "mbv2", "branches": cfg.branches, "trunk_cut": cfg.trunk_cut,
+                "head_cut": cfg.head_cut, "branch_width": cfg.branch_width}
+    if cfg.arch == "frontnet":
+        return {"arch": "frontnet", "config": cfg.frontnet_config}
+    raise BranchguardError(f"unknown arch {cfg.arch!r}: choose mbv2 or frontnet")
+
+
+def images_to_tensor(images: np.ndarray) -> torch.Tensor:
+    """uint8 (n, H, W) -> float (n, 1, H, W) in [-1, 1): (v - 128) / 128.
+
+    This normalisation is exact in integers (int8 = v - 128, scale 1/128), so the quantized
+    trunk sees the same input the float model was trained on.
+    """
+    return (torch.from_numpy(np.ascontiguousarray(images)).float().unsqueeze(1) - 128.0) / 128.0
+
+
+def flip_batch(x: torch.Tensor, y: torch.Tensor, mask: torch.Tensor) -> tuple[torch.Tensor,
+                                                                                torch.Tensor]:
+    """Mirror the images where ``mask`` is set; a mirrored scene has y and phi negated."""
+    x = torch.where(mask[:, None, None, None], x.flip(-1), x)
+    sign = torch.ones_like(y)
+    sign[:, 1] = sign[:, 3] = -1.0
+    y = torch.where(mask[:, None], y * sign, y)
+    return x, y
+
+
+def summed_l1(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    return (pred - target).abs().mean(dim=0).sum()
+
+
+def predict(model: nn.Module, images: np.ndarray, batch_size: int = 256) -> np.ndarray:
+    model.eval()
+    out = []
+    with torch.no_grad():
+        for s in range(0, len(images), batch_size):
+            out.append(model(images_to_tensor(images[s:s + batch_size])).numpy())
+    return np.concatenate(out) if out else np.zeros((0, 4), np.float32)
+
+
+def load_checkpoint(path: str) -> tuple[nn.Module, dict]:
+    """(float model in eval mode, checkpoint dict) from a best.pt/last.pt file."""
+    if not os.path.exists(path):
+        raise BranchguardError(f"{path}: no such checkpoint")
+    try:
+        ckpt = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many types for a damaged file
+        raise BranchguardError(f"{path}: not a readable branchguard checkpoint ({exc})") from None
+    if not isinstance(ckpt, dict) or "model_config" not in ckpt or "model" not in ckpt:
+        raise BranchguardError(f"{path}: not a branchguard checkpoint (no model_config/model)")
+    model = build_model(ckpt["model_config"])
+    model.load_state_dict(ckpt["model"])
+    return model.eval(), ckpt
+
+
+def _split(cfg: TrainConfig) -> tuple[PoseDataset, PoseDataset]:
+    data = load_dataset(cfg.data)
+    if cfg.max_train:
+        data = data.subset(np.arange(min(cfg.max_train, len(data))))
+    if cfg.val:
+        return data, load_dataset(cfg.val)
+    if not 0 < cfg.val_fraction < 1:
+        raise BranchguardError(f"val_fraction must be in (0, 1), got {cfg.val_fraction}")
+    order = np.random.default_rng(cfg.seed).permutation(len(data))
+    n_val = max(1, int(round(cfg.val_fraction * len(data))))
+    return data.subset(np.sort(order[n_val:])), data.subset(np.sort(order[:n_val]))
+
+
+def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict:
+    """Run (or resume) training; returns the final validation metrics of the best model."""
+    from tqdm import tqdm
+
+    if cfg.epochs < 1 or cfg.batch_size < 1:
+        raise BranchguardError("epochs and batch_size must be at least 1")
+    if cfg.threads:
+        torch.set_num_threads(cfg.threads)
+    os.makedirs(cfg.out, exist_ok=True)
+    last_path, best_path = os.path.join(cfg.out, "last.pt"), os.path.join(cfg.out, "best.pt")
+    log_path = os.path.join(cfg.out, "log.csv")
+    torch.manual_seed(cfg.seed)
+    model = build_model(model_config_of(cfg))
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=cfg.lr_factor,
+                                                       patience=cfg.lr_patience)
+    state = {"epoch": 0, "best_val": math.inf, "since_best": 0}
+    if resume:
+        if not os.path.exists(last_path):
+            raise BranchguardError(f"--resume: {last_path} does not exist")
+        ckpt = torch.load(last_path, map_location="cpu", weights_only=True)
+        model.load_state_dict(ckpt["model"])
+        opt.load_state_dict(ckpt["optimizer"])
+        sched.load_state_dict(ckpt["scheduler"])
+        state = ckpt["state"]
+        torch.set_rng_state(ckpt["torch_rng"])
+    elif os.path.exists(log_path):
+        os.remove(log_path)
+    with open(os.path.join(cfg.out, "config.json"), "w") as f:
+        json.dump(asdict(cfg), f, indent=2)
+    train_ds, val_ds = _split(cfg)
+    rng = np.random.default_rng([cfg.seed, state["epoch"]])
+    x_val = val_ds.images
+    gen = torch.Generator().manual_seed(cfg.seed * 1000 + state["epoch"])
+    for epoch in range(state["epoch"] + 1, cfg.epochs + 1):
+        if state["since_best"] >= cfg.early_stop_patience:
+            break
+        model.train()
+        order = rng.permutation(len(train_ds))
+        t0, total, seen = time.time(), 0.0, 0
+        batches = range(0, len(order), cfg.batch_size)
+        bar = tqdm(batches, desc=f"epoch {epoch}/{cfg.epochs}", unit="batch", disable=not progress,
+                   leave=False)
+        for s in bar:
+            idx = np.sort(order[s:s + cfg.batch_size])
+            x = images_to_tensor(train_ds.images[idx])
+            y = torch.from_numpy(train_ds.poses[idx])
+            flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
+            x, y = flip_batch(x, y, flip)
+            loss = summed_l1(model(x), y)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total, seen = total + loss.item() * len(idx), seen + len(idx)
+            bar.set_postfix(loss=f"{total / seen:.4f}")
+        pred = predict(model, x_val)
+        val_loss = float(np.abs(pred - val_ds.poses).mean(axis=0).sum())
+        metrics = pose_metrics(val_ds.poses, pred)
+        sched.step(val_loss)
+        improved = val_loss < state["best_val"]
+        state.update(epoch=epoch, best_val=min(val_loss, state["best_val"]),
+                     since_best=0 if improved else state["since_best"] + 1)
+        row = {"epoch": epoch, "train_loss": total / seen, "val_loss": val_loss,
+               "val_r2_mean": metrics["r2"]["mean"], "lr": opt.param_groups[0]["lr"],
+               "seconds": time.time() - t0}
+        new_log = not os.path.exists(log_path)
+        with open(log_path, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(row))
+            if new_log:
+                w.writeheader()
+            w.writerow(row)
+        ckpt = {"model_config": model_config_of(cfg), "model": model.state_dict(),
+                "optimizer": opt.state_dict(), "scheduler": sched.state_dict(), "state": state,
+                "torch_rng": torch.get_rng_state(), "train_config": asdict(cfg),
+                "val_metrics": metrics}
+        _atomic_save(ckpt, last_path)
+        if improved:
+            _atomic_save({k: ckpt[k] for k in ("model_config", "model", "train_config",
+                                              "val_metrics", "state")}, best_path)
+        if progress:
+            print(f"epoch {epoch}: train {row['train_loss']:.4f} val {val_loss:.4f} "
+                  f"R2 {metrics['r2']['mean']:.3f} lr {row['lr']:.2g} ({row['seconds']:.0f} s)",
+                  flush=True)
+    best, _ = load_checkpoint(best_path)
+    return pose_metrics(val_ds.poses, predict(best, x_val))
+
+
+def _atomic_save(obj: dict, path: str) -> None:
+    torch.save(obj, path + ".partial")
+    os.replace(path + ".partial", path)
+
+
+def config_from_dict(d: dict) -> TrainConfig:
+    names = {f.name for f in fields(TrainConfig)}
+    unknown = set(d) - names
+    if unknown:
+        raise BranchguardError(f"unknown training option(s): {', '.join(sorted(unknown))}")
+    return TrainConfig(**d)
