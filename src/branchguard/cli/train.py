@@ -53,13 +53,19 @@ def evaluate_command(
     json_out: str | None = typer.Option(None, "--json", help="Write metrics JSON here."),
     plot: str | None = typer.Option(None, help="Scatter figure path (default: beside --json "
                                                "or MODEL's folder)."),
+    part: str = typer.Option("split", help="For a .bgm file: split (trunk+branches+head) or "
+                                           "fallback (Frontnet)."),
 ) -> None:
     """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
     from branchguard.data.loaders import load_dataset
     from branchguard.train.evaluate import evaluate_predictions, predict_any, scatter_figure
 
+    if part not in ("split", "fallback"):
+        raise BranchguardError(f"--part must be split or fallback, got {part!r}")
     ds = load_dataset(data)
-    pred = predict_any(model, ds)
+    if not len(ds):
+        raise BranchguardError(f"{data}: no frames to evaluate")
+    pred = predict_any(model, ds, part)
     metrics = evaluate_predictions(ds.poses, pred)
     if json_out:
         os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
@@ -72,5 +78,3 @@ def evaluate_command(
         console.print(f"{key.upper():>3}: " + "  ".join(f"{k} {v:.3f}"
                                                        for k, v in metrics[key].items()))
     console.print(f"n = {metrics['n']}; scatter figure: {plot}")
-    if not len(ds):
-        raise BranchguardError(f"{data}: no frames to evaluate")

@@ -9,14 +9,30 @@ from branchguard.errors import BranchguardError
 from branchguard.train.metrics import OUTPUT_NAMES, pose_metrics
 
 
-def predict_any(model_path: str, ds: PoseDataset) -> np.ndarray:
-    """Predictions of a float checkpoint (.pt)."""
+def predict_any(model_path: str, ds: PoseDataset, part: str = "split",
+                batch: int = 16) -> np.ndarray:
+    """Predictions of a float checkpoint (.pt) or of an integer model file (.bgm).
+
+    For a .bgm file ``part`` picks the split model (trunk, branches, head) or the fallback.
+    """
     if model_path.endswith(".pt"):
         from branchguard.train.trainer import load_checkpoint, predict
 
         model, _ = load_checkpoint(model_path)
         return predict(model, ds.images)
-    raise BranchguardError(f"{model_path}: expected a .pt checkpoint")
+    if model_path.endswith(".bgm"):
+        from branchguard.engine import Engine, load_model
+
+        engine = Engine(load_model(model_path), "fast")
+        out = []
+        for s in range(0, len(ds), batch):
+            x = ds.images[s:s + batch]
+            if part == "fallback":
+                out.append(engine.model.fallback_pose(engine.fallback(x)))
+            else:
+                out.append(engine.infer(x))
+        return np.concatenate(out).astype(np.float32) if out else np.zeros((0, 4), np.float32)
+    raise BranchguardError(f"{model_path}: expected a .pt checkpoint or a .bgm model file")
 
 
 def evaluate_predictions(y_true: np.ndarray, y_pred: np.ndarray) -> dict:

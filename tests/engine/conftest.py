@@ -1,0 +1,26 @@
+"""A quantized random-weight split model with a fallback, shared by the engine tests."""
+
+import numpy as np
+import pytest
+import torch
+
+from branchguard.engine import save_model
+
+
+@pytest.fixture(scope="session")
+def int_model():
+    from branchguard.models import Frontnet, MultiBranchMobileNetV2
+    from branchguard.quant import quantize_models
+
+    torch.manual_seed(0)
+    split, fallback = MultiBranchMobileNetV2(8, 3, 8).eval(), Frontnet("160x32").eval()
+    calib = np.random.default_rng(0).integers(0, 256, (16, 96, 160), dtype=np.uint8)
+    return quantize_models(split, fallback, calib,
+                           {"split": split.config, "fallback": fallback.config})
+
+
+@pytest.fixture(scope="session")
+def model_file(int_model, tmp_path_factory):
+    path = tmp_path_factory.mktemp("models") / "random.bgm"
+    save_model(int_model, str(path))
+    return path

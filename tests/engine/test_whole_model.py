@@ -1,0 +1,60 @@
+"""Whole-model exactness: every backend equals the reference on many random frames."""
+
+import os
+
+import numpy as np
+import pytest
+
+from branchguard.engine import Engine
+
+FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "1000"))
+REFERENCE_FRAMES = int(os.environ.get("BRANCHGUARD_REFERENCE_FRAMES", "64"))
+
+
+def frames(n, seed):
+    """Random camera frames: uniform noise, plus smooth gradients that saturate layers."""
+    rng = np.random.default_rng(seed)
+    noise = rng.integers(0, 256, (n, 96, 160), dtype=np.uint8)
+    ramp = np.linspace(0, 255, 160)[None, None, :] * rng.random((n, 1, 1))
+    return np.where(rng.random((n, 1, 1)) < 0.5, noise, ramp.astype(np.uint8)).astype(np.uint8)
+
+
+def stages(engine, images):
+    t = engine.trunk(images)
+    per_branch = [engine.branch(t, i) for i in range(engine.model.num_branches)]
+    merged = engine.branches(t)
+    return [t, *per_branch, merged, engine.head(merged), engine.fallback(images)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("batch", [1, 8])
+def test_fast_equals_reference(int_model, batch):
+    ref, fast = Engine(int_model, "reference"), Engine(int_model, "fast")
+    images = frames(REFERENCE_FRAMES, batch)
+    for s in range(0, len(images), batch):
+        x = images[s:s + batch]
+        for a, b in zip(stages(ref, x), stages(fast, x), strict=True):
+            assert np.array_equal(a, b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("batch", [1, 8])
+def test_torch_equals_fast_on_many_frames(int_model, batch):
+    pytest.importorskip("torch")
+    fast, tor = Engine(int_model, "fast"), Engine(int_model, "torch")
+    images = frames(FRAMES, 100 + batch)
+    mismatches = 0
+    for s in range(0, len(images), batch):
+        x = images[s:s + batch]
+        mismatches += sum(not np.array_equal(a, b)
+                          for a, b in zip(stages(fast, x), stages(tor, x), strict=True))
+    assert mismatches == 0
+
+
+def test_branches_concatenate_in_order(int_model):
+    e = Engine(int_model, "fast")
+    t = e.trunk(frames(3, 7))
+    assert np.array_equal(np.concatenate([e.branch(t, i) for i in range(8)], axis=1),
+                          e.branches(t))
+    with pytest.raises(ValueError, match="branch 8 out of range"):
+        e.branch(t, 8)

@@ -1,0 +1,84 @@
+"""Training recipe pieces, metrics and a short resumable run on tiny data."""
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from branchguard.data.loaders import save_dataset
+from branchguard.train.metrics import pose_metrics, r2_score
+from branchguard.train.trainer import (
+    TrainConfig,
+    build_model,
+    flip_batch,
+    images_to_tensor,
+    load_checkpoint,
+    model_config_of,
+    summed_l1,
+    train,
+)
+
+
+def test_r2_matches_sklearn_definition():
+    y = np.array([3.0, -0.5, 2.0, 7.0])
+    p = np.array([2.5, 0.0, 2.0, 8.0])
+    # sklearn.metrics.r2_score(y, p) == 0.9486081370449679
+    assert r2_score(y, p)[0] == pytest.approx(0.9486081370449679)
+    assert r2_score(y, y)[0] == 1.0
+    assert r2_score(y, np.full(4, y.mean()))[0] == pytest.approx(0.0)
+    m = pose_metrics(np.stack([y] * 4, 1), np.stack([p] * 4, 1))
+    assert m["r2"]["mean"] == pytest.approx(0.9486081370449679)
+    assert m["mae"]["x"] == pytest.approx(0.5) and m["n"] == 4
+
+
+def test_flip_negates_y_and_phi_and_mirrors_the_image():
+    x = torch.arange(2 * 96 * 160, dtype=torch.float32).reshape(2, 1, 96, 160)
+    y = torch.tensor([[1.0, 0.5, 0.2, 1.0], [2.0, -0.3, 0.1, -2.0]])
+    fx, fy = flip_batch(x, y, torch.tensor([True, False]))
+    assert torch.equal(fy[0], torch.tensor([1.0, -0.5, 0.2, -1.0]))
+    assert torch.equal(fy[1], y[1])
+    assert torch.equal(fx[0, 0, :, 0], x[0, 0, :, -1]) and torch.equal(fx[1], x[1])
+
+
+def test_input_normalisation_is_the_integer_one():
+    t = images_to_tensor(np.array([[[0, 128, 255]]], np.uint8))
+    assert t.flatten().tolist() == [-1.0, 0.0, 127 / 128]
+
+
+def test_a_few_steps_lower_the_loss():
+    torch.manual_seed(0)
+    model = build_model(model_config_of(TrainConfig(arch="frontnet")))
+    opt = torch.optim.Adam(model.parameters(), lr=1e-3)
+    rng = np.random.default_rng(0)
+    images = rng.integers(0, 256, (32, 96, 160), dtype=np.uint8)
+    poses = torch.from_numpy(np.stack([images.mean((1, 2)) / 128, images[:, :, :80].mean((1, 2))
+                                       / 128, np.zeros(32), np.zeros(32)], 1).astype(np.float32))
+    x = images_to_tensor(images)
+    model.train()
+    losses = []
+    for _ in range(15):
+        loss = summed_l1(model(x), poses)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.7 * losses[0]
+
+
+@pytest.mark.slow
+def test_train_resume_and_checkpoints(tmp_path):
+    rng = np.random.default_rng(0)
+    data = tmp_path / "d.npz"
+    save_dataset(str(data), rng.integers(0, 256, (40, 96, 160), dtype=np.uint8),
+                 rng.normal(size=(40, 4)).astype(np.float32), {})
+    cfg = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16,
+                      out=str(tmp_path / "run"))
+    train(cfg, progress=False)
+    cfg.epochs = 2
+    train(cfg, resume=True, progress=False)
+    log = (tmp_path / "run" / "log.csv").read_text().strip().splitlines()
+    assert [line.split(",")[0] for line in log] == ["epoch", "1", "2"]
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["arch"] == "frontnet"
+    model, ckpt = load_checkpoint(str(tmp_path / "run" / "best.pt"))
+    assert ckpt["model_config"] == {"arch": "frontnet", "config": "160x32"}
