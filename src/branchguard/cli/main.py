@@ -9,8 +9,10 @@ from rich.console import Console
 
 from branchguard import __version__
 from branchguard.cli import dataset as dataset_cli
+from branchguard.cli import demo as demo_cli
 from branchguard.cli import models as models_cli
 from branchguard.cli import quantize as quantize_cli
+from branchguard.cli import runtime as runtime_cli
 from branchguard.cli import train as train_cli
 from branchguard.errors import BranchguardError
 
@@ -25,6 +27,9 @@ app.add_typer(models_cli.app, name="models", help="Build models and account for 
 app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; inspect datasets.")
 app.command("train")(train_cli.train_command)
 app.command("evaluate")(train_cli.evaluate_command)
+app.command("demo")(demo_cli.demo_command)
+app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
+app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")
 app.command("quantize")(quantize_cli.quantize_command)
 models_cli.app.command("inspect")(quantize_cli.inspect_command)
 

@@ -1,0 +1,29 @@
+"""`branchguard demo`: the main job (what `make demo` runs)."""
+
+from __future__ import annotations
+
+import time
+
+import typer
+
+from branchguard.errors import BranchguardError
+
+
+def demo_command(
+    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
+    frames: int = typer.Option(300, help="Frames in the sequence."),
+    attack_from: int = typer.Option(100, help="First frame the fog tampers with."),
+    attack_to: int = typer.Option(200, help="First frame after the tampering."),
+    verify: int = typer.Option(1, help="Branches verified per frame (K)."),
+    recovery_frames: int = typer.Option(30, help="Verified frames before trust returns."),
+    seed: int = typer.Option(0, help="Seed of the rendered sequence."),
+    out: str | None = typer.Option(None, help="Output folder (default runs/demo-<timestamp>)."),
+) -> None:
+    """Fog and edge processes on loopback; the fog tampers mid-run; the edge detects it."""
+    from branchguard.runtime.demo import DemoConfig, run_demo
+
+    if frames < 1 or not 1 <= attack_from < attack_to:
+        raise BranchguardError("need frames >= 1 and 1 <= --attack-from < --attack-to")
+    out = out or time.strftime("runs/demo-%Y%m%d-%H%M%S")
+    run_demo(DemoConfig(model, frames, attack_from, attack_to, verify, 250.0, recovery_frames,
+                        seed, out))

@@ -1,0 +1,215 @@
+"""`branchguard demo`: a fog process and an edge process on loopback, tampering mid-run.
+
+The demo starts ``branchguard fog serve`` with fault injection on for a stretch of frames,
+then ``branchguard edge run`` on a rendered follow-me sequence, shows a live view of the
+edge's state, and writes report.json and timeline.png.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class DemoConfig:
+    model: str = "models/mbv2-8.bgm"
+    frames: int = 300
+    attack_from: int = 100          # first tampered frame (seq)
+    attack_to: int = 200            # first frame after the attack
+    verify: int = 1
+    deadline_ms: float = 250.0
+    recovery_frames: int = 30
+    seed: int = 0
+    out: str = ""
+
+
+def summarize(records: list[dict], cfg: DemoConfig, wall_s: float) -> dict:
+    """The report: rates, latency percentiles, attack detection and pose errors."""
+    n = len(records)
+    in_attack = [cfg.attack_from <= r["seq"] < cfg.attack_to for r in records]
+    e2e = np.array([r["ms"]["e2e"] for r in records]) if records else np.zeros(1)
+    mismatch = [r["match"] is False for r in records]
+    detected = next((r for r, a, m in zip(records, in_attack, mismatch, strict=True) if a and m),
+                    None)
+    start = next((r for r, a in zip(records, in_attack, strict=True) if a), None)
+    restored = next((r for r in records if r["seq"] >= cfg.attack_to and r["state"] == "TRUSTED"),
+                    None)
+
+    def mae(source: str) -> float | None:
+        err = [np.abs(np.subtract(r["pose"], r["truth"])) for r in records
+               if r["source"] == source and r["pose"] is not None and r["truth"] is not None]
+        return float(np.mean(err)) if err else None
+
+    return {
+        "frames": n, "fps": n / wall_s if wall_s > 0 else 0.0,
+        "latency_ms": {"p50": float(np.percentile(e2e, 50)), "p95": float(np.percentile(e2e, 95))},
+        "verified": sum(r["match"] is not None for r in records),
+        "mismatches": sum(mismatch),
+        "false_alarms": sum(m and not a for m, a in zip(mismatch, in_attack, strict=True)),
+        "attack": {"start_frame": cfg.attack_from, "end_frame": cfg.attack_to - 1,
+                   "detected_frame": detected["seq"] if detected else None,
+                   "detection_delay_s": (detected["t"] - start["t"]) if detected else None,
+                   "trust_restored_frame": restored["seq"] if restored else None},
+        "fog_frames": sum(r["source"] == "fog" for r in records),
+        "fallback_frames": sum(r["source"] == "fallback" for r in records),
+        "hover_frames": sum(r["source"] == "hover" for r in records),
+        "link_lost_frames": sum(not r["link"] for r in records),
+        "pose_mae": {"fog": mae("fog"), "fallback": mae("fallback")},
+        "config": {k: v for k, v in vars(cfg).items() if k != "out"},
+    }
+
+
+def timeline_figure(records: list[dict], cfg: DemoConfig, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    seq = np.array([r["seq"] for r in records])
+    fig, axes = plt.subplots(3, 1, figsize=(11, 7), sharex=True)
+    sources = ["fog", "fallback", "hover"]
+    colors = {"fog": "tab:green", "fallback": "tab:orange", "hover": "tab:red"}
+    ys = [sources.index(r["source"]) for r in records]
+    axes[0].scatter(seq, ys, c=[colors[r["source"]] for r in records], s=8)
+    axes[0].set_yticks(range(3), sources)
+    axes[0].set_title("output source (fog = verified fog branches + head)")
+    ok = [r["seq"] for r in records if r["match"] is True]
+    bad = [r["seq"] for r in records if r["match"] is False]
+    lost = [r["seq"] for r in records if not r["link"]]
+    axes[1].vlines(ok, 0, 1, colors="tab:green", lw=0.8, label="verified branch matched")
+    axes[1].vlines(bad, 0, 1, colors="tab:red", lw=2.0, label="mismatch (alarm)")
+    axes[1].vlines(lost, 0, 0.5, colors="tab:gray", lw=0.8, label="link lost")
+    axes[1].set_yticks([])
+    axes[1].legend(loc="upper right", fontsize=8)
+    axes[1].set_title("random-branch verification")
+    err = [np.linalg.norm(np.subtract(r["pose"][:3], r["truth"][:3]))
+           if r["pose"] is not None and r["truth"] is not None else np.nan for r in records]
+    axes[2].plot(seq, err, lw=1)
+    axes[2].set_ylabel("position error [m]")
+    axes[2].set_xlabel("frame")
+    axes[2].set_title("pose error against ground truth")
+    for ax in axes:
+        ax.axvspan(cfg.attack_from, cfg.attack_to, color="tab:red", alpha=0.12,
+                   label="fog tampering")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
+    from rich.table import Table
+
+    last = records[-1] if records else None
+    table = Table(title="branchguard demo: edge verifying fog", show_header=False)
+    table.add_column(style="bold")
+    table.add_column()
+    attack = "ON" if last and cfg.attack_from <= last["seq"] < cfg.attack_to else "off"
+    fps = len(records) / max(1e-6, time.perf_counter() - t0)
+    rows = [("frame", f"{last['seq'] if last else 0} / {cfg.frames}"),
+            ("state", last["state"] if last else "connecting"),
+            ("output", last["source"] if last else "-"),
+            ("fps", f"{fps:.1f}"),
+            ("fog tampering", attack),
+            ("mismatches", str(sum(r["match"] is False for r in records))),
+            ("verified frames", str(sum(r["match"] is not None for r in records)))]
+    if last and last["pose"]:
+        rows.append(("pose x y z phi", " ".join(f"{v:+.2f}" for v in last["pose"])))
+        rows.append(("truth", " ".join(f"{v:+.2f}" for v in last["truth"])))
+    for k, v in rows:
+        table.add_row(k, v)
+    return table
+
+
+def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:
+    """Start the fog, run the edge with a live view, stop the fog; (records, wall seconds)."""
+    from rich.live import Live
+
+    from branchguard.errors import BranchguardError
+
+    port_file = os.path.join(cfg.out, "fog.port")
+    cli = [sys.executable, "-m", "branchguard"]
+    with open(os.path.join(cfg.out, "fog.log"), "w") as fog_log:
+        fog = subprocess.Popen(cli + ["fog", "serve", "--model", cfg.model, "--port", "0",
+                                      "--port-file", port_file, "--tamper-branch", "-1",
+                                      "--tamper-from", str(cfg.attack_from),
+                                      "--tamper-to", str(cfg.attack_to)],
+                               stdout=fog_log, stderr=subprocess.STDOUT)
+        try:
+            deadline = time.monotonic() + 60
+            while not os.path.exists(port_file):
+                if fog.poll() is not None or time.monotonic() > deadline:
+                    raise BranchguardError(f"the fog server did not start; see {fog_log.name}")
+                time.sleep(0.05)
+            with open(port_file) as f:
+                port = int(f.read())
+            edge = subprocess.Popen(
+                cli + ["edge", "run", "--model", cfg.model, "--fog", f"127.0.0.1:{port}",
+                       "--source", "synth", "--frames", str(cfg.frames), "--verify",
+                       str(cfg.verify), "--deadline-ms", str(cfg.deadline_ms),
+                       "--recovery-frames", str(cfg.recovery_frames), "--seed", str(cfg.seed),
+                       "--jsonl"],
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            records: list[dict] = []
+            t0 = time.perf_counter()
+            with Live(_live_table(records, cfg, t0), console=console,
+                      refresh_per_second=8) as view:
+                for line in edge.stdout:
+                    if line.startswith("{"):
+                        records.append(json.loads(line))
+                        view.update(_live_table(records, cfg, t0))
+            wall = time.perf_counter() - t0
+            if edge.wait() != 0:
+                raise BranchguardError(f"the edge process failed: {edge.stderr.read().strip()}")
+        finally:
+            fog.terminate()
+            try:
+                fog.wait(10)
+            except subprocess.TimeoutExpired:
+                fog.kill()
+    return records, wall
+
+
+def _print_summary(report: dict, console) -> None:
+    a, lat = report["attack"], report["latency_ms"]
+    console.print(f"[bold]{report['frames']} frames[/] at {report['fps']:.1f} fps, "
+                  f"e2e p50 {lat['p50']:.1f} ms / p95 {lat['p95']:.1f} ms")
+    console.print(f"verified {report['verified']}, mismatches {report['mismatches']}, false "
+                  f"alarms {report['false_alarms']}; fog output {report['fog_frames']}, "
+                  f"fallback {report['fallback_frames']}, hover {report['hover_frames']}")
+    if a["detected_frame"]:
+        console.print(f"tampering from frame {a['start_frame']} detected at frame "
+                      f"{a['detected_frame']} ({a['detection_delay_s']:.2f} s); trust restored at "
+                      f"frame {a['trust_restored_frame']}")
+    else:
+        console.print("[red]tampering was not detected[/]")
+    mae = {k: "-" if v is None else f"{v:.3f}" for k, v in report["pose_mae"].items()}
+    console.print(f"pose MAE: fog {mae['fog']}, fallback {mae['fallback']}")
+
+
+def run_demo(cfg: DemoConfig) -> dict:
+    from rich.console import Console
+
+    from branchguard.errors import BranchguardError
+
+    console = Console()
+    if not os.path.exists(cfg.model):
+        raise BranchguardError(f"{cfg.model}: model file not found (the shipped models live in "
+                               f"models/; see docs/models.md)")
+    os.makedirs(cfg.out, exist_ok=True)
+    records, wall = _run_processes(cfg, console)
+    report = summarize(records, cfg, wall)
+    with open(os.path.join(cfg.out, "report.json"), "w") as f:
+        json.dump(report, f, indent=2)
+    with open(os.path.join(cfg.out, "frames.json"), "w") as f:
+        json.dump(records, f)
+    timeline_figure(records, cfg, os.path.join(cfg.out, "timeline.png"))
+    _print_summary(report, console)
+    console.print(f"wrote {cfg.out}/report.json and {cfg.out}/timeline.png")
+    return report
