@@ -1,4 +1,4 @@
-"""A quantized random-weight split model with a fallback, shared by the engine tests."""
+"""Shared fixtures: a quantized random-weight split model with a fallback, as object and file."""
 
 import numpy as np
 import pytest

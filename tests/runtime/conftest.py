@@ -1,0 +1,107 @@
+"""Fog servers as real processes on 127.0.0.1, and a byte-level man-in-the-middle proxy."""
+
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from branchguard.protocol.connection import HEADER, HEADER_BYTES
+
+
+class FogProcess:
+    def __init__(self, model, tmp_path, *args, port=0):
+        self.port_file = tmp_path / f"fog-{time.monotonic_ns()}.port"
+        self.log = tmp_path / f"fog-{time.monotonic_ns()}.log"
+        self._log = open(self.log, "w")  # noqa: SIM115 - closed in stop()
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "branchguard", "fog", "serve", "--model", str(model),
+             "--port", str(port), "--port-file", str(self.port_file), *args],
+            stdout=self._log, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + 60
+        while not self.port_file.exists():
+            assert self.proc.poll() is None, self.log.read_text()
+            assert time.monotonic() < deadline, "fog did not start"
+            time.sleep(0.05)
+        self.port = int(self.port_file.read_text())
+
+    def stop(self, kill=False):
+        if self.proc.poll() is None:
+            self.proc.kill() if kill else self.proc.terminate()
+            self.proc.wait(10)
+        self._log.close()
+
+    def text(self) -> str:
+        self._log.flush()
+        return self.log.read_text()
+
+
+@pytest.fixture
+def start_fog(tmp_path):
+    fogs = []
+
+    def start(model, *args, port=0):
+        fogs.append(FogProcess(model, tmp_path, *args, port=port))
+        return fogs[-1]
+    yield start
+    for f in fogs:
+        f.stop()
+
+
+class Proxy:
+    """Forwards edge<->fog, letting ``edit_up(index, message) -> list[bytes]`` rewrite each
+    whole edge->fog message (index counts messages from 0 = HELLO)."""
+
+    def __init__(self, upstream_port: int, edit_up=None):
+        self.listener = socket.create_server(("127.0.0.1", 0))
+        self.port = self.listener.getsockname()[1]
+        self.upstream_port, self.edit_up = upstream_port, edit_up
+        threading.Thread(target=self._serve, daemon=True).start()
+
+    def _serve(self):
+        edge, _ = self.listener.accept()
+        fog = socket.create_connection(("127.0.0.1", self.upstream_port))
+        threading.Thread(target=self._pipe, args=(fog, edge), daemon=True).start()
+        buf, index = b"", 0
+        try:
+            while data := edge.recv(1 << 16):
+                buf += data
+                while len(buf) >= HEADER_BYTES:
+                    length = HEADER.unpack_from(buf)[-1]
+                    if len(buf) < HEADER_BYTES + length:
+                        break
+                    msg, buf = buf[:HEADER_BYTES + length], buf[HEADER_BYTES + length:]
+                    for out in (self.edit_up(index, msg) if self.edit_up else [msg]):
+                        fog.sendall(out)
+                    index += 1
+        except OSError:
+            pass
+        finally:
+            fog.close()
+            edge.close()
+
+    @staticmethod
+    def _pipe(src, dst):
+        try:
+            while data := src.recv(1 << 16):
+                dst.sendall(data)
+        except OSError:
+            pass
+        finally:
+            dst.close()
+
+
+@pytest.fixture
+def key_files(tmp_path):
+    from branchguard.protocol.crypto import write_key
+
+    a, b = tmp_path / "a.key", tmp_path / "b.key"
+    write_key(str(a))
+    write_key(str(b))
+    return a, b
+
+
+os.environ.setdefault("PYTHONUNBUFFERED", "1")

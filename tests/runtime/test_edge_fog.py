@@ -1,0 +1,146 @@
+"""Edge and fog as real processes/sockets on 127.0.0.1."""
+
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from branchguard.engine import IntegerModel, save_model
+from branchguard.protocol.crypto import load_key
+from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
+from branchguard.runtime.trust import TrustMonitor, TrustState
+from tests.runtime.conftest import Proxy
+
+
+def images(n, seed=0):
+    return np.random.default_rng(seed).integers(0, 256, (n, 96, 160), dtype=np.uint8)
+
+
+def edge_for(model, port, **kw) -> EdgeRuntime:
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", port, **kw))
+    edge.connect()
+    return edge
+
+
+@pytest.mark.slow
+def test_thousand_benign_frames_without_mismatch(int_model, model_file, start_fog):
+    fog = start_fog(model_file)
+    edge = edge_for(int_model, fog.port, verify=2, deadline_ms=2000)
+    recs = [edge.step(im) for im in images(1000)]
+    edge.close()
+    assert sum(r.match is True for r in recs) == 1000
+    assert all(r.source == "fog" and r.state == "TRUSTED" for r in recs)
+    assert "closed after 1000 frames" in fog.text()
+
+
+def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, start_fog):
+    fog = start_fog(model_file, "--tamper-branch", "3", "--tamper-from", "4")
+    edge = edge_for(int_model, fog.port, verify=8, deadline_ms=2000, recovery_frames=5)
+    recs = [edge.step(im) for im in images(6)]
+    edge.close()
+    assert [r.match for r in recs] == [True, True, True, False, False, False]
+    assert [r.source for r in recs] == ["fog"] * 3 + ["fallback"] * 3
+    assert recs[3].state == "ALARM"
+    # with a single verified branch the alarm needs the attacked branch to be drawn
+    fog2 = start_fog(model_file, "--tamper-branch", "5", "--tamper-from", "1")
+    edge = edge_for(int_model, fog2.port, verify=1, deadline_ms=2000, on_alarm="hover")
+    recs = [edge.step(im) for im in images(80, 1)]
+    edge.close()
+    assert all((r.match is False) == (r.branches_checked == [5]) for r in recs)
+    assert any(r.match is False for r in recs)  # P(miss in 80 frames) = (7/8)^80 < 1e-4
+    assert all(r.source == "hover" for r in recs[[r.match for r in recs].index(False):])
+
+
+def test_fog_killed_then_back(int_model, model_file, start_fog):
+    fog = start_fog(model_file)
+    port = fog.port
+    edge = edge_for(int_model, port, deadline_ms=300, backoff_s=(0.05, 0.2))
+    assert [edge.step(im).source for im in images(3)] == ["fog"] * 3
+    fog.stop(kill=True)
+    t0 = time.perf_counter()
+    lost = edge.step(images(1)[0])
+    assert lost.source == "fallback" and lost.state == "LINK_LOST"
+    assert time.perf_counter() - t0 < 0.3 + 0.5  # within one deadline (+ compute)
+    start_fog(model_file, port=port)
+    for _ in range(200):  # bounded: reconnect with backoff
+        rec = edge.step(images(1)[0])
+        if rec.source == "fog":
+            break
+        time.sleep(0.02)
+    assert rec.source == "fog" and rec.state == "TRUSTED" and edge.reconnects >= 1
+    edge.close()
+
+
+def test_wrong_fingerprint_is_refused_on_both_sides(int_model, model_file, start_fog, tmp_path):
+    other = IntegerModel(int_model.config, int_model.trunk, int_model.branches, int_model.head,
+                         int_model.head_scale, int_model.fallback, int_model.fallback_scale,
+                         extra={"other": True})
+    other_file = tmp_path / "other.bgm"
+    save_model(other, str(other_file))
+    fog = start_fog(model_file)
+    with pytest.raises(FogRefused, match="model fingerprint mismatch"):
+        edge_for(other, fog.port)
+    r = subprocess.run([sys.executable, "-m", "branchguard", "edge", "run", "--model",
+                        str(other_file), "--fog", f"127.0.0.1:{fog.port}", "--source",
+                        "synth", "--frames", "2"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "fingerprint mismatch" in r.stderr
+    assert "Traceback" not in r.stderr
+    time.sleep(0.2)
+    assert "refused: model fingerprint mismatch" in fog.text()
+
+
+def test_authenticated_mode(int_model, model_file, start_fog, key_files):
+    good, bad = key_files
+    fog = start_fog(model_file, "--key-file", str(good))
+    edge = edge_for(int_model, fog.port, key=load_key(str(good)), deadline_ms=2000)
+    assert all(edge.step(im).match for im in images(3))
+    edge.close()
+    # a wrong key: the first sealed TRUNK fails on the fog, the edge loses the link
+    edge = edge_for(int_model, fog.port, key=load_key(str(bad)), deadline_ms=2000)
+    assert edge.step(images(1)[0]).link is False
+    time.sleep(0.2)
+    assert "authentication failed" in fog.text()
+    # a plain edge is refused by an authenticated fog
+    with pytest.raises(FogRefused, match="requires authenticated mode"):
+        edge_for(int_model, fog.port)
+
+
+@pytest.mark.parametrize("attack", ["flip", "replay"])
+def test_authenticated_mode_rejects_mitm(int_model, model_file, start_fog, key_files, attack):
+    good, _ = key_files
+    fog = start_fog(model_file, "--key-file", str(good))
+    recorded = {}
+
+    def edit(index, msg):
+        if attack == "flip" and index == 2:  # second TRUNK: flip one byte
+            msg = bytearray(msg)
+            msg[40] ^= 0x10
+            return [bytes(msg)]
+        if attack == "replay":
+            if index == 1:
+                recorded["first"] = msg
+            if index == 2:
+                return [recorded["first"]]  # replay TRUNK 1 instead of TRUNK 2
+        return [msg]
+
+    proxy = Proxy(fog.port, edit)
+    edge = edge_for(int_model, proxy.port, key=load_key(str(good)), deadline_ms=1500)
+    first, second = edge.step(images(1)[0]), edge.step(images(1, 1)[0])
+    assert first.match is True and second.link is False and second.source == "fallback"
+    time.sleep(0.2)
+    reason = "authentication failed" if attack == "flip" else "TRUNK seq 1, expected 2"
+    assert reason in fog.text()
+
+
+def test_trust_monitor_recovery_rule():
+    m = TrustMonitor(recovery_frames=3)
+    assert m.update(True, True) is TrustState.TRUSTED
+    assert m.update(True, False) is TrustState.ALARM
+    assert [m.update(True, True) for _ in range(3)] == [TrustState.RECOVERING,
+                                                         TrustState.RECOVERING,
+                                                         TrustState.TRUSTED]
+    m.update(True, False)
+    assert m.update(False, None) is TrustState.LINK_LOST
+    assert m.update(True, True) is TrustState.RECOVERING  # the alarm survives the link loss
