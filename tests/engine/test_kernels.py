@@ -37,8 +37,12 @@ def run_backend(backend: str, ops, x):
     return TorchStage(stage, "cpu")(x)
 
 
-def rand_requant(rng, c, lo=2**20, hi=2**31):
-    return rng.integers(lo, hi, c, dtype=np.int64), rng.integers(20, 40, c, dtype=np.int64)
+def rand_requant(rng, c, lo=None, hi=2**31):
+    """Multipliers of 15 bits (the quantizer's, float64 path) or up to 31 (int64 path)."""
+    if lo is None:
+        lo, hi = (2**14, 2**15) if rng.random() < 0.5 else (2**20, 2**31)
+    shift = rng.integers(12, 26, c) if hi <= 2**15 else rng.integers(20, 40, c)
+    return rng.integers(lo, hi, c, dtype=np.int64), shift.astype(np.int64)
 
 
 @st.composite

@@ -15,6 +15,18 @@ fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
 
 
+def _limit_threads(threads: int) -> None:
+    """Cap BLAS/OpenMP and torch threads: edge and fog often share a machine's few cores, and
+    oversubscribed BLAS threads that spin-wait are measured here to slow GEMMs 100-fold."""
+    from threadpoolctl import threadpool_limits
+
+    if threads < 1:
+        raise BranchguardError(f"--threads must be at least 1, got {threads}")
+    threadpool_limits(threads)
+    if "torch" in sys.modules:
+        sys.modules["torch"].set_num_threads(threads)
+
+
 def _parse_hostport(value: str) -> tuple[str, int]:
     host, _, port = value.rpartition(":")
     if not host or not port.isdigit() or not 0 < int(port) < 65536:
@@ -35,6 +47,7 @@ def fog_serve(
     tamper_from: int = typer.Option(1, help="Fault injection starts at this frame (seq)."),
     tamper_to: int = typer.Option(0, help="...and stops before this frame (0: never)."),
     port_file: str | None = typer.Option(None, help="Write the bound port here once listening."),
+    threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -54,6 +67,7 @@ def fog_serve(
                         format="%(asctime)s %(name)s: %(message)s")
     tamper = None if tamper_branch is None else Tamper(tamper_branch, tamper_from, tamper_to)
     server = FogServer(qm, backend, load_key(key_file) if key_file else None, tamper, max_batch)
+    _limit_threads(threads)
 
     def ready(bound: int) -> None:
         if port_file:
@@ -80,6 +94,8 @@ def edge_run(
     seed: int = typer.Option(0, help="Seed of the synthetic sequence."),
     json_out: str | None = typer.Option(None, "--json", help="Write every frame record here."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
+    backend: str = typer.Option("fast", help="Engine backend: fast, torch or reference."),
+    threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
 ) -> None:
     """Run the edge: verify the fog on random branches, fall back on mismatch or link loss."""
     from branchguard.engine import load_model
@@ -92,8 +108,9 @@ def edge_run(
     host, port = _parse_hostport(fog)
     qm = load_model(model)
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
-                     load_key(key_file) if key_file else None)
+                     load_key(key_file) if key_file else None, backend)
     edge = EdgeRuntime(qm, cfg)
+    _limit_threads(threads)
     try:
         edge.connect()
     except OSError as exc:

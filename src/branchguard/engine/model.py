@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from branchguard.engine import reference
+from branchguard.errors import BranchguardError
 from branchguard.engine.ops import Stage, check_bounds, merge_branches
 
 BACKENDS = ("reference", "fast", "torch")
@@ -52,7 +53,8 @@ class Engine:
 
     def __init__(self, model: IntegerModel, backend: str = "fast", device: str = "cpu"):
         if backend not in BACKENDS:
-            raise ValueError(f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+            raise BranchguardError(
+                f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
         self.model, self.backend = model, backend
         merged = merge_branches(model.branches)
         stages = {"trunk": model.trunk, "branches": merged, "head": model.head}

@@ -161,16 +161,20 @@ def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
 
 # ---- integer constants -------------------------------------------------------------------
 
-def multiplier_shift(real: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Integers (M < 2^31, 1 <= S <= 62) with M / 2^S closest to each positive ``real``."""
+def multiplier_shift(real: np.ndarray, bits: int = 15) -> tuple[np.ndarray, np.ndarray]:
+    """Integers (2^(bits-1) <= M < 2^bits, 1 <= S <= 62) with M / 2^S closest to ``real``.
+
+    15-bit multipliers (relative error < 2^-15, far below int8 resolution) keep
+    |acc| * M < 2^46, so the fast backends can requantize exactly in float64.
+    """
     real = np.atleast_1d(np.asarray(real, np.float64))
     mult, shift = np.zeros(real.shape, np.int64), np.zeros(real.shape, np.int64)
     for k, r in enumerate(real):
         if not r > 0 or not math.isfinite(r):
             raise BranchguardError(f"requantization factor {r} must be positive and finite")
         m, e = math.frexp(r)
-        q, s = int(round(m * 2**31)), 31 - e
-        if q == 2**31:
+        q, s = int(round(m * 2**bits)), bits - e
+        if q == 2**bits:
             q, s = q // 2, s - 1
         if s > 62:
             q, s = int(round(q / 2 ** (s - 62))), 62

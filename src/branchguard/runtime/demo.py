@@ -127,6 +127,13 @@ def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
     return table
 
 
+def _fog_backend() -> str:
+    """torch (exact, faster) when it is installed, else the NumPy backend."""
+    import importlib.util
+
+    return "torch" if importlib.util.find_spec("torch") else "fast"
+
+
 def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:
     """Start the fog, run the edge with a live view, stop the fog; (records, wall seconds)."""
     from rich.live import Live
@@ -139,7 +146,8 @@ def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:
         fog = subprocess.Popen(cli + ["fog", "serve", "--model", cfg.model, "--port", "0",
                                       "--port-file", port_file, "--tamper-branch", "-1",
                                       "--tamper-from", str(cfg.attack_from),
-                                      "--tamper-to", str(cfg.attack_to)],
+                                      "--tamper-to", str(cfg.attack_to),
+                                      "--backend", _fog_backend()],
                                stdout=fog_log, stderr=subprocess.STDOUT)
         try:
             deadline = time.monotonic() + 60
