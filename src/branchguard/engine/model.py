@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from branchguard.engine import reference
-from branchguard.errors import BranchguardError
 from branchguard.engine.ops import Stage, check_bounds, merge_branches
+from branchguard.errors import BranchguardError
 
 BACKENDS = ("reference", "fast", "torch")
 
