@@ -11,6 +11,7 @@ from branchguard import __version__
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
 from branchguard.cli import models as models_cli
+from branchguard.cli import plan as plan_cli
 from branchguard.cli import quantize as quantize_cli
 from branchguard.cli import runtime as runtime_cli
 from branchguard.cli import train as train_cli
@@ -28,6 +29,7 @@ app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; insp
 app.command("train")(train_cli.train_command)
 app.command("evaluate")(train_cli.evaluate_command)
 app.command("demo")(demo_cli.demo_command)
+app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cut points, N, K.")
 app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")
 app.command("quantize")(quantize_cli.quantize_command)
