@@ -8,6 +8,7 @@ import typer
 from rich.console import Console
 
 from branchguard import __version__
+from branchguard.cli import attack as attack_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
 from branchguard.cli import models as models_cli
@@ -29,6 +30,8 @@ app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; insp
 app.command("train")(train_cli.train_command)
 app.command("evaluate")(train_cli.evaluate_command)
 app.command("demo")(demo_cli.demo_command)
+app.add_typer(attack_cli.attack_app, name="attack", help="Attack tools: a MITM proxy.")
+app.add_typer(attack_cli.experiment_app, name="experiment", help="Security experiments.")
 app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cut points, N, K.")
 app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")

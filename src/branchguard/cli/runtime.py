@@ -48,6 +48,12 @@ def fog_serve(
     tamper_to: int = typer.Option(0, help="...and stops before this frame (0: never)."),
     port_file: str | None = typer.Option(None, help="Write the bound port here once listening."),
     threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
+    malicious: str | None = typer.Option(None, help="Act as a compromised fog with this attack "
+                                                    "mode (docs/security.md)."),
+    from_frame: int = typer.Option(1, help="--malicious: first attacked frame."),
+    to_frame: int = typer.Option(0, help="--malicious: first frame after the attack (0 never)."),
+    set_: list[str] = typer.Option([], "--set", help="--malicious: attack parameter KEY=VALUE "
+                                                     "(repeatable)."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -66,7 +72,13 @@ def fog_serve(
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
     tamper = None if tamper_branch is None else Tamper(tamper_branch, tamper_from, tamper_to)
-    server = FogServer(qm, backend, load_key(key_file) if key_file else None, tamper, max_batch)
+    attack = None
+    if malicious:
+        from branchguard.attacks.transforms import attack_config
+
+        attack = attack_config(malicious, from_frame, to_frame, set_)
+    server = FogServer(qm, backend, load_key(key_file) if key_file else None, tamper, max_batch,
+                       malicious=attack)
     _limit_threads(threads)
 
     def ready(bound: int) -> None:

@@ -46,7 +46,8 @@ class FogRefused(BranchguardError):
 class EdgeConfig:
     host: str = "127.0.0.1"
     port: int = 5005
-    verify: int = 1                 # K branches recomputed per frame
+    verify: int = 1                 # K branches recomputed per frame (0: no verification,
+                                    # trusting the fog blindly: for experiments only)
     deadline_ms: float = 250.0      # reply later than this after sending T = link loss
     on_alarm: str = "fallback"      # fallback (onboard Frontnet) or hover
     recovery_frames: int = 30       # consecutive verified frames before trust returns
@@ -68,13 +69,14 @@ class FrameRecord:
     pose: list[float] | None = None
     truth: list[float] | None = None
     ms: dict = field(default_factory=dict)  # trunk, tx, verify, wait, fog, head, fallback, e2e
+    error: str = ""                 # why the link was lost, when it was
 
 
 class EdgeRuntime:
     def __init__(self, model: IntegerModel, cfg: EdgeConfig):
-        if not 1 <= cfg.verify <= model.num_branches:
-            raise BranchguardError(f"--verify must be in 1..{model.num_branches}, got "
-                                   f"{cfg.verify}")
+        if not 0 <= cfg.verify <= model.num_branches:
+            raise BranchguardError(f"--verify must be in 1..{model.num_branches} (0 disables "
+                                   f"verification), got {cfg.verify}")
         if cfg.on_alarm not in ON_ALARM:
             raise BranchguardError(f"--on-alarm must be fallback or hover, got {cfg.on_alarm!r}")
         if cfg.on_alarm == "fallback" and model.fallback is None:
@@ -167,12 +169,12 @@ class EdgeRuntime:
         t = self.engine.trunk(image[None])
         ms["trunk"] = _ms(t_start)
         self._maybe_reconnect()
-        link, match, checked, fog_branches = False, None, [], None
+        link, match, checked, fog_branches, error = False, None, [], None, "no connection"
         if self.sock is not None:
             try:
-                link, match, checked, fog_branches = self._exchange(t, ms)
-            except OSError:
-                link = False
+                link, match, checked, fog_branches, error = self._exchange(t, ms)
+            except OSError as exc:
+                link, error = False, f"socket: {exc}"
             if not link:
                 self._drop()
         state = self.monitor.update(link, match)
@@ -189,7 +191,8 @@ class EdgeRuntime:
         return FrameRecord(self.frames, time.perf_counter() - self._t0, state.value, source,
                            checked, match, link,
                            None if pose is None else [float(v) for v in pose],
-                           None if truth is None else [float(v) for v in truth], ms)
+                           None if truth is None else [float(v) for v in truth], ms,
+                           "" if link else error)
 
     def _exchange(self, t: np.ndarray, ms: dict):
         conn, sock = self.conn, self.sock
@@ -202,6 +205,7 @@ class EdgeRuntime:
         ms["tx"] = _ms(t_send)
         t_verify = time.perf_counter()
         checked = sorted(_rng.sample(range(self.model.num_branches), self.cfg.verify))
+        # (verify = 0 checks nothing: the fog is trusted blindly)
         expected = {i: self.engine.branch(t, i).tobytes() for i in checked}
         ms["verify"] = _ms(t_verify)
         t_wait = time.perf_counter()
@@ -211,13 +215,13 @@ class EdgeRuntime:
             if isinstance(ev, ProtocolViolation):
                 with contextlib.suppress(OSError):
                     sock.sendall(conn.send(Error(ev.code, ev.reason)))
-            return False, None, checked, None
+            return False, None, checked, None, _describe(ev)
         ms["fog"] = ev.fog_us / 1000
         n = self.branch_bytes
         match = all(ev.data[i * n:(i + 1) * n] == expected[i] for i in checked)
         branches = np.frombuffer(ev.data, np.int8).reshape(self.model.num_branches,
                                                            *self.branch_shape)
-        return True, match, checked, branches
+        return True, match, checked, branches, ""
 
 
 def _ms(t0: float) -> float:
@@ -227,8 +231,10 @@ def _ms(t0: float) -> float:
 def _describe(ev) -> str:
     if ev is None:
         return "no reply before the deadline"
-    if isinstance(ev, (Error, ProtocolViolation)):
-        return ev.reason
+    if isinstance(ev, ProtocolViolation):
+        return f"protocol: {ev.reason}"
+    if isinstance(ev, Error):
+        return f"fog error: {ev.reason}"
     if isinstance(ev, ConnectionClosed):
         return "the fog closed the connection"
     return f"unexpected {type(ev).__name__}"

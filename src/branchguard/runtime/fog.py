@@ -98,8 +98,14 @@ class Batcher:
 class FogServer:
     def __init__(self, model: IntegerModel, backend: str = "fast", key: bytes | None = None,
                  tamper: Tamper | None = None, max_batch: int = 16,
-                 max_payload: int = 1 << 20):
+                 max_payload: int = 1 << 20, malicious=None):
         self.model, self.key, self.tamper = model, key, tamper
+        self.malicious = malicious  # attacks.transforms.AttackConfig: a compromised fog
+        self._targeted = None
+        if malicious is not None and malicious.mode == "targeted":
+            from branchguard.attacks.transforms import Targeted
+
+            self._targeted = Targeted(model, malicious.target_x)
         self.engine = Engine(model, backend)
         self.max_batch, self.max_payload = max_batch, max_payload
         self.fingerprint = bytes.fromhex(model.fingerprint)
@@ -156,7 +162,13 @@ class FogServer:
                         reply = out.tobytes()
                         if self.tamper is not None:
                             reply = self.tamper.apply(reply, self.model.num_branches, ev.seq)
-                        writer.write(conn.send(Branches(ev.seq, reply, us)))
+                        if self.malicious is not None:
+                            wire = await self._malicious_reply(conn, ev.seq, reply, us)
+                            if wire is None:
+                                continue
+                            writer.write(wire)
+                        else:
+                            writer.write(conn.send(Branches(ev.seq, reply, us)))
                         frames += 1
                     elif isinstance(ev, ProtocolViolation):
                         writer.write(conn.send(Error(ev.code, ev.reason)))
@@ -173,6 +185,27 @@ class FogServer:
             log.info("edge %s dropped after %d frames (%s)", peer, frames, type(exc).__name__)
         finally:
             writer.close()
+
+    async def _malicious_reply(self, conn: Connection, seq: int, reply: bytes,
+                               us: int) -> bytes | None:
+        """A compromised fog: it holds the key, so only verification can catch it."""
+        from branchguard.attacks.transforms import transform_reply
+
+        cfg = self.malicious
+        if not cfg.active(seq):
+            cfg.history.append((seq, reply))
+            return conn.send(Branches(seq, reply, us))
+        if cfg.mode == "delay":
+            await asyncio.sleep((cfg.delay_ms + cfg.rng.uniform(0, cfg.jitter_ms)) / 1000)
+        elif cfg.mode == "drop" and cfg.rng.random() < cfg.drop_fraction:
+            conn.unanswered.popleft()  # never answer: the edge's deadline expires
+            return None
+        elif cfg.mode == "garbage":
+            conn.unanswered.popleft()
+            return b"XX" + bytes(30)
+        else:  # "reorder" from a fog means answering with the previous frame's branches
+            reply = transform_reply(cfg, seq, reply, self.model.num_branches, self._targeted)
+        return conn.send(Branches(seq, reply, us))
 
     async def serve(self, host: str, port: int, ready=None) -> None:
         """Serve until SIGINT/SIGTERM (or cancellation); ``ready(port)`` is called once bound."""
