@@ -281,7 +281,7 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
             real = fog(model_path, workdir, *auth)
             proxy = Process(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
                              f"127.0.0.1:{real.port}", "--mode", mode, "--model", model_path,
-                             *extra], workdir, "proxy")
+                             *extra], workdir, f"proxy-{mode}-{'auth' if key else 'plain'}")
             servers, port = [real, proxy], proxy.port
         try:
             edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=1, deadline_ms=250,
@@ -295,9 +295,15 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
         finally:
             for s in servers:
                 s.stop()
+        if where == "fog":
+            touched = frames  # a malicious fog attacks every frame from the first
+        else:
+            with open(servers[1].log_path) as f:
+                touched = sum("touched frame" in line for line in f)
         first = next((r for r in recs if r.match is False or not r.link), None)
         out.append({
             "mode": mode, "where": where, "auth": key is not None, "frames": frames,
+            "touched": touched,
             "detected": sum(r.match is False for r in recs),
             "rejected": sum(not r.link and r.error.startswith(("protocol", "fog error"))
                             for r in recs),

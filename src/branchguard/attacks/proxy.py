@@ -66,6 +66,7 @@ class MitmProxy:
                 await edge_w.drain()
                 continue
             self.touched += 1
+            log.info("touched frame %d (%s)", seq, cfg.mode)
             mode = cfg.mode
             if mode == "drop":
                 if cfg.rng.random() < cfg.drop_fraction:

@@ -38,7 +38,7 @@ def proxy(
     from branchguard.attacks.transforms import attack_config
 
     cfg = attack_config(mode, from_frame, to_frame, set_)
-    host, port = _parse_hostport(listen)
+    host, port = _parse_hostport(listen, "--listen", any_port=True)
     qm = None
     if model:
         from branchguard.engine import load_model
@@ -54,8 +54,9 @@ def proxy(
             with open(port_file + ".partial", "w") as f:
                 f.write(str(bound))
             os.replace(port_file + ".partial", port_file)
+    proxy_server = MitmProxy(cfg, _parse_hostport(upstream, "--upstream"), qm)
     with contextlib.suppress(KeyboardInterrupt):
-        asyncio.run(MitmProxy(cfg, _parse_hostport(upstream), qm).serve(host, port, ready))
+        asyncio.run(proxy_server.serve(host, port, ready))
 
 
 def _workdir(out: str | None, default: str) -> str:
@@ -166,11 +167,12 @@ def attacks_command(
                                   else fog_modes, where, lambda: bar.advance(task))
     with open(os.path.join(work, "attacks.json"), "w") as f:
         json.dump(rows, f, indent=2)
-    print(f"{'where':<6} {'auth':<5} {'mode':<11} {'detected':>8} {'rejected':>8} "
+    print(f"{'where':<6} {'auth':<5} {'mode':<11} {'touched':>7} {'detected':>8} {'rejected':>8} "
           f"{'link lost':>9} {'fog out':>7} {'first':>6} {'delay s':>8}")
     for r in rows:
         d = "-" if r["first_reaction_s"] is None else f"{r['first_reaction_s']:.3f}"
-        print(f"{r['where']:<6} {str(r['auth']):<5} {r['mode']:<11} {r['detected']:>8} "
+        print(f"{r['where']:<6} {str(r['auth']):<5} {r['mode']:<11} {r['touched']:>7} "
+              f"{r['detected']:>8} "
               f"{r['rejected']:>8} {r['link_lost']:>9} {r['fog_output']:>7} "
               f"{r['first_reaction_frame'] or '-':>6} {d:>8}")
     print(f"wrote {work}/attacks.json")

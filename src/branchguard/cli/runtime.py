@@ -27,10 +27,12 @@ def _limit_threads(threads: int) -> None:
         sys.modules["torch"].set_num_threads(threads)
 
 
-def _parse_hostport(value: str) -> tuple[str, int]:
+def _parse_hostport(value: str, option: str = "--fog", any_port: bool = False) -> tuple[str,
+                                                                                      int]:
     host, _, port = value.rpartition(":")
-    if not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise BranchguardError(f"--fog {value!r}: expected HOST:PORT, e.g. 127.0.0.1:5005")
+    lowest = 0 if any_port else 1
+    if not host or not port.isdigit() or not lowest <= int(port) < 65536:
+        raise BranchguardError(f"{option} {value!r}: expected HOST:PORT, e.g. 127.0.0.1:5005")
     return host, int(port)
 
 
