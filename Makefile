@@ -9,15 +9,13 @@ STAMP := $(VENV)/.installed
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[all,dev]"
 	touch $(STAMP)
 
 venv: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/branchguard models summary --arch mbv2 --branches 8 --trunk-cut 3 --head-cut 8
-	$(BIN)/branchguard models summary --arch frontnet --config 160x32
+	$(BIN)/branchguard demo
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
