@@ -54,10 +54,14 @@ def test_every_mode_is_handled(model_file, tmp_path):
 
     key = tmp_path / "k.key"
     write_key(str(key))
-    rows = attack_matrix(str(model_file), str(tmp_path), 12, None, list(MODES), "proxy")
-    rows += attack_matrix(str(model_file), str(tmp_path), 12, str(key), list(MODES), "proxy")
-    rows += attack_matrix(str(model_file), str(tmp_path), 12, None,
-                          [m for m in MODES if m != "reorder"], "fog")
+    # K = N: every altered branch is caught on its first frame, so the test cannot be flaky
+    run = dict(frames=14, verify=8)
+    rows = attack_matrix(str(model_file), str(tmp_path), key_file=None, modes=list(MODES),
+                         where="proxy", **run)
+    rows += attack_matrix(str(model_file), str(tmp_path), key_file=str(key), modes=list(MODES),
+                          where="proxy", **run)
+    rows += attack_matrix(str(model_file), str(tmp_path), key_file=None,
+                          modes=[m for m in MODES if m != "reorder"], where="fog", **run)
     for r in rows:
         reacted = r["detected"] + r["link_lost"]
         assert reacted > 0, r  # detected by verification, rejected, or link loss

@@ -260,7 +260,7 @@ def timeline_figure(result: dict, path: str) -> None:
 
 
 def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | None,
-                  modes: list[str], where: str, progress=None) -> list[dict]:
+                  modes: list[str], where: str, progress=None, verify: int = 1) -> list[dict]:
     """Each attack mode for ``frames`` frames, through a MITM proxy or from a malicious fog;
     per mode, what the edge saw: verification alarms, protocol/auth rejections, link loss."""
     from branchguard.engine import load_model
@@ -284,7 +284,7 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
                              *extra], workdir, f"proxy-{mode}-{'auth' if key else 'plain'}")
             servers, port = [real, proxy], proxy.port
         try:
-            edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=1, deadline_ms=250,
+            edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=verify, deadline_ms=250,
                                               key=key, backoff_s=(0.001, 0.01)))
             recs = []
             for k in range(frames):

@@ -37,6 +37,10 @@ class MitmProxy:
         self.n = model.num_branches if model is not None else None
         self.touched = 0
 
+    def _touch(self, seq: int) -> None:
+        self.touched += 1
+        log.info("touched frame %d (%s)", seq, self.cfg.mode)
+
     def _rewrite(self, msg: bytes) -> bytes:
         """One BRANCHES message after a byte-level attack."""
         magic, version, mtype, flags, reserved, seq, length = HEADER.unpack_from(msg)
@@ -65,9 +69,9 @@ class MitmProxy:
                 edge_w.write(msg)
                 await edge_w.drain()
                 continue
-            self.touched += 1
-            log.info("touched frame %d (%s)", seq, cfg.mode)
             mode = cfg.mode
+            if mode in ("drop", "delay", "reorder", "garbage"):
+                self._touch(seq)
             if mode == "drop":
                 if cfg.rng.random() < cfg.drop_fraction:
                     continue
@@ -87,7 +91,10 @@ class MitmProxy:
                     return
                 msg = b"XX" + msg[2:]
             else:
-                msg = self._rewrite(msg)
+                new = self._rewrite(msg)
+                if new != msg:  # replay/stale have nothing to send before enough history
+                    self._touch(seq)
+                msg = new
             edge_w.write(msg)
             await edge_w.drain()
 
