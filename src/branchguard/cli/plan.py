@@ -51,6 +51,7 @@ def plan(
     link_file: str | None = typer.Option(None, help="Your own link profile (TOML)."),
     fog_device: str | None = typer.Option(None, help="Count fog compute with this device "
                                                      "profile (default: negligible)."),
+    fog_device_file: str | None = typer.Option(None, help="...or with your own (TOML)."),
     json_out: str | None = typer.Option(None, "--json", help="Write the grid, best and "
                                                              "detection table here."),
     plot: str | None = typer.Option(None, help="Latency heatmaps PNG; the detection figure "
@@ -71,7 +72,7 @@ def plan(
     ns = _ints(branches, "--branches")
     dev = load_device(device, device_file)
     lnk = load_link(link, link_file)
-    fog = load_device(fog_device) if fog_device else None
+    fog = load_device(fog_device, fog_device_file) if (fog_device or fog_device_file) else None
     with console.status("evaluating every cut pair"):
         rows = grid(ns, verify, dev, lnk, branch_width, fog)
     best = min(rows, key=lambda r: r.e2e_ms)
