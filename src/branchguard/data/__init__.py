@@ -1,0 +1,1 @@
+"""Data: the pybullet world (human, camera, drone), the synthetic generator and loaders."""
