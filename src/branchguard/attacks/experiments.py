@@ -23,8 +23,9 @@ class Process:
     """A `branchguard ...` server subprocess that reports its port through a file."""
 
     def __init__(self, args: list[str], workdir: str, name: str):
-        self.port_file = os.path.join(workdir, f"{name}-{time.monotonic_ns()}.port")
-        self.log_path = os.path.join(workdir, f"{name}.log")
+        stamp = time.monotonic_ns()
+        self.port_file = os.path.join(workdir, f"{name}-{stamp}.port")
+        self.log_path = os.path.join(workdir, f"{name}-{stamp}.log")  # one log per process
         self._log = open(self.log_path, "a")  # noqa: SIM115 - closed in stop()
         self.proc = subprocess.Popen([sys.executable, "-m", "branchguard", *args, "--port-file",
                                       self.port_file], stdout=self._log, stderr=subprocess.STDOUT)
