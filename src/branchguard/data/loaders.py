@@ -150,7 +150,8 @@ def save_dataset(path: str, images: np.ndarray, poses: np.ndarray, meta: dict) -
         import h5py
 
         with h5py.File(tmp, "w", track_order=False) as f:
-            f.create_dataset("images", data=images, chunks=(min(64, len(images)), *images.shape[1:]),
+            f.create_dataset("images", data=images,
+                             chunks=(min(64, len(images)), *images.shape[1:]),
                              compression="gzip", compression_opts=4, track_times=False)
             f.create_dataset("poses", data=poses.astype(np.float32), track_times=False)
             f.attrs["meta"] = json.dumps(meta, sort_keys=True)
