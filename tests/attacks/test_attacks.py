@@ -74,5 +74,5 @@ def test_every_mode_is_handled(model_file, tmp_path):
 @pytest.mark.slow
 def test_detection_matches_theory_roughly(model_file, tmp_path):
     r = detection_trials(str(model_file), 4, 40, str(tmp_path))  # K=4 of N=8: p = 1/2
-    assert 1.4 < r["mean_frames"] < 2.8
+    assert 1.2 < r["mean_frames"] < 3.0  # mean 2, standard error 0.22: +-3.6 sigma
     assert r["ks_pvalue"] > 0.001
