@@ -8,8 +8,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from branchguard.errors import BranchguardError
-
 app = typer.Typer(no_args_is_help=True)
 console = Console()
 
@@ -17,15 +15,12 @@ console = Console()
 def build_float_model(arch: str, branches: int, trunk_cut: int, head_cut: int,
                       branch_width: str, config: str):
     """Construct a float model from CLI options (torch is imported only here)."""
+    from branchguard.train.trainer import build_model
+
     if arch == "mbv2":
-        from branchguard.models import MultiBranchMobileNetV2
-
-        return MultiBranchMobileNetV2(branches, trunk_cut, head_cut, branch_width)
-    if arch == "frontnet":
-        from branchguard.models import Frontnet
-
-        return Frontnet(config)
-    raise BranchguardError(f"unknown arch {arch!r}: choose mbv2 or frontnet")
+        return build_model({"arch": "mbv2", "branches": branches, "trunk_cut": trunk_cut,
+                            "head_cut": head_cut, "branch_width": branch_width})
+    return build_model({"arch": arch, "config": config})
 
 
 def _mmac(n: int) -> str:
