@@ -141,7 +141,9 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     last_path, best_path = os.path.join(cfg.out, "last.pt"), os.path.join(cfg.out, "best.pt")
     log_path = os.path.join(cfg.out, "log.csv")
     torch.manual_seed(cfg.seed)
-    model = build_model(model_config_of(cfg))
+    # channels_last: oneDNN's convolutions (forward and backward) run ~20 % faster on CPU in
+    # NHWC than in NCHW for these depthwise-heavy networks (measured, docs/models.md).
+    model = build_model(model_config_of(cfg)).to(memory_format=torch.channels_last)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=cfg.lr_factor,
                                                        patience=cfg.lr_patience)
@@ -178,6 +180,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             y = torch.from_numpy(train_ds.poses[idx])
             flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
             x, y = flip_batch(x, y, flip)
+            x = x.contiguous(memory_format=torch.channels_last)
             loss = summed_l1(model(x), y)
             opt.zero_grad()
             loss.backward()
