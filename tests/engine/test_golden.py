@@ -21,6 +21,11 @@ def backends():
     except ImportError:
         return
     yield "torch", lambda s, x: TorchStage(s, "cpu")(x)
+    try:
+        from branchguard.engine.int8 import Int8Stage
+    except ImportError:
+        return
+    yield "int8", lambda s, x: Int8Stage(s)(x)
 
 
 @pytest.mark.parametrize("name", NAMES)

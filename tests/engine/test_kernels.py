@@ -24,7 +24,10 @@ try:
     import torch  # noqa: F401
 
     BACKENDS.append("torch")
-except ImportError:  # torch is optional
+    import numba  # noqa: F401
+
+    BACKENDS.append("int8")
+except ImportError:  # torch and numba are optional
     pass
 
 
@@ -32,6 +35,10 @@ def run_backend(backend: str, ops, x):
     stage = Stage(tuple(ops), x.shape[1:], ())
     if backend == "fast":
         return FastStage(stage)(x)
+    if backend == "int8":
+        from branchguard.engine.int8 import Int8Stage
+
+        return Int8Stage(stage)(x)
     from branchguard.engine.torch_backend import TorchStage
 
     return TorchStage(stage, "cpu")(x)

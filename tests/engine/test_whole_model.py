@@ -40,10 +40,13 @@ def test_fast_equals_reference(int_model, batch):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("backend", ["torch", "int8"])
 @pytest.mark.parametrize("batch", [1, 8])
-def test_torch_equals_fast_on_many_frames(int_model, batch):
+def test_backend_equals_fast_on_many_frames(int_model, backend, batch):
     pytest.importorskip("torch")
-    fast, tor = Engine(int_model, "fast"), Engine(int_model, "torch")
+    if backend == "int8":
+        pytest.importorskip("numba")
+    fast, tor = Engine(int_model, "fast"), Engine(int_model, backend)
     images = frames(FRAMES if batch == 8 else FRAMES // 5, 100 + batch)
     mismatches = 0
     for s in range(0, len(images), batch):

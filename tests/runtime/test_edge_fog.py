@@ -25,8 +25,12 @@ def edge_for(model, port, **kw) -> EdgeRuntime:
 
 
 @pytest.mark.slow
-def test_thousand_benign_frames_without_mismatch(int_model, model_file, start_fog):
-    fog = start_fog(model_file)
+@pytest.mark.parametrize("fog_backend", ["fast", "int8"])
+def test_thousand_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_backend):
+    """The edge (NumPy ``fast``) verifies a fog on another backend: 0 false alarms."""
+    if fog_backend == "int8":
+        pytest.importorskip("numba")
+    fog = start_fog(model_file, "--backend", fog_backend)
     edge = edge_for(int_model, fog.port, verify=2, deadline_ms=2000)
     recs = [edge.step(im) for im in images(1000)]
     edge.close()

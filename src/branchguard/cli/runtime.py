@@ -11,6 +11,9 @@ import typer
 
 from branchguard.errors import BranchguardError
 
+BACKEND_HELP = ("Engine backend: fast (NumPy), int8 (fastest on a CPU; needs torch and "
+                "numba), torch (CPU or CUDA) or reference.")
+
 fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
 
@@ -42,7 +45,7 @@ def fog_serve(
     host: str = typer.Option("127.0.0.1", help="Address to listen on."),
     port: int = typer.Option(5005, help="TCP port (0: any free port)."),
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode only."),
-    backend: str = typer.Option("fast", help="Engine backend: fast, torch or reference."),
+    backend: str = typer.Option("fast", help=BACKEND_HELP),
     max_batch: int = typer.Option(16, help="Most trunk tensors computed in one batch."),
     tamper_branch: int | None = typer.Option(None, help="Fault injection: alter this branch "
                                                         "of every reply (-1: a random one)."),
@@ -108,7 +111,7 @@ def edge_run(
     seed: int = typer.Option(0, help="Seed of the synthetic sequence."),
     json_out: str | None = typer.Option(None, "--json", help="Write every frame record here."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
-    backend: str = typer.Option("fast", help="Engine backend: fast, torch or reference."),
+    backend: str = typer.Option("fast", help=BACKEND_HELP),
     threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
 ) -> None:
     """Run the edge: verify the fog on random branches, fall back on mismatch or link loss."""

@@ -11,7 +11,7 @@ from branchguard.engine import reference
 from branchguard.engine.ops import Stage, check_bounds, merge_branches
 from branchguard.errors import BranchguardError
 
-BACKENDS = ("reference", "fast", "torch")
+BACKENDS = ("reference", "fast", "torch", "int8")
 
 
 @dataclass(eq=False)
@@ -67,6 +67,16 @@ class Engine:
             from branchguard.engine.fast import FastStage
 
             self._run = {k: FastStage(s) for k, s in stages.items()}
+        elif backend == "int8":
+            if device != "cpu":
+                raise BranchguardError("the int8 backend runs on the CPU only; use torch for "
+                                       f"device {device!r}")
+            try:
+                from branchguard.engine.int8 import Int8Stage
+            except ImportError as exc:
+                raise BranchguardError(f"the int8 backend needs torch and numba ({exc}); "
+                                       "install them or use the fast backend") from None
+            self._run = {k: Int8Stage(s) for k, s in stages.items()}
         else:
             from branchguard.engine.torch_backend import TorchStage
 
@@ -91,6 +101,17 @@ class Engine:
         if "fallback" not in self._run:
             raise ValueError("this model file has no fallback network")
         return self._run["fallback"](reference.image_to_int8(_batch(images, 3)))
+
+    def warm_up(self) -> None:
+        """Run every stage once on a blank frame, so that one-time costs (Numba compiling,
+        oneDNN choosing kernels) are paid before a deadline is running, not on frame 1."""
+        images = np.zeros((1, *self.model.trunk.in_shape[-2:]), np.uint8)
+        t = self.trunk(images)
+        b = self.branches(t)
+        self.branch(t, 0)
+        self.head(b)
+        if "fallback" in self._run:
+            self.fallback(images)
 
     def infer(self, images: np.ndarray) -> np.ndarray:
         """Whole split model in one place (no verification): pose (B, 4) float64."""

@@ -85,6 +85,7 @@ class EdgeRuntime:
             raise BranchguardError(f"--deadline-ms must be positive, got {cfg.deadline_ms}")
         self.model, self.cfg = model, cfg
         self.engine = Engine(model, cfg.backend)
+        self.engine.warm_up()
         self.monitor = TrustMonitor(cfg.recovery_frames)
         self.trunk_shape = tuple(model.trunk.out_shape)
         self.branch_shape = tuple(model.branches[0].out_shape)

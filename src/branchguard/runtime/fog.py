@@ -107,6 +107,7 @@ class FogServer:
 
             self._targeted = Targeted(model, malicious.target_x)
         self.engine = Engine(model, backend)
+        self.engine.warm_up()
         self.max_batch, self.max_payload = max_batch, max_payload
         self.fingerprint = bytes.fromhex(model.fingerprint)
         self.trunk_shape = tuple(model.trunk.out_shape)
