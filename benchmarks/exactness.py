@@ -3,9 +3,14 @@
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 1
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 2
 
-For batch sizes 1 and 8 it counts stage outputs (trunk, each branch, all branches, head,
-fallback) that differ from the reference, and prints a SHA-256 of all outputs, so runs with
-different thread counts (or machines, or ports) can be compared by one line.
+The reference (deliberately slow, obvious int64 code) runs once per frame, sharded over
+``--workers`` processes, and its outputs are cached under runs/exactness/ by model
+fingerprint, frame count and seed, so the run with the other thread count reuses them.
+Then every backend runs every frame at batch 1 and at batch 8 and each stage output (trunk,
+each branch, all branches grouped, head, fallback) is compared with the reference's; the
+grouped output is compared with the concatenation of the reference's branches, which is
+what the spec defines it to be (section 8). A SHA-256 over each backend's outputs lets runs
+on other thread counts or machines be compared by one line. Exit status 1 on any mismatch.
 """
 
 from __future__ import annotations
@@ -14,60 +19,117 @@ import argparse
 import hashlib
 import os
 import sys
+import time
+
+STAGES = ("trunk", "branch", "branches", "head", "fallback")
+
+
+def _reference_chunk(args: tuple) -> dict:
+    """Reference outputs for frames [start, stop) in batches of 8 (one worker process)."""
+    import numpy as np
+
+    from branchguard.engine import Engine, load_model
+
+    path, images = args
+    qm = load_model(path)
+    e = Engine(qm, "reference")
+    out = {k: [] for k in STAGES}
+    for s in range(0, len(images), 8):
+        x = images[s:s + 8]
+        t = e.trunk(x)
+        per = np.stack([e.branch(t, i) for i in range(qm.num_branches)], axis=1)
+        merged = per.reshape(len(x), -1, *per.shape[3:])
+        for k, v in (("trunk", t), ("branch", per), ("branches", merged),
+                     ("head", e.head(merged)), ("fallback", e.fallback(x))):
+            out[k].append(v)
+    return {k: np.concatenate(v) for k, v in out.items()}
+
+
+def reference_outputs(path: str, images, fingerprint: str, seed: int, workers: int) -> dict:
+    import multiprocessing as mp
+
+    import numpy as np
+    from tqdm import tqdm
+
+    cache = os.path.join("runs", "exactness",
+                         f"reference-{fingerprint[:16]}-{len(images)}-seed{seed}.npz")
+    if os.path.exists(cache):
+        with np.load(cache) as z:
+            return {k: z[k] for k in STAGES}
+    chunk = 40  # frames per task: fine enough for the progress bar
+    tasks = [(path, images[s:s + chunk]) for s in range(0, len(images), chunk)]
+    t0 = time.time()
+    env = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    os.environ.update(env)  # inherited by the workers
+    with mp.get_context("spawn").Pool(workers) as pool:
+        parts = list(tqdm(pool.imap(_reference_chunk, tasks), total=len(tasks),
+                          desc="reference", unit="chunk"))
+    ref = {k: np.concatenate([p[k] for p in parts]) for k in STAGES}
+    print(f"reference: {len(images)} frames in {time.time() - t0:.0f} s on {workers} "
+          "worker(s)")
+    os.makedirs(os.path.dirname(cache), exist_ok=True)
+    np.savez(cache + ".partial.npz", **ref)
+    os.replace(cache + ".partial.npz", cache)
+    return ref
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--model", default="models/mbv2-8.bgm")
     ap.add_argument("--frames", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--backends", default="fast,torch")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                    help="processes for the reference pass")
+    ap.add_argument("--backends", default="fast,torch,int8")
     args = ap.parse_args()
     if os.environ.get("_BG_THREADS") != str(args.threads):
         # BLAS reads its thread count at import: re-exec with it set for numpy and torch.
         env = dict(os.environ, _BG_THREADS=str(args.threads),
                    OMP_NUM_THREADS=str(args.threads), OPENBLAS_NUM_THREADS=str(args.threads),
-                   MKL_NUM_THREADS=str(args.threads))
+                   MKL_NUM_THREADS=str(args.threads), NUMBA_NUM_THREADS=str(args.threads))
         os.execve(sys.executable, [sys.executable, *sys.argv], env)
 
     import numpy as np
+    from tqdm import tqdm
 
     from branchguard.engine import Engine, load_model
 
     qm = load_model(args.model)
-    engines = {"reference": Engine(qm, "reference")}
-    for b in args.backends.split(","):
-        engines[b] = Engine(qm, b)
-    if "torch" in engines:
+    images = np.random.default_rng(args.seed).integers(0, 256, (args.frames, 96, 160),
+                                                       dtype=np.uint8)
+    ref = reference_outputs(args.model, images, qm.fingerprint, args.seed, args.workers)
+    engines = {b: Engine(qm, b) for b in args.backends.split(",")}
+    if "torch" in engines or "int8" in engines:
         import torch
 
         torch.set_num_threads(args.threads)
-    rng = np.random.default_rng(0)
-    images = rng.integers(0, 256, (args.frames, 96, 160), dtype=np.uint8)
-    digests = {name: hashlib.sha256() for name in engines}
-    mismatches = {name: 0 for name in engines if name != "reference"}
-    compared = 0
-    for batch in (1, 8):
-        for s in range(0, args.frames, batch):
-            x = images[s:s + batch]
-            outs = {}
-            for name, e in engines.items():
+    n_out = 3 + qm.num_branches + 1  # trunk, branches, grouped, head, fallback
+    failed = False
+    print(f"model {qm.fingerprint[:16]}, {args.frames} frames, {args.threads} thread(s), "
+          f"{n_out} stage outputs per frame and batch size")
+    for name, e in engines.items():
+        digest, mismatches, compared = hashlib.sha256(), 0, 0
+        for batch in (1, 8):
+            for s in tqdm(range(0, args.frames, batch), desc=f"{name} batch {batch}",
+                          leave=False):
+                x = images[s:s + batch]
                 t = e.trunk(x)
                 per = [e.branch(t, i) for i in range(qm.num_branches)]
                 merged = e.branches(t)
-                outs[name] = [t, *per, merged, e.head(merged), e.fallback(x)]
-                for o in outs[name]:
-                    digests[name].update(np.ascontiguousarray(o).tobytes())
-            for name in mismatches:
-                mismatches[name] += sum(not np.array_equal(a, b) for a, b in
-                                        zip(outs["reference"], outs[name], strict=True))
-            compared += len(outs["reference"])
-    print(f"model {qm.fingerprint[:16]}, {args.frames} frames x batch 1 and 8, "
-          f"{args.threads} thread(s), {compared} stage outputs per backend")
-    for name, d in digests.items():
-        extra = "" if name == "reference" else f", mismatches vs reference: {mismatches[name]}"
-        print(f"  {name:<9} sha256 {d.hexdigest()[:32]}{extra}")
-    sys.exit(1 if any(mismatches.values()) else 0)
+                outs = [(t, ref["trunk"][s:s + batch])]
+                outs += [(p, ref["branch"][s:s + batch, i]) for i, p in enumerate(per)]
+                outs += [(merged, ref["branches"][s:s + batch]),
+                         (e.head(merged), ref["head"][s:s + batch]),
+                         (e.fallback(x), ref["fallback"][s:s + batch])]
+                for got, want in outs:
+                    digest.update(np.ascontiguousarray(got).tobytes())
+                    mismatches += not (got.dtype == want.dtype and np.array_equal(got, want))
+                compared += len(outs)
+        failed |= mismatches > 0
+        print(f"  {name:<6} {compared} outputs (batch 1 and 8), mismatches vs reference: "
+              f"{mismatches}, sha256 {digest.hexdigest()[:32]}")
+    sys.exit(1 if failed else 0)
 
 
 if __name__ == "__main__":
