@@ -33,11 +33,18 @@ def main() -> None:
     ap.add_argument("--test", default="data/synth-test.h5")
     ap.add_argument("--seeds", default="0,1")
     ap.add_argument("--epochs", type=int, default=1)
-    ap.add_argument("--max-train", type=int, default=1000)
+    ap.add_argument("--max-train", type=int, default=1000, help="0: every training frame")
     ap.add_argument("--test-frames", type=int, default=500)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default="runs/compare")
+    ap.add_argument("--replot", action="store_true",
+                    help="only redraw OUT/compare.png from OUT/compare.json")
     args = ap.parse_args()
+    if args.replot:
+        with open(os.path.join(args.out, "compare.json")) as f:
+            saved = json.load(f)
+        figure(saved["results"], os.path.join(args.out, "compare.png"), budget(saved["budget"]))
+        return
     test = load_dataset(args.test)
     test = test.subset(np.arange(min(args.test_frames, len(test))))
     results = []
@@ -58,10 +65,16 @@ def main() -> None:
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "compare.json"), "w") as f:
         json.dump({"budget": vars(args), "results": results}, f, indent=2)
-    figure(results, os.path.join(args.out, "compare.png"))
+    figure(results, os.path.join(args.out, "compare.png"), budget(vars(args)))
 
 
-def figure(results: list[dict], path: str) -> None:
+def budget(b: dict) -> str:
+    frames = f"the first {b['max_train']}" if b["max_train"] else "all"
+    return (f"seeds {b['seeds']}, {b['epochs']} epoch(s) on {frames} training frames, "
+            f"R2 on {b['test_frames']} test frames")
+
+
+def figure(results: list[dict], path: str, title: str = "") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -77,6 +90,8 @@ def figure(results: list[dict], path: str) -> None:
         ax.boxplot(data)
         ax.set_xticks(range(1, len(names) + 1), names, rotation=45, ha="right")
         ax.set_title(label)
+    if title:
+        fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -128,9 +128,11 @@ def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
 
 
 def _fog_backend() -> str:
-    """torch (exact, faster) when it is installed, else the NumPy backend."""
+    """The fastest exact backend installed: int8 (torch + numba), else torch, else NumPy."""
     import importlib.util
 
+    if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
+        return "int8"
     return "torch" if importlib.util.find_spec("torch") else "fast"
 
 
