@@ -14,6 +14,15 @@ from branchguard.errors import BranchguardError
 BACKENDS = ("reference", "fast", "torch", "int8")
 
 
+def fastest_cpu_backend() -> str:
+    """``int8`` where torch and numba are installed, else ``fast``: same bits, less time."""
+    import importlib.util
+
+    if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
+        return "int8"
+    return "fast"
+
+
 @dataclass(eq=False)
 class IntegerModel:
     """Everything the edge and the fog need; ``fingerprint`` names it exactly (fileformat)."""

@@ -128,12 +128,10 @@ def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
 
 
 def _fog_backend() -> str:
-    """The fastest exact backend installed: int8 (torch + numba), else torch, else NumPy."""
-    import importlib.util
+    """The fastest exact backend installed (int8 with torch + numba, else NumPy)."""
+    from branchguard.engine import fastest_cpu_backend
 
-    if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
-        return "int8"
-    return "torch" if importlib.util.find_spec("torch") else "fast"
+    return fastest_cpu_backend()
 
 
 def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:

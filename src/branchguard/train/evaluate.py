@@ -21,9 +21,9 @@ def predict_any(model_path: str, ds: PoseDataset, part: str = "split",
         model, _ = load_checkpoint(model_path)
         return predict(model, ds.images)
     if model_path.endswith(".bgm"):
-        from branchguard.engine import Engine, load_model
+        from branchguard.engine import Engine, fastest_cpu_backend, load_model
 
-        engine = Engine(load_model(model_path), "fast")
+        engine = Engine(load_model(model_path), fastest_cpu_backend())
         out = []
         for s in range(0, len(ds), batch):
             x = ds.images[s:s + batch]
