@@ -4,6 +4,9 @@ import json
 import subprocess
 import sys
 
+import numpy as np
+import pytest
+
 from branchguard import __version__
 
 
@@ -42,3 +45,22 @@ def test_invalid_configuration_is_one_line_without_traceback():
     assert r.returncode == 2
     assert "head cut 2 must be after trunk cut 4" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+@pytest.mark.slow
+def test_train_resume_takes_epochs_and_threads_but_keeps_the_recipe(tmp_path):
+    from branchguard.data.loaders import save_dataset
+
+    rng = np.random.default_rng(0)
+    data = tmp_path / "d.npz"
+    save_dataset(str(data), rng.integers(0, 256, (24, 96, 160), dtype=np.uint8),
+                 rng.normal(size=(24, 4)).astype(np.float32), {})
+    out = tmp_path / "run"
+    first = run("train", "--arch", "frontnet", "--data", str(data), "--epochs", "1",
+                "--batch-size", "16", "--threads", "2", "--out", str(out))
+    assert first.returncode == 0, first.stderr
+    again = run("train", "--arch", "frontnet", "--data", str(data), "--epochs", "2",
+                "--batch-size", "64", "--threads", "1", "--out", str(out), "--resume")
+    assert again.returncode == 0, again.stderr
+    cfg = json.loads((out / "config.json").read_text())
+    assert (cfg["epochs"], cfg["threads"], cfg["batch_size"]) == (2, 1, 16)

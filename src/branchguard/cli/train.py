@@ -41,7 +41,11 @@ def train_command(
     if resume and os.path.exists(os.path.join(out, "config.json")):
         with open(os.path.join(out, "config.json")) as f:
             saved = json.load(f)
+        # the run's recipe is what it was; only the epoch budget and the CPU threads (which
+        # change speed, not the recipe) come from this command line
         saved["epochs"] = epochs
+        if threads is not None:
+            saved["threads"] = threads
         cfg = TrainConfig(**saved)
     metrics = train(cfg, resume=resume)
     console.print(f"best validation R2: {metrics['r2']} -> {out}/best.pt")
