@@ -1,6 +1,7 @@
 """Whole-model exactness: every backend equals the reference on many random frames."""
 
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -63,3 +64,16 @@ def test_branches_concatenate_in_order(int_model):
                           e.branches(t))
     with pytest.raises(ValueError, match="branch 8 out of range"):
         e.branch(t, 8)
+
+
+def test_backend_choice_errors_are_clear(int_model, monkeypatch):
+    from branchguard.errors import BranchguardError
+
+    with pytest.raises(BranchguardError, match="unknown backend 'gpu'"):
+        Engine(int_model, "gpu")
+    with pytest.raises(BranchguardError, match="CPU only"):
+        Engine(int_model, "int8", device="cuda")
+    monkeypatch.delitem(sys.modules, "branchguard.engine.int8", raising=False)
+    monkeypatch.setitem(sys.modules, "numba", None)  # as if numba were not installed
+    with pytest.raises(BranchguardError, match="needs torch and numba"):
+        Engine(int_model, "int8")
