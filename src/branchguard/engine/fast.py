@@ -39,6 +39,12 @@ def _gemm_dtype(terms: int) -> type:
     return np.float64
 
 
+def float_requant_exact(acc_bound: int, mult: np.ndarray, shift: np.ndarray) -> bool:
+    """True when |acc| * M + 2^(S-1) < 2^53 for every channel: float64 requantizes exactly."""
+    worst = acc_bound * int(mult.max(initial=0)) + (1 << (int(shift.max(initial=1)) - 1))
+    return worst < _F64_EXACT
+
+
 class Requantizer:
     """clamp((acc * M + 2^(S-1)) >> S, lo, hi) per channel along axis 1, exactly."""
 
@@ -46,8 +52,7 @@ class Requantizer:
                  ndim: int, bias: np.ndarray | None = None):
         shape = (1, -1) + (1,) * (ndim - 2)
         self.lo, self.hi = lo, hi
-        worst = acc_bound * int(mult.max(initial=0)) + (1 << (int(shift.max(initial=1)) - 1))
-        self.use_float = worst < _F64_EXACT
+        self.use_float = float_requant_exact(acc_bound, mult, shift)
         if self.use_float:
             self.m = mult.astype(np.float64).reshape(shape)
             self.r = np.ldexp(1.0, shift - 1).reshape(shape)

@@ -19,7 +19,14 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 from branchguard.engine import kernels
-from branchguard.engine.fast import _F64_EXACT, Requantizer, _acc_bound, _PreparedLinear
+from branchguard.engine.fast import (
+    _F32_EXACT,
+    _F64_EXACT,
+    Requantizer,
+    _acc_bound,
+    _PreparedLinear,
+    float_requant_exact,
+)
 from branchguard.engine.ops import (
     PRODUCT_MAX,
     Conv,
@@ -30,8 +37,6 @@ from branchguard.engine.ops import (
     Residual,
     Stage,
 )
-
-_F32_EXACT = 2**24
 
 
 class _Act:
@@ -49,9 +54,7 @@ class _Requant:
     def __init__(self, op: Conv):
         mult, shift = op.mult.astype(np.int64), op.shift.astype(np.int64)
         bias = op.bias.astype(np.int64)
-        worst = _acc_bound(op.terms, op.bias) * int(mult.max(initial=0)) + \
-            (1 << (int(shift.max(initial=1)) - 1))
-        self.use_float = worst < _F64_EXACT
+        self.use_float = float_requant_exact(_acc_bound(op.terms, op.bias), mult, shift)
         self.bias, self.m, self.s = bias, mult, shift
         self.r = np.int64(1) << (shift - 1)
         self.mf = np.ldexp(mult.astype(np.float64), -shift)

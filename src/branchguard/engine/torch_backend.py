@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from branchguard.engine.fast import _F64_EXACT, _acc_bound, _gemm_dtype
+from branchguard.engine.fast import _acc_bound, _gemm_dtype, float_requant_exact
 from branchguard.engine.ops import Conv, Flatten, GlobalAvgPool, Linear, MaxPool, Residual, Stage
 
 
@@ -29,8 +29,7 @@ class _Requant:
     def __init__(self, torch, device, mult, shift, lo, hi, acc_bound, ndim, bias=None):
         shape = (1, -1) + (1,) * (ndim - 2)
         self.torch, self.lo, self.hi = torch, lo, hi
-        worst = acc_bound * int(mult.max(initial=0)) + (1 << (int(shift.max(initial=1)) - 1))
-        self.use_float = worst < _F64_EXACT
+        self.use_float = float_requant_exact(acc_bound, mult, shift)
 
         def t(a, dtype):
             return torch.from_numpy(np.ascontiguousarray(a)).to(device=device, dtype=dtype) \
