@@ -38,6 +38,15 @@ class FogProcess:
         self._log.flush()
         return self.log.read_text()
 
+    def wait_for(self, line: str, timeout: float = 15.0) -> str:
+        """The fog log once it contains ``line`` (the fog writes it asynchronously, after
+        the edge has already moved on); fails with the whole log after ``timeout`` s."""
+        deadline = time.monotonic() + timeout
+        while line not in (text := self.text()):
+            assert time.monotonic() < deadline, f"fog never logged {line!r}:\n{text}"
+            time.sleep(0.05)
+        return text
+
 
 @pytest.fixture
 def start_fog(tmp_path):

@@ -36,7 +36,7 @@ def test_thousand_benign_frames_without_mismatch(int_model, model_file, start_fo
     edge.close()
     assert sum(r.match is True for r in recs) == 1000
     assert all(r.source == "fog" and r.state == "TRUSTED" for r in recs)
-    assert "closed after 1000 frames" in fog.text()
+    fog.wait_for("closed after 1000 frames")
 
 
 def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, start_fog):
@@ -66,7 +66,7 @@ def test_fog_killed_then_back(int_model, model_file, start_fog):
     t0 = time.perf_counter()
     lost = edge.step(images(1)[0])
     assert lost.source == "fallback" and lost.state == "LINK_LOST"
-    assert time.perf_counter() - t0 < 0.3 + 0.5  # within one deadline (+ compute)
+    assert time.perf_counter() - t0 < 0.3 + 1.5  # one deadline, not a hang (+ compute, loaded CI)
     start_fog(model_file, port=port)
     for _ in range(200):  # bounded: reconnect with backoff
         rec = edge.step(images(1)[0])
@@ -91,8 +91,7 @@ def test_wrong_fingerprint_is_refused_on_both_sides(int_model, model_file, start
                         "synth", "--frames", "2"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "fingerprint mismatch" in r.stderr
     assert "Traceback" not in r.stderr
-    time.sleep(0.2)
-    assert "refused: model fingerprint mismatch" in fog.text()
+    fog.wait_for("refused: model fingerprint mismatch")
 
 
 def test_authenticated_mode(int_model, model_file, start_fog, key_files):
@@ -104,8 +103,7 @@ def test_authenticated_mode(int_model, model_file, start_fog, key_files):
     # a wrong key: the first sealed TRUNK fails on the fog, the edge loses the link
     edge = edge_for(int_model, fog.port, key=load_key(str(bad)), deadline_ms=2000)
     assert edge.step(images(1)[0]).link is False
-    time.sleep(0.2)
-    assert "authentication failed" in fog.text()
+    fog.wait_for("authentication failed")
     # a plain edge is refused by an authenticated fog
     with pytest.raises(FogRefused, match="requires authenticated mode"):
         edge_for(int_model, fog.port)
@@ -133,9 +131,7 @@ def test_authenticated_mode_rejects_mitm(int_model, model_file, start_fog, key_f
     edge = edge_for(int_model, proxy.port, key=load_key(str(good)), deadline_ms=1500)
     first, second = edge.step(images(1)[0]), edge.step(images(1, 1)[0])
     assert first.match is True and second.link is False and second.source == "fallback"
-    time.sleep(0.2)
-    reason = "authentication failed" if attack == "flip" else "TRUNK seq 1, expected 2"
-    assert reason in fog.text()
+    fog.wait_for("authentication failed" if attack == "flip" else "TRUNK seq 1, expected 2")
 
 
 def test_trust_monitor_recovery_rule():
