@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from branchguard.data.loaders import save_dataset
+from branchguard.errors import BranchguardError
 from branchguard.train.metrics import pose_metrics, r2_score
 from branchguard.train.trainer import (
     TrainConfig,
@@ -82,3 +83,31 @@ def test_train_resume_and_checkpoints(tmp_path):
     assert json.loads((tmp_path / "run" / "config.json").read_text())["arch"] == "frontnet"
     model, ckpt = load_checkpoint(str(tmp_path / "run" / "best.pt"))
     assert ckpt["model_config"] == {"arch": "frontnet", "config": "160x32"}
+
+
+@pytest.mark.slow
+def test_warm_start_takes_the_weights_and_checks_the_architecture(tmp_path):
+    rng = np.random.default_rng(0)
+    data = tmp_path / "d.npz"
+    save_dataset(str(data), rng.integers(0, 256, (40, 96, 160), dtype=np.uint8),
+                 rng.normal(size=(40, 4)).astype(np.float32), {})
+    first = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16,
+                        out=str(tmp_path / "a"))
+    train(first, progress=False)
+    start, _ = load_checkpoint(str(tmp_path / "a" / "best.pt"))
+    # lr 0: one epoch leaves the parameters (not BN statistics) exactly the init weights
+    second = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16, lr=0.0,
+                         out=str(tmp_path / "b"), init=str(tmp_path / "a" / "best.pt"))
+    train(second, progress=False)
+    after, _ = load_checkpoint(str(tmp_path / "b" / "last.pt"))
+    for (name, a), b in zip(start.named_parameters(), after.parameters(), strict=True):
+        assert torch.equal(a, b), name
+    fresh = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16, lr=0.0,
+                        seed=1, out=str(tmp_path / "c"))
+    train(fresh, progress=False)
+    other, _ = load_checkpoint(str(tmp_path / "c" / "last.pt"))
+    assert not torch.equal(next(other.parameters()), next(start.parameters()))
+    wrong = TrainConfig(arch="frontnet", frontnet_config="80x32", data=str(data), epochs=1,
+                        out=str(tmp_path / "d"), init=str(tmp_path / "a" / "best.pt"))
+    with pytest.raises(BranchguardError, match="is not the one being trained"):
+        train(wrong, progress=False)

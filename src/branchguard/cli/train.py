@@ -30,6 +30,9 @@ def train_command(
     threads: int | None = typer.Option(None, help="torch CPU threads."),
     out: str = typer.Option(..., help="Run folder: config.json, log.csv, best.pt, last.pt."),
     resume: bool = typer.Option(False, help="Continue from OUT/last.pt."),
+    init: str | None = typer.Option(None, help="Warm start: begin from this checkpoint's "
+                                               "weights (same architecture) with a fresh "
+                                               "optimizer, schedule and early stopping."),
 ) -> None:
     """Train with the PULP-Frontnet recipe (docs/models.md)."""
     from branchguard.train.trainer import TrainConfig, train
@@ -37,7 +40,7 @@ def train_command(
     cfg = TrainConfig(arch=arch, branches=branches, trunk_cut=trunk_cut, head_cut=head_cut,
                       branch_width=branch_width, frontnet_config=config, data=data, val=val,
                       max_train=max_train, epochs=epochs, batch_size=batch_size, lr=lr,
-                      seed=seed, threads=threads, out=out)
+                      seed=seed, threads=threads, out=out, init=init)
     if resume and os.path.exists(os.path.join(out, "config.json")):
         with open(os.path.join(out, "config.json")) as f:
             saved = json.load(f)

@@ -45,6 +45,7 @@ class TrainConfig:
     seed: int = 0
     threads: int | None = None      # torch intra-op threads; None = torch's default
     out: str = "runs/default"
+    init: str | None = None         # warm start: weights from this checkpoint, fresh optimizer
 
 
 def build_model(model_config: dict) -> nn.Module:
@@ -148,6 +149,8 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=cfg.lr_factor,
                                                        patience=cfg.lr_patience)
     state = {"epoch": 0, "best_val": math.inf, "since_best": 0}
+    if cfg.init and not resume:
+        _warm_start(model, cfg)
     if resume:
         if not os.path.exists(last_path):
             raise BranchguardError(f"--resume: {last_path} does not exist")
@@ -217,6 +220,16 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
                   flush=True)
     best, _ = load_checkpoint(best_path)
     return pose_metrics(val_ds.poses, predict(best, x_val))
+
+
+def _warm_start(model: nn.Module, cfg: TrainConfig) -> None:
+    """Load ``cfg.init``'s weights into ``model``; the optimizer, learning-rate schedule and
+    early stopping start afresh (a new stage of training, e.g. on more data)."""
+    _, ckpt = load_checkpoint(cfg.init)
+    if ckpt["model_config"] != model_config_of(cfg):
+        raise BranchguardError(f"--init {cfg.init}: its model {ckpt['model_config']} is not "
+                               f"the one being trained {model_config_of(cfg)}")
+    model.load_state_dict(ckpt["model"])
 
 
 def _atomic_save(obj: dict, path: str) -> None:
