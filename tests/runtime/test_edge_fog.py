@@ -144,3 +144,16 @@ def test_trust_monitor_recovery_rule():
     m.update(True, False)
     assert m.update(False, None) is TrustState.LINK_LOST
     assert m.update(True, True) is TrustState.RECOVERING  # the alarm survives the link loss
+    # unverified frames (match None) neither raise nor clear an alarm, nor count toward it
+    assert [m.update(True, None) for _ in range(5)] == [TrustState.RECOVERING] * 5
+    assert [m.update(True, True) for _ in range(2)] == [TrustState.RECOVERING,
+                                                         TrustState.TRUSTED]
+    assert m.update(True, None) is TrustState.TRUSTED  # verify = 0, no alarm: blind trust
+
+
+def test_unverified_frames_report_no_match(int_model, model_file, start_fog):
+    fog = start_fog(model_file)
+    edge = edge_for(int_model, fog.port, verify=0, deadline_ms=2000)
+    recs = [edge.step(im) for im in images(3)]
+    edge.close()
+    assert all(r.match is None and r.branches_checked == [] and r.source == "fog" for r in recs)

@@ -219,7 +219,9 @@ class EdgeRuntime:
             return False, None, checked, None, _describe(ev)
         ms["fog"] = ev.fog_us / 1000
         n = self.branch_bytes
-        match = all(ev.data[i * n:(i + 1) * n] == expected[i] for i in checked)
+        # None when nothing was checked (verify = 0): an unverified reply is no evidence
+        match = all(ev.data[i * n:(i + 1) * n] == expected[i] for i in checked) if checked \
+            else None
         branches = np.frombuffer(ev.data, np.int8).reshape(self.model.num_branches,
                                                            *self.branch_shape)
         return True, match, checked, branches, ""

@@ -11,6 +11,9 @@ Transitions per frame (link_ok, match):
     match, no alarm pending       -> TRUSTED
     match, alarm pending          -> streak + 1; TRUSTED once streak >= recovery_frames
                                      (alarm cleared), else RECOVERING
+    nothing checked (match None,  -> TRUSTED if no alarm is pending (the fog is trusted
+      verify = 0)                    blindly), else RECOVERING with the streak unchanged: an
+                                     unverified frame is no evidence that the fog is honest
 """
 
 from __future__ import annotations
@@ -37,10 +40,12 @@ class TrustMonitor:
     def update(self, link_ok: bool, match: bool | None) -> TrustState:
         if not link_ok:
             self.state = TrustState.LINK_LOST
-        elif not match:
+        elif match is False:
             self.state, self.alarm_pending, self.streak = TrustState.ALARM, True, 0
         elif not self.alarm_pending:
             self.state = TrustState.TRUSTED
+        elif match is None:  # nothing checked: no evidence, the alarm stays pending
+            self.state = TrustState.RECOVERING
         else:
             self.streak += 1
             if self.streak >= self.recovery_frames:
