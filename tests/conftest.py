@@ -1,4 +1,5 @@
-"""Shared fixtures: a quantized random-weight split model with a fallback, as object and file."""
+"""Shared fixtures: a quantized random-weight split model with a fallback, as object and file;
+a tiny random training file."""
 
 import numpy as np
 import pytest
@@ -24,3 +25,17 @@ def model_file(int_model, tmp_path_factory):
     path = tmp_path_factory.mktemp("models") / "random.bgm"
     save_model(int_model, str(path))
     return path
+
+
+@pytest.fixture
+def noise_dataset(tmp_path):
+    """``make(n)`` -> path of an .npz training file of n random frames and poses."""
+    from branchguard.data.loaders import save_dataset
+
+    def make(n: int = 40):
+        rng = np.random.default_rng(0)
+        path = tmp_path / f"noise-{n}.npz"
+        save_dataset(str(path), rng.integers(0, 256, (n, 96, 160), dtype=np.uint8),
+                     rng.normal(size=(n, 4)).astype(np.float32), {})
+        return path
+    return make

@@ -4,7 +4,6 @@ import json
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from branchguard import __version__
@@ -48,13 +47,8 @@ def test_invalid_configuration_is_one_line_without_traceback():
 
 
 @pytest.mark.slow
-def test_train_resume_takes_epochs_and_threads_but_keeps_the_recipe(tmp_path):
-    from branchguard.data.loaders import save_dataset
-
-    rng = np.random.default_rng(0)
-    data = tmp_path / "d.npz"
-    save_dataset(str(data), rng.integers(0, 256, (24, 96, 160), dtype=np.uint8),
-                 rng.normal(size=(24, 4)).astype(np.float32), {})
+def test_train_resume_takes_epochs_and_threads_but_keeps_the_recipe(tmp_path, noise_dataset):
+    data = noise_dataset(24)
     out = tmp_path / "run"
     first = run("train", "--arch", "frontnet", "--data", str(data), "--epochs", "1",
                 "--batch-size", "16", "--threads", "2", "--out", str(out))

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import torch
 
-from branchguard.data.loaders import save_dataset
 from branchguard.errors import BranchguardError
 from branchguard.train.metrics import pose_metrics, r2_score
 from branchguard.train.trainer import (
@@ -68,11 +67,8 @@ def test_a_few_steps_lower_the_loss():
 
 
 @pytest.mark.slow
-def test_train_resume_and_checkpoints(tmp_path):
-    rng = np.random.default_rng(0)
-    data = tmp_path / "d.npz"
-    save_dataset(str(data), rng.integers(0, 256, (40, 96, 160), dtype=np.uint8),
-                 rng.normal(size=(40, 4)).astype(np.float32), {})
+def test_train_resume_and_checkpoints(tmp_path, noise_dataset):
+    data = noise_dataset(40)
     cfg = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16,
                       out=str(tmp_path / "run"))
     train(cfg, progress=False)
@@ -86,11 +82,8 @@ def test_train_resume_and_checkpoints(tmp_path):
 
 
 @pytest.mark.slow
-def test_warm_start_takes_the_weights_and_checks_the_architecture(tmp_path):
-    rng = np.random.default_rng(0)
-    data = tmp_path / "d.npz"
-    save_dataset(str(data), rng.integers(0, 256, (40, 96, 160), dtype=np.uint8),
-                 rng.normal(size=(40, 4)).astype(np.float32), {})
+def test_warm_start_takes_the_weights_and_checks_the_architecture(tmp_path, noise_dataset):
+    data = noise_dataset(40)
     first = TrainConfig(arch="frontnet", data=str(data), epochs=1, batch_size=16,
                         out=str(tmp_path / "a"))
     train(first, progress=False)
