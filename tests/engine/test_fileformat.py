@@ -52,3 +52,55 @@ def test_cli_inspect_and_refusal(model_file, tmp_path):
     r = subprocess.run([sys.executable, "-m", "branchguard", "models", "inspect", str(bad)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "truncated" in r.stderr and "Traceback" not in r.stderr
+
+
+def rebuild(blob: bytes, edit_header=None, edit_data=None) -> bytes:
+    """A model file with its header and/or tensor data edited and a valid fingerprint, as a
+    careless or hostile writer would produce: only the reader's own checks can refuse it."""
+    import hashlib
+    import json
+
+    hlen = struct.unpack_from("<I", blob, 12)[0]
+    header = json.loads(blob[16:16 + hlen])
+    data = bytearray(blob[16 + hlen + 32:])
+    if edit_header:
+        edit_header(header)
+    if edit_data:
+        edit_data(header, data)
+    hbytes = json.dumps(header, sort_keys=True, separators=(",", ":")).encode()
+    fp = hashlib.sha256(hbytes + bytes(data)).digest()
+    return b"BGMODEL\0" + struct.pack("<II", 1, len(hbytes)) + hbytes + fp + bytes(data)
+
+
+def first_conv(header):
+    return header["trunk"]["ops"][0]
+
+
+def test_reader_refuses_what_the_spec_forbids(model_file):
+    """integer-spec s.10: weights -127..127, tensors that tile the data, header version 1,
+    exactly the specified keys; each refused with a message naming the problem."""
+    blob = model_file.read_bytes()
+    assert load_model(str(model_file)).fingerprint  # the unedited file loads
+
+    def weight_minus_128(header, data):
+        w = first_conv(header)["weight"]
+        data[w["offset"]] = 0x80  # int8 -128
+    overlapping = lambda h: first_conv(h)["bias"].update(offset=first_conv(h)["weight"]["offset"])  # noqa: E731
+    cases = {
+        "weight -128 found": rebuild(blob, edit_data=weight_minus_128),
+        "tensors overlap": rebuild(blob, overlapping),
+        "header version 2 is not supported": rebuild(blob, lambda h: h.update(version=2)),
+        "trailing bytes": rebuild(blob, edit_data=lambda h, d: d.extend(b"\0" * 8)),
+        "unknown keys ['colour']": rebuild(blob, lambda h: first_conv(h).update(colour=1)),
+        "missing keys ['extra']": rebuild(blob, lambda h: h.pop("extra")),
+        "out_dtype is 'int8'": rebuild(blob, lambda h: h["head"].update(out_dtype="int8")),
+        "stride must be an integer": rebuild(blob, lambda h: first_conv(h).update(stride=2.0)),
+        "stage trunk op 0 \\(Conv\\): stride >= 1": rebuild(
+            blob, lambda h: first_conv(h).update(stride=0)),
+        "with groups 3 does not fit": rebuild(blob, lambda h: first_conv(h).update(groups=3)),
+        "its ops make": rebuild(blob, lambda h: h["trunk"].update(out_shape=[32, 12, 21])),
+    }
+    for message, bad in cases.items():
+        with pytest.raises(BranchguardError, match=message.replace("[", r"\[").replace(
+                "]", r"\]")):
+            parse_model(bad, "edited.bgm")

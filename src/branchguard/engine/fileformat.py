@@ -21,7 +21,9 @@ from branchguard.engine.ops import (
     MaxPool,
     Residual,
     Stage,
+    walk,
 )
+from branchguard.engine.shapes import stage_output
 from branchguard.errors import BranchguardError
 
 MAGIC = b"BGMODEL\0"
@@ -178,73 +180,161 @@ def _expected_data_size(header) -> int | None:
     return total
 
 
-def _tensor(ref: dict, data: bytes, expected: str | None = None) -> np.ndarray:
-    dtype = ref["dtype"]
-    if dtype not in _DTYPES or (expected and dtype != expected):
-        raise ValueError(f"tensor dtype {dtype!r} where {expected or 'a known dtype'} is required")
-    shape = tuple(int(s) for s in ref["shape"])
-    if any(s < 0 for s in shape):
-        raise ValueError(f"negative tensor shape {shape}")
-    itemsize = np.dtype(_DTYPES[dtype]).itemsize
-    nbytes, offset = int(ref["nbytes"]), int(ref["offset"])
-    if nbytes != int(np.prod(shape, dtype=np.int64)) * itemsize:
-        raise ValueError(f"tensor of shape {shape} cannot hold {nbytes} bytes")
-    if offset < 0 or offset + nbytes > len(data):
-        raise ValueError("tensor data outside the file")
-    return np.frombuffer(data, np.dtype(_DTYPES[dtype]).newbyteorder("<"), count=nbytes // itemsize,
-                         offset=offset).reshape(shape).astype(_DTYPES[dtype])
+_TOP_KEYS = {"format", "version", "config", "trunk", "branches", "head", "head_scale",
+             "fallback", "fallback_scale", "extra"}
+_STAGE_KEYS = {"ops", "in_shape", "out_shape", "out_dtype"}
+_TENSOR_KEYS = {"dtype", "shape", "offset", "nbytes"}
 
 
-def _decode_ops(items: list, data: bytes) -> tuple:
+def _keys(d, expected: set, what: str) -> None:
+    if not isinstance(d, dict):
+        raise ValueError(f"{what} must be a JSON object")
+    if set(d) != expected:
+        missing, unknown = sorted(expected - set(d)), sorted(set(d) - expected)
+        raise ValueError(f"{what} has " + "; ".join(
+            x for x in (f"missing keys {missing}" if missing else "",
+                        f"unknown keys {unknown}" if unknown else "") if x))
+
+
+def _int(d: dict, name: str, what: str) -> int:
+    v = d[name]
+    if not isinstance(v, int) or isinstance(v, bool):
+        raise ValueError(f"{what}: {name} must be an integer, got {v!r}")
+    return v
+
+
+class _Tensors:
+    """Reads tensor entries and remembers their byte ranges, which must tile the data."""
+
+    def __init__(self, data: bytes):
+        self.data, self.ranges = data, []
+
+    def read(self, ref: dict, expected: str | None, what: str) -> np.ndarray:
+        _keys(ref, _TENSOR_KEYS, f"{what} tensor entry")
+        dtype = ref["dtype"]
+        if dtype not in _DTYPES or (expected and dtype != expected):
+            raise ValueError(f"{what}: tensor dtype {dtype!r} where "
+                             f"{expected or 'a known dtype'} is required")
+        if not isinstance(ref["shape"], list) or not all(
+                isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in ref["shape"]):
+            raise ValueError(f"{what}: tensor shape must be a list of integers >= 0, got "
+                             f"{ref['shape']!r}")
+        shape = tuple(ref["shape"])
+        itemsize = np.dtype(_DTYPES[dtype]).itemsize
+        nbytes, offset = _int(ref, "nbytes", what), _int(ref, "offset", what)
+        if nbytes != int(np.prod(shape, dtype=np.int64)) * itemsize:
+            raise ValueError(f"{what}: a tensor of shape {shape} cannot hold {nbytes} bytes")
+        if offset < 0 or offset + nbytes > len(self.data):
+            raise ValueError(f"{what}: tensor data outside the file")
+        self.ranges.append((offset, nbytes, what))
+        return np.frombuffer(self.data, np.dtype(_DTYPES[dtype]).newbyteorder("<"),
+                             count=nbytes // itemsize, offset=offset).reshape(shape).astype(
+            _DTYPES[dtype])
+
+    def check_tiling(self) -> None:
+        """Tensors may not overlap, and together cover the data exactly (no gap, no
+        trailing bytes): every byte the fingerprint covers is one tensor's."""
+        end, last = 0, "the start of the tensor data"
+        for offset, nbytes, what in sorted(self.ranges):
+            if offset < end:
+                raise ValueError(f"tensors overlap: {what} starts at byte {offset}, inside "
+                                 f"{last}")
+            if offset > end:
+                raise ValueError(f"{offset - end} bytes of tensor data at offset {end} belong "
+                                 f"to no tensor")
+            end, last = offset + nbytes, what
+        if end != len(self.data):
+            raise ValueError(f"{len(self.data) - end} trailing bytes after the last tensor")
+
+
+def _decode_ops(items: list, tensors: _Tensors, where: str) -> tuple:
+    if not isinstance(items, list):
+        raise ValueError(f"{where}: ops must be a list")
     ops = []
-    for d in items:
+    for i, d in enumerate(items):
+        what = f"{where} op {i}"
+        if not isinstance(d, dict) or d.get("op") not in _OPS:
+            raise ValueError(f"{what}: unknown op {d.get('op') if isinstance(d, dict) else d!r}")
         kind = d["op"]
-        if kind not in _OPS:
-            raise ValueError(f"unknown op {kind!r}")
-        kwargs = {name: int(d[name]) for name in _INTS[kind]}
-        for name in _ARRAYS[kind]:
-            kwargs[name] = None if d.get(name) is None else _tensor(d[name], data,
-                                                                    _EXPECTED_DTYPE[name])
+        what = f"{where} op {i} ({kind})"
+        expected = {"op", *_INTS[kind], *_ARRAYS[kind]} | (
+            {"requant"} if kind == "linear" else set()) | ({"body"} if kind == "residual"
+                                                          else set())
+        _keys(d, expected, what)
+        kwargs = {name: _int(d, name, what) for name in _INTS[kind]}
         if kind == "linear":
-            kwargs["requant"] = bool(d["requant"])
+            if not isinstance(d["requant"], bool):
+                raise ValueError(f"{what}: requant must be true or false")
+            kwargs["requant"] = d["requant"]
+        for name in _ARRAYS[kind]:
+            final = kind == "linear" and not kwargs["requant"] and name in ("mult", "shift")
+            if final:
+                if d[name] is not None:
+                    raise ValueError(f"{what}: a final linear layer (requant false) has "
+                                     f"{name} null")
+                kwargs[name] = None
+            else:
+                kwargs[name] = tensors.read(d[name], _EXPECTED_DTYPE[name], f"{what} {name}")
+        if "weight" in kwargs and kwargs["weight"].size and kwargs["weight"].min() < -127:
+            raise ValueError(f"{what}: weight -128 found; weights are -127..127 "
+                             f"(docs/integer-spec.md section 2)")
         if kind == "residual":
-            kwargs["body"] = _decode_ops(d["body"], data)
+            kwargs["body"] = _decode_ops(d["body"], tensors, f"{what} body")
         ops.append(_OPS[kind](**kwargs))
     return tuple(ops)
 
 
-def _decode_stage(d: dict, data: bytes) -> Stage:
-    stage = Stage(_decode_ops(d["ops"], data), tuple(d["in_shape"]), tuple(d["out_shape"]),
-                  d["out_dtype"])
-    _check_shapes(stage)
+def _decode_stage(d: dict, tensors: _Tensors, name: str) -> Stage:
+    _keys(d, _STAGE_KEYS, f"stage {name}")
+    for key in ("in_shape", "out_shape"):
+        if not isinstance(d[key], list) or not d[key] or not all(
+                isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in d[key]):
+            raise ValueError(f"stage {name}: {key} must be a list of integers >= 1")
+    ops = _decode_ops(d["ops"], tensors, f"stage {name}")
+    final = [isinstance(op, Linear) and not op.requant for op in walk(ops)]
+    if any(final[:-1]) or (final and final[-1] and not isinstance(ops[-1], Linear)):
+        raise ValueError(f"stage {name}: a final linear layer (requant false) must be the "
+                         f"stage's last op")
+    want = "int32" if final and final[-1] else "int8"
+    if d["out_dtype"] != want:
+        raise ValueError(f"stage {name}: out_dtype is {d['out_dtype']!r}, its last op makes "
+                         f"{want}")
+    stage = Stage(ops, tuple(d["in_shape"]), tuple(d["out_shape"]), d["out_dtype"])
+    _check_shapes(stage, name)
     return stage
 
 
-def _check_shapes(stage: Stage) -> None:
-    """Run the stage on zeros so inconsistent shapes fail here, not in flight."""
-    from branchguard.engine.fast import FastStage
-
-    x = np.zeros((1, *stage.in_shape), np.int8)
-    try:
-        y = FastStage(stage)(x)
-    except (ValueError, IndexError, AssertionError) as exc:
-        raise ValueError(f"stage shapes are inconsistent ({exc})") from None
-    if tuple(y.shape[1:]) != tuple(stage.out_shape):
-        raise ValueError(f"stage produces {tuple(y.shape[1:])}, header says {stage.out_shape}")
+def _check_shapes(stage: Stage, name: str) -> None:
+    """Shape inference (engine/shapes.py): inconsistent shapes fail here, not in flight."""
+    out = stage_output(stage.ops, stage.in_shape, f"stage {name}")
+    if out != tuple(stage.out_shape):
+        raise BranchguardError(f"stage {name}: its ops make {out}, the header says "
+                               f"{tuple(stage.out_shape)}")
 
 
 def _decode(h: dict, data: bytes) -> IntegerModel:
-    if h.get("format") != "branchguard-model":
-        raise ValueError("header is not a branchguard model header")
-    model = IntegerModel(
-        config=h["config"], trunk=_decode_stage(h["trunk"], data),
-        branches=[_decode_stage(b, data) for b in h["branches"]],
-        head=_decode_stage(h["head"], data),
-        head_scale=_tensor(h["head_scale"], data, "float64"),
-        fallback=_decode_stage(h["fallback"], data) if h.get("fallback") else None,
-        fallback_scale=_tensor(h["fallback_scale"], data, "float64") if h.get("fallback")
-        else None,
-        extra=h.get("extra", {}))
-    if not model.branches:
+    if not isinstance(h, dict) or h.get("format") != "branchguard-model":
+        raise ValueError("header is not a branchguard model header (format "
+                         "'branchguard-model')")
+    if h.get("version") != VERSION:
+        raise BranchguardError(f"model header version {h.get('version')!r} is not supported "
+                               f"(this branchguard reads version {VERSION})")
+    _keys(h, _TOP_KEYS, "header")
+    if not isinstance(h["branches"], list) or not h["branches"]:
         raise ValueError("model has no branches")
-    return model
+    if not isinstance(h["config"], dict) or not isinstance(h["extra"], dict):
+        raise ValueError("config and extra must be JSON objects")
+    if (h["fallback"] is None) != (h["fallback_scale"] is None):
+        raise ValueError("fallback and fallback_scale are both present or both null")
+    tensors = _Tensors(data)
+    parts = dict(
+        config=h["config"], trunk=_decode_stage(h["trunk"], tensors, "trunk"),
+        branches=[_decode_stage(b, tensors, f"branch {i}") for i, b in enumerate(h["branches"])],
+        head=_decode_stage(h["head"], tensors, "head"),
+        head_scale=tensors.read(h["head_scale"], "float64", "head_scale"),
+        fallback=_decode_stage(h["fallback"], tensors, "fallback") if h["fallback"] else None,
+        fallback_scale=tensors.read(h["fallback_scale"], "float64", "fallback_scale")
+        if h["fallback"] else None,
+        extra=h["extra"])
+    tensors.check_tiling()  # before any value is trusted
+    return IntegerModel(**parts)

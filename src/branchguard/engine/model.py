@@ -42,6 +42,41 @@ class IntegerModel:
                       *([self.fallback] if self.fallback else [])):
             check_bounds(stage)
 
+    def check_split(self) -> None:
+        """The shapes that make trunk, branches, head and fallback one split model
+        (docs/integer-spec.md section 10); edge and fog refuse a file that breaks them."""
+        t_in, t_out = tuple(self.trunk.in_shape), tuple(self.trunk.out_shape)
+        b0 = self.branches[0]
+        problems = []
+        if len(t_in) != 3 or t_in[0] != 1:
+            problems.append(f"the trunk reads an image (1, H, W), not {t_in}")
+        if any((tuple(b.in_shape), tuple(b.out_shape)) != (tuple(b0.in_shape),
+                                                           tuple(b0.out_shape))
+               for b in self.branches):
+            problems.append("the branches differ in shape")
+        if tuple(b0.in_shape) != t_out:
+            problems.append(f"the branches read {tuple(b0.in_shape)}, the trunk makes {t_out}")
+        c, *hw = b0.out_shape
+        if tuple(self.head.in_shape) != (self.num_branches * c, *hw):
+            problems.append(f"the head reads {tuple(self.head.in_shape)}, the {self.num_branches}"
+                            f" branches make {(self.num_branches * c, *hw)}")
+        for name, stage, scale in (("head", self.head, self.head_scale),
+                                   ("fallback", self.fallback, self.fallback_scale)):
+            if stage is None:
+                continue
+            if stage.out_dtype != "int32" or len(stage.out_shape) != 1:
+                problems.append(f"the {name} must end in a final linear layer (int32 vector)")
+            elif scale is None or tuple(scale.shape) != tuple(stage.out_shape):
+                problems.append(f"{name}_scale must have one value per {name} output")
+        if self.fallback is not None and tuple(self.fallback.in_shape) != t_in:
+            problems.append(f"the fallback reads {tuple(self.fallback.in_shape)}, the trunk "
+                            f"{t_in}: both read the same image")
+        if any(tuple(b.out_shape) != tuple(b0.out_shape) or b.out_dtype != "int8"
+               for b in self.branches) or self.trunk.out_dtype != "int8":
+            problems.append("the trunk and branches output int8 tensors")
+        if problems:
+            raise BranchguardError("not a split model: " + "; ".join(problems))
+
     @property
     def num_branches(self) -> int:
         return len(self.branches)
