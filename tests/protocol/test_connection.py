@@ -9,16 +9,19 @@ from branchguard.protocol import (
     Accept,
     Branches,
     Close,
+    Code,
     Connection,
     ConnectionClosed,
     Error,
     Hello,
     LocalProtocolError,
+    Offer,
     ProtocolViolation,
     Refuse,
     Role,
     State,
     Trunk,
+    refusal,
 )
 from branchguard.protocol.connection import HEADER
 
@@ -130,13 +133,40 @@ def test_truncated_stream_and_trailing_garbage():
                      "after the connection was closed")
 
 
-def test_hello_validation():
+def test_hello_out_of_range_is_refused_not_an_error():
+    """A well-formed HELLO with N = 0, a dimension of 0 or 4097, an unknown auth mode or
+    tensors over the payload limit is refused (REFUSE 2 / 4), naming the problem."""
+    offer = Offer(FP, N, T_SHAPE, B_SHAPE, False, 1000)
+    cases = [((FP, 0, *T_SHAPE, *B_SHAPE, 0), Code.SHAPE_MISMATCH, "N=0 is outside 1..4096"),
+             ((FP, N, 0, 2, 3, *B_SHAPE, 0), Code.SHAPE_MISMATCH, "outside 1..4096"),
+             ((FP, N, 4097, 2, 3, *B_SHAPE, 0), Code.SHAPE_MISMATCH, "outside 1..4096"),
+             ((FP, 8, 64, 64, 64, 1, 1, 1, 0), Code.SHAPE_MISMATCH, "over this fog's 1000-byte"),
+             ((FP, N, *T_SHAPE, *B_SHAPE, 2), Code.AUTH_MISMATCH, "unknown auth mode 2")]
+    for fields, code, text in cases:
+        fog = Connection(Role.FOG, max_payload=1000)
+        payload = struct.pack("<32sH3H3HB16sB", *fields, bytes(16), 0)
+        [hello] = events(fog, header(1, 0, len(payload)) + payload)
+        refuse = refusal(hello, offer)
+        assert refuse is not None and refuse.code == code and text in refuse.reason
+        edge_side = Connection(Role.EDGE)
+        edge_side.send(Hello(FP, N, T_SHAPE, B_SHAPE))
+        assert events(edge_side, fog.send(refuse)) == [refuse]
+        assert fog.state is State.CLOSED
     fog = Connection(Role.FOG)
-    bad = struct.pack("<32sH3H3HB16sB", FP, 0, *T_SHAPE, *B_SHAPE, 0, bytes(16), 0)
-    expect_violation(fog, header(1, 0, len(bad)) + bad, "out of range")
-    fog = Connection(Role.FOG, max_payload=1000)
-    big = struct.pack("<32sH3H3HB16sB", FP, 8, 64, 64, 64, 1, 1, 1, 0, bytes(16), 0)
-    expect_violation(fog, header(1, 0, len(big)) + big, "exceed the payload limit")
+    payload = struct.pack("<32sH3H3HB16sB", FP, N, *T_SHAPE, *B_SHAPE, 2, bytes(16), 0)
+    events(fog, header(1, 0, len(payload)) + payload)
+    with pytest.raises(LocalProtocolError, match="must be refused"):
+        fog.send(Accept(FP, N))
+
+
+def test_refusal_names_every_difference():
+    offer = Offer(FP, 4, T_SHAPE, B_SHAPE, True, 1 << 20)
+    r = refusal(Hello(bytes(32), 8, T_SHAPE, (3, 1, 2)), offer)
+    assert r.code == Code.FINGERPRINT_MISMATCH
+    for text in ("model fingerprint mismatch", "edge N=8, fog N=4", "branch shape mismatch: "
+                 "edge 3x1x2, fog 2x1x2", "requires authenticated mode"):
+        assert text in r.reason
+    assert refusal(Hello(FP, 4, T_SHAPE, B_SHAPE, True), offer) is None
 
 
 def test_local_misuse_raises():

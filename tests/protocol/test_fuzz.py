@@ -9,7 +9,6 @@ from branchguard.protocol import (
     NEED_DATA,
     Accept,
     Branches,
-    Close,
     Connection,
     ConnectionClosed,
     Hello,
@@ -21,7 +20,8 @@ from branchguard.protocol.connection import HEADER_BYTES
 
 FP = bytes(32)
 LIMIT = 4096
-CORPUS = os.path.join(os.path.dirname(__file__), "corpus")
+CONFORMANCE = os.path.join(os.path.dirname(__file__), "..", "..", "docs", "conformance",
+                           "protocol-v1.json")
 
 
 def valid_stream(auth: bool) -> tuple[bytes, bytes]:
@@ -54,7 +54,8 @@ def drain(conn: Connection, data: bytes, chunk: int) -> None:
         assert len(conn._buf) <= 2 * (HEADER_BYTES + LIMIT + 16) + 65536
     conn.receive_data(b"")
     ev = conn.next_event()
-    assert ev is NEED_DATA or isinstance(ev, (ProtocolViolation, ConnectionClosed)) or ev
+    # every whole message was read above, so the end of stream is clean or a truncation
+    assert isinstance(ev, (ProtocolViolation, ConnectionClosed)), ev
 
 
 def fresh(role: Role, auth: bool) -> Connection:
@@ -87,15 +88,18 @@ def test_mutated_valid_streams(auth, direction, flips, cut, chunk):
         drain(edge, data, chunk)
 
 
-def test_corpus():
-    """Committed malformed frames: each yields a violation (or clean close), never raises."""
-    for name in sorted(os.listdir(CORPUS)):
-        with open(os.path.join(CORPUS, name), "rb") as f:
-            data = f.read()
-        conn = Connection(Role.FOG, LIMIT)
-        conn.receive_data(data)
-        conn.receive_data(b"")
-        ev = conn.next_event()
-        while isinstance(ev, (Hello, Close)):
-            ev = conn.next_event()
-        assert isinstance(ev, (ProtocolViolation, ConnectionClosed)), (name, ev)
+def test_conformance_inputs_as_fuzz_seeds():
+    """The documented conformance inputs (docs/conformance/), cut at every length: never a
+    raise or a hang, whatever the receiver."""
+    import json
+
+    with open(CONFORMANCE) as f:
+        doc = json.load(f)
+    for vec in doc["vectors"]:
+        data = bytes.fromhex(vec["input"])
+        role = Role.FOG if vec["receiver"] == "fog" else Role.EDGE
+        for cut in range(0, len(data) + 1, max(1, len(data) // 17)):
+            conn = fresh(role, vec["auth"])
+            if role is Role.EDGE:
+                conn.send(Hello(FP, 2, (4, 3, 2), (2, 2, 2), vec["auth"], b"\1" * 16, "fuzz"))
+            drain(conn, data[:cut], 7)

@@ -32,10 +32,12 @@ class FogProcess:
         if self.proc.poll() is None:
             self.proc.kill() if kill else self.proc.terminate()
             self.proc.wait(10)
-        self._log.close()
+        if not self._log.closed:
+            self._log.close()
 
     def text(self) -> str:
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         return self.log.read_text()
 
     def wait_for(self, line: str, timeout: float = 15.0) -> str:

@@ -52,7 +52,7 @@ def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, 
     edge = edge_for(int_model, fog2.port, verify=1, deadline_ms=2000, on_alarm="hover")
     recs = [edge.step(im) for im in images(80, 1)]
     edge.close()
-    assert all((r.match is False) == (r.branches_checked == [5]) for r in recs)
+    assert all((r.match is False) == (r.verified == [5]) for r in recs)
     assert any(r.match is False for r in recs)  # P(miss in 80 frames) = (7/8)^80 < 1e-4
     assert all(r.source == "hover" for r in recs[[r.match for r in recs].index(False):])
 
@@ -156,4 +156,4 @@ def test_unverified_frames_report_no_match(int_model, model_file, start_fog):
     edge = edge_for(int_model, fog.port, verify=0, deadline_ms=2000)
     recs = [edge.step(im) for im in images(3)]
     edge.close()
-    assert all(r.match is None and r.branches_checked == [] and r.source == "fog" for r in recs)
+    assert all(r.match is None and r.verified == [] and r.source == "fog" for r in recs)

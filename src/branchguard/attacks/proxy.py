@@ -12,7 +12,8 @@ import logging
 import struct
 
 from branchguard.attacks.transforms import AttackConfig, Targeted, transform_reply
-from branchguard.protocol.connection import BRANCHES, HEADER, HEADER_BYTES, SEALED
+from branchguard.protocol import MessageType
+from branchguard.protocol.connection import HEADER, HEADER_BYTES, SEALED
 
 log = logging.getLogger("branchguard.attack")
 
@@ -62,8 +63,8 @@ class MitmProxy:
         cfg, held = self.cfg, None
         async for msg in _messages(fog_r):
             mtype, seq = msg[3], HEADER.unpack_from(msg)[5]
-            if mtype != BRANCHES or not cfg.active(seq):
-                if mtype == BRANCHES:
+            if mtype != MessageType.BRANCHES or not cfg.active(seq):
+                if mtype == MessageType.BRANCHES:
                     cfg.history.append((seq, msg[HEADER_BYTES:] if msg[4] & SEALED else
                                         msg[HEADER_BYTES + 4:]))
                 edge_w.write(msg)

@@ -148,3 +148,51 @@ def transform_reply(cfg: AttackConfig, seq: int, data: bytes, n: int,
         old = [d for s, d in cfg.history if s == seq - lag]
         return old[0] if old else data
     return data
+
+
+class FlipBranch:
+    """Fault injection as a fog reply hook: from frame ``from_frame`` to ``to_frame``
+    (exclusive; 0 = forever) flip the least significant bit of every value of branch
+    ``branch``, or of a branch drawn for each reply with -1."""
+
+    def __init__(self, branch: int = -1, from_frame: int = 1, to_frame: int = 0):
+        self.branch, self.from_frame, self.to_frame = branch, from_frame, to_frame
+
+    def active(self, seq: int) -> bool:
+        return seq >= self.from_frame and (self.to_frame == 0 or seq < self.to_frame)
+
+    async def __call__(self, seq: int, data: bytes, n: int) -> bytes:
+        if not self.active(seq):
+            return data
+        k = self.branch if self.branch >= 0 else secrets.randbelow(n)
+        out = np.frombuffer(data, np.uint8).reshape(n, -1).copy()
+        out[k] ^= 1
+        return out.tobytes()
+
+
+class MaliciousFog:
+    """A compromised fog as a reply hook: it holds the key, so only verification can catch
+    it (docs/security.md)."""
+
+    def __init__(self, cfg: AttackConfig, model):
+        self.cfg = cfg
+        self.targeted = Targeted(model, cfg.target_x) if cfg.mode == "targeted" else None
+
+    async def __call__(self, seq: int, data: bytes, n: int):
+        import asyncio
+
+        from branchguard.runtime.fog import DROP, Raw
+
+        cfg = self.cfg
+        if not cfg.active(seq):
+            cfg.history.append((seq, data))
+            return data
+        if cfg.mode == "delay":
+            await asyncio.sleep((cfg.delay_ms + cfg.rng.uniform(0, cfg.jitter_ms)) / 1000)
+            return data
+        if cfg.mode == "drop" and cfg.rng.random() < cfg.drop_fraction:
+            return DROP  # never answer: the edge's deadline expires
+        if cfg.mode == "garbage":
+            return Raw(b"XX" + bytes(30))
+        # "reorder" from a fog means answering with the previous frame's branches
+        return transform_reply(cfg, seq, data, n, self.targeted)

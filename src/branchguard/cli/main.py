@@ -6,6 +6,7 @@ import sys
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from branchguard import __version__
 from branchguard.cli import attack as attack_cli
@@ -38,7 +39,8 @@ app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runt
 app.command("quantize")(quantize_cli.quantize_command)
 models_cli.app.command("inspect")(quantize_cli.inspect_command)
 
-err_console = Console(stderr=True)
+# soft_wrap: an error is one line whatever the terminal (or pipe) width
+err_console = Console(stderr=True, soft_wrap=True)
 
 
 def _version(value: bool) -> None:
@@ -55,13 +57,30 @@ def _root(
     """Secure split (edge-fog) inference for nano-drones with random-branch verification."""
 
 
+def fail(message: str, status: int = 2) -> None:
+    """Print ``error: message`` as one line on stderr and exit with ``status``."""
+    one_line = " ".join(str(message).split())
+    err_console.print(f"[bold red]error:[/] {escape(one_line)}", highlight=False)
+    sys.exit(status)
+
+
 def main() -> None:
-    """Run the CLI; a user error is printed as one line and exits with status 2."""
+    """Run the CLI; a user error (bad option, file or value) is printed as one line and exits
+    with status 2, never as a traceback."""
     try:
-        app()
+        status = app(standalone_mode=False)
     except BranchguardError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False)
-        sys.exit(2)
+        fail(str(exc))
+    except typer.TyperException as exc:  # usage errors: unknown option, bad value, ...
+        if type(exc).__name__ == "NoArgsIsHelpError":
+            exc.show()
+            sys.exit(exc.exit_code)
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+        fail(exc.format_message() + hint, getattr(exc, "exit_code", 2))
+    except typer.Abort:
+        fail("aborted", 130)
+    sys.exit(status if isinstance(status, int) else 0)
 
 
 if __name__ == "__main__":

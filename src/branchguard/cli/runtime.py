@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import os
+import signal
+import socket
 import sys
+import time
 
 import typer
 
@@ -23,20 +27,73 @@ def _limit_threads(threads: int) -> None:
     oversubscribed BLAS threads that spin-wait are measured here to slow GEMMs 100-fold."""
     from threadpoolctl import threadpool_limits
 
-    if threads < 1:
-        raise BranchguardError(f"--threads must be at least 1, got {threads}")
     threadpool_limits(threads)
     if "torch" in sys.modules:
         sys.modules["torch"].set_num_threads(threads)
 
 
+def _check_threads(threads: int) -> None:
+    if threads < 1:
+        raise BranchguardError(f"--threads must be at least 1, got {threads}")
+
+
 def _parse_hostport(value: str, option: str = "--fog", any_port: bool = False) -> tuple[str,
                                                                                       int]:
     host, _, port = value.rpartition(":")
+    host = host.strip("[]")  # [::1]:5005
     lowest = 0 if any_port else 1
     if not host or not port.isdigit() or not lowest <= int(port) < 65536:
         raise BranchguardError(f"{option} {value!r}: expected HOST:PORT, e.g. 127.0.0.1:5005")
     return host, int(port)
+
+
+def _resolve(host: str, port: int, option: str) -> None:
+    """Fail now, not after warm-up, on an address that cannot be resolved."""
+    try:
+        socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except (socket.gaierror, UnicodeError) as exc:
+        raise BranchguardError(f"{option}: cannot resolve host {host!r} ({exc})") from None
+
+
+def _check_port_file(port_file: str | None) -> None:
+    if port_file:
+        folder = os.path.dirname(os.path.abspath(port_file))
+        if not os.path.isdir(folder):
+            raise BranchguardError(f"--port-file {port_file}: folder {folder} does not exist")
+        if not os.access(folder, os.W_OK):
+            raise BranchguardError(f"--port-file {port_file}: folder {folder} is not writable")
+
+
+def write_port_file(port_file: str, port: int) -> None:
+    """Write the bound port atomically (readers never see a half-written file)."""
+    tmp = port_file + ".partial"
+    with open(tmp, "w") as f:
+        f.write(str(port))
+    os.replace(tmp, port_file)
+
+
+def _check_payload(max_payload: int) -> None:
+    if not 1024 <= max_payload <= 2**32 - 1:
+        raise BranchguardError(f"--max-payload must be 1024..4294967295 bytes, got {max_payload}")
+
+
+def _fog_hook(qm, tamper_branch, tamper_from, tamper_to, malicious, from_frame, to_frame,
+              set_):
+    if tamper_branch is not None and malicious:
+        raise BranchguardError("--tamper-branch and --malicious are two attacks: choose one")
+    if tamper_branch is not None:
+        from branchguard.attacks.transforms import FlipBranch
+
+        if not -1 <= tamper_branch < qm.num_branches:
+            raise BranchguardError(f"--tamper-branch must be -1..{qm.num_branches - 1}")
+        if tamper_from < 1 or tamper_to < 0:
+            raise BranchguardError("--tamper-from must be >= 1 and --tamper-to >= 0")
+        return FlipBranch(tamper_branch, tamper_from, tamper_to)
+    if malicious:
+        from branchguard.attacks.transforms import MaliciousFog, attack_config
+
+        return MaliciousFog(attack_config(malicious, from_frame, to_frame, set_), qm)
+    return None
 
 
 @fog_app.command("serve")
@@ -45,8 +102,16 @@ def fog_serve(
     host: str = typer.Option("127.0.0.1", help="Address to listen on."),
     port: int = typer.Option(5005, help="TCP port (0: any free port)."),
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode only."),
-    backend: str = typer.Option("fast", help=BACKEND_HELP),
+    backend: str | None = typer.Option(None, help=BACKEND_HELP + " Default: the fastest "
+                                                  "installed (int8, else fast)."),
     max_batch: int = typer.Option(16, help="Most trunk tensors computed in one batch."),
+    budget_ms: float = typer.Option(200.0, help="A frame the fog cannot answer within this "
+                                                "many ms of its arrival is declined (server "
+                                                "busy); keep it below the edges' "
+                                                "--deadline-ms by the link's round trip."),
+    max_sessions: int = typer.Option(64, help="Sessions served at once; more edges are "
+                                              "refused as busy."),
+    max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
     tamper_branch: int | None = typer.Option(None, help="Fault injection: alter this branch "
                                                         "of every reply (-1: a random one)."),
     tamper_from: int = typer.Option(1, help="Fault injection starts at this frame (seq)."),
@@ -63,37 +128,51 @@ def fog_serve(
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
 
-    from branchguard.engine import load_model
+    from branchguard.engine import BACKENDS, fastest_cpu_backend, load_model
     from branchguard.protocol.crypto import load_key
-    from branchguard.runtime.fog import FogServer, Tamper
+    from branchguard.runtime.fog import FogConfig, FogServer, listen
 
     if not 0 <= port < 65536:
         raise BranchguardError(f"--port must be 0..65535, got {port}")
     if max_batch < 1:
         raise BranchguardError(f"--max-batch must be at least 1, got {max_batch}")
+    if max_sessions < 1:
+        raise BranchguardError(f"--max-sessions must be at least 1, got {max_sessions}")
+    if not (math.isfinite(budget_ms) and budget_ms > 0):
+        raise BranchguardError(f"--budget-ms must be a positive number, got {budget_ms}")
+    if backend is not None and backend not in BACKENDS:
+        raise BranchguardError(f"unknown backend {backend!r}: choose one of "
+                               f"{', '.join(BACKENDS)}")
+    _check_payload(max_payload)
+    _check_threads(threads)
+    _check_port_file(port_file)
     qm = load_model(model)
-    if tamper_branch is not None and not -1 <= tamper_branch < qm.num_branches:
-        raise BranchguardError(f"--tamper-branch must be -1..{qm.num_branches - 1}")
+    qm.check_split()
+    key = load_key(key_file) if key_file else None
+    hook = _fog_hook(qm, tamper_branch, tamper_from, tamper_to, malicious, from_frame, to_frame,
+                     set_)
+    sock = listen(host, port)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
-    tamper = None if tamper_branch is None else Tamper(tamper_branch, tamper_from, tamper_to)
-    attack = None
-    if malicious:
-        from branchguard.attacks.transforms import attack_config
-
-        attack = attack_config(malicious, from_frame, to_frame, set_)
-    server = FogServer(qm, backend, load_key(key_file) if key_file else None, tamper, max_batch,
-                       malicious=attack)
+    _limit_threads(threads)
+    cfg = FogConfig(backend or fastest_cpu_backend(), key, max_batch, max_payload, budget_ms,
+                    max_sessions)
+    server = FogServer(qm, cfg, hook)
     _limit_threads(threads)
 
     def ready(bound: int) -> None:
         if port_file:
-            tmp = port_file + ".partial"
-            with open(tmp, "w") as f:
-                f.write(str(bound))
-            os.replace(tmp, port_file)
+            write_port_file(port_file, bound)
 
-    asyncio.run(server.serve(host, port, ready))
+    asyncio.run(server.serve(sock, ready))
+
+
+class _Stop(Exception):
+    """SIGTERM: end the run as after its last frame (report written)."""
+
+
+def _raise_stop(signum, frame):
+    raise _Stop
 
 
 @edge_app.command("run")
@@ -103,50 +182,91 @@ def edge_run(
     source: str = typer.Option("synth", help="synth (rendered follow-me sequence) or a "
                                              "dataset file."),
     frames: int = typer.Option(300, help="Frames to process."),
+    loop: bool = typer.Option(False, help="Replay the dataset from its start when it ends "
+                                          "(long runs)."),
+    fps: float = typer.Option(0.0, help="Frames per second, as a camera delivers them (0: "
+                                        "each frame as soon as the last one is done)."),
     verify: int = typer.Option(1, help="Branches recomputed and compared per frame (K)."),
     deadline_ms: float = typer.Option(250.0, help="A later reply counts as link loss."),
     on_alarm: str = typer.Option("fallback", help="fallback (onboard Frontnet) or hover."),
     recovery_frames: int = typer.Option(30, help="Verified frames before trust returns."),
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode."),
     seed: int = typer.Option(0, help="Seed of the synthetic sequence."),
-    json_out: str | None = typer.Option(None, "--json", help="Write every frame record here."),
+    json_out: str | None = typer.Option(None, "--json", help="Write every frame record and the "
+                                                             "summary here (streamed)."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
     backend: str = typer.Option("fast", help=BACKEND_HELP),
     threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
+    max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
 ) -> None:
-    """Run the edge: verify the fog on random branches, fall back on mismatch or link loss."""
+    """Run the edge: verify the fog on random branches, fall back on mismatch or link loss.
+
+    Exit status: 0 when the fog answered at least one frame in time; 3 when every frame ran
+    but the fog never did (no fog, wrong key, overloaded); 2 for bad input or a refusal
+    before the first frame."""
     from branchguard.engine import load_model
     from branchguard.protocol.crypto import load_key
-    from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, record_dict
-    from branchguard.runtime.sources import dataset_frames, synth_sequence
+    from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
+    from branchguard.runtime.report import RunReport
+    from branchguard.runtime.sources import dataset_frames, open_dataset, synth_sequence
 
     if frames < 1:
         raise BranchguardError(f"--frames must be at least 1, got {frames}")
+    if seed < 0:
+        raise BranchguardError(f"--seed must be 0 or more, got {seed}")
+    if not (math.isfinite(fps) and fps >= 0):
+        raise BranchguardError(f"--fps must be 0 or a positive number, got {fps}")
+    _check_payload(max_payload)
+    _check_threads(threads)
     host, port = _parse_hostport(fog)
+    _resolve(host, port, f"--fog {fog}")
+    dataset = None if source == "synth" else open_dataset(source)
+    if loop and dataset is None:
+        raise BranchguardError("--loop replays a dataset file; --source synth is endless")
     qm = load_model(model)
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
-                     load_key(key_file) if key_file else None, backend)
+                     load_key(key_file) if key_file else None, backend, max_payload=max_payload)
+    cfg.check(qm)
+    report = RunReport(json_out)
+    logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
+                        format="branchguard edge: %(message)s")
+    _limit_threads(threads)
     edge = EdgeRuntime(qm, cfg)
     _limit_threads(threads)
     try:
         edge.connect()
+    except FogRefused as exc:
+        if not exc.transient:
+            report.close(report.summary(edge.stats, 0.0))
+            raise
+        print(f"{exc}; starting on the {on_alarm}", file=sys.stderr)
     except OSError as exc:
-        print(f"fog not reachable at {fog} ({exc}); starting on the fallback", file=sys.stderr)
-    src = synth_sequence(frames, seed) if source == "synth" else dataset_frames(source, frames)
-    records = []
+        print(f"fog not reachable at {fog} ({exc}); starting on the {on_alarm}", file=sys.stderr)
+    src = synth_sequence(frames, seed) if dataset is None else dataset_frames(dataset, frames,
+                                                                               loop)
+    previous = signal.signal(signal.SIGTERM, _raise_stop)
+    t0 = next_frame = time.perf_counter()
     try:
         for image, truth in src:
-            rec = record_dict(edge.step(image, truth))
-            records.append(rec)
+            if fps:  # a camera: the next frame exists only 1/fps after the last one
+                time.sleep(max(0.0, next_frame - time.perf_counter()))
+                next_frame = max(next_frame + 1 / fps, time.perf_counter() - 1 / fps)
+            rec = report.add(edge.step(image, truth))
             if jsonl:
                 print(json.dumps(rec), flush=True)
+    except (_Stop, KeyboardInterrupt):
+        print(f"stopped after {report.frames} frames", file=sys.stderr)
     finally:
+        signal.signal(signal.SIGTERM, previous)
         edge.close()
-    if json_out:
-        with open(json_out, "w") as f:
-            json.dump({"frames": records, "reconnects": edge.reconnects}, f)
+        summary = report.summary(edge.stats, time.perf_counter() - t0)
+        report.close(summary)
     if not jsonl:
-        fog_frames = sum(r["source"] == "fog" for r in records)
-        alarms = sum(r["match"] is False for r in records)
-        print(f"{len(records)} frames: {fog_frames} from the fog, {alarms} mismatches, "
-              f"{edge.reconnects} reconnects")
+        print(f"{summary['frames']} frames: {summary['fog_frames']} from the fog, "
+              f"{summary['mismatches']} mismatches, {summary['declined']} declined, "
+              f"{summary['reconnects']} reconnects")
+    if not summary["fog_usable"]:
+        reasons = ", ".join(f"{n} {why}" for why, n in edge.stats.errors.most_common(3))
+        print(f"error: the fog at {fog} never answered a frame in time ({reasons})",
+              file=sys.stderr)
+        raise typer.Exit(3)

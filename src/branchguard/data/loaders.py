@@ -57,6 +57,21 @@ def _validate(images: np.ndarray, poses: np.ndarray, path: str) -> PoseDataset:
     return PoseDataset(np.ascontiguousarray(images), poses.astype(np.float32))
 
 
+def _meta(text, path: str) -> dict:
+    """The ``meta`` attribute: a JSON object (docs/data.md)."""
+    if isinstance(text, bytes):
+        text = text.decode("utf-8", "replace")
+    try:
+        meta = json.loads(text)
+    except (TypeError, ValueError):
+        raise BranchguardError(f"{path}: the 'meta' attribute is not JSON "
+                               f"({str(text)[:40]!r}...)") from None
+    if not isinstance(meta, dict):
+        raise BranchguardError(f"{path}: the 'meta' attribute must be a JSON object, got "
+                               f"{type(meta).__name__}")
+    return meta
+
+
 def _load_h5(path: str) -> PoseDataset:
     import h5py
 
@@ -67,7 +82,7 @@ def _load_h5(path: str) -> PoseDataset:
                     raise BranchguardError(f"{path}: missing dataset {key!r} "
                                            f"(found: {', '.join(f.keys()) or 'nothing'})")
             ds = _validate(f["images"][()], f["poses"][()], path)
-            ds.meta = json.loads(f.attrs.get("meta", "{}"))
+            ds.meta = _meta(f.attrs.get("meta", "{}"), path)
     except OSError as exc:
         raise BranchguardError(f"{path}: not a readable HDF5 file ({exc})") from None
     return ds
@@ -84,7 +99,7 @@ def _load_npz(path: str) -> PoseDataset:
                                            f"(found: {', '.join(f.files) or 'nothing'})")
             ds = _validate(f["images"], f["poses"], path)
             if "meta" in f.files:
-                ds.meta = json.loads(str(f["meta"]))
+                ds.meta = _meta(str(f["meta"]), path)
     except BranchguardError:
         raise
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:

@@ -15,14 +15,19 @@ from branchguard.protocol.events import (
     Accept,
     Branches,
     Close,
+    Code,
     ConnectionClosed,
+    Decline,
     Error,
     Hello,
+    MessageType,
     ProtocolViolation,
     Refuse,
     Trunk,
 )
+from branchguard.protocol.handshake import Offer, refusal
 
-__all__ = ["DEFAULT_MAX_PAYLOAD", "NEED_DATA", "Accept", "Branches", "Close", "Connection",
-           "ConnectionClosed", "Error", "Hello", "LocalProtocolError", "ProtocolViolation",
-           "Refuse", "Role", "State", "Trunk"]
+__all__ = ["DEFAULT_MAX_PAYLOAD", "NEED_DATA", "Accept", "Branches", "Close", "Code",
+           "Connection", "ConnectionClosed", "Decline", "Error", "Hello", "LocalProtocolError",
+           "MessageType", "Offer", "ProtocolViolation", "Refuse", "Role", "State", "Trunk",
+           "refusal"]

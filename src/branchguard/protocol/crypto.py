@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import string
 
 from branchguard.errors import BranchguardError
 
@@ -47,19 +48,21 @@ class Sealer:
 
 
 def load_key(path: str) -> bytes:
-    """A pre-shared key file: 64 hex characters (32 bytes), whitespace ignored."""
+    """A pre-shared key file: 64 hexadecimal digits (32 bytes), either case; ASCII whitespace
+    anywhere (a trailing newline, spaces between groups) is ignored (docs/protocol.md s. 6)."""
     try:
-        with open(path) as f:
-            text = "".join(f.read().split())
+        with open(path, "rb") as f:
+            raw = f.read(4096)
     except OSError as exc:
         raise BranchguardError(f"{path}: cannot read key file ({exc.strerror})") from None
-    try:
-        key = bytes.fromhex(text)
-    except ValueError:
-        raise BranchguardError(f"{path}: a key file holds 64 hexadecimal characters") from None
-    if len(key) != KEY_BYTES:
-        raise BranchguardError(f"{path}: key is {len(key)} bytes, expected {KEY_BYTES}")
-    return key
+    text = b"".join(raw.split())  # bytes.split() splits on ASCII whitespace only
+    if not text.isascii() or not all(chr(c) in string.hexdigits for c in text):
+        raise BranchguardError(f"{path}: a key file holds 64 hexadecimal digits (0-9, a-f), "
+                               f"found other bytes") from None
+    if len(text) != 2 * KEY_BYTES:
+        raise BranchguardError(f"{path}: key file has {len(text)} hexadecimal digits, "
+                               f"expected {2 * KEY_BYTES} ({KEY_BYTES} bytes)")
+    return bytes.fromhex(text.decode())
 
 
 def write_key(path: str) -> None:

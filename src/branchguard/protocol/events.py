@@ -1,8 +1,37 @@
-"""Protocol events: small frozen dataclasses, one per message type (docs/protocol.md)."""
+"""Protocol events: small frozen dataclasses, one per message type (docs/protocol.md), and the
+message types and refusal/error codes as IntEnums."""
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
+
+
+class MessageType(enum.IntEnum):
+    """The header's type byte (docs/protocol.md section 2)."""
+
+    HELLO = 1
+    ACCEPT = 2
+    REFUSE = 3
+    TRUNK = 4
+    BRANCHES = 5
+    ERROR = 6
+    CLOSE = 7
+    DECLINE = 8
+
+
+class Code(enum.IntEnum):
+    """REFUSE, ERROR and DECLINE codes (docs/protocol.md section 2)."""
+
+    FINGERPRINT_MISMATCH = 1
+    SHAPE_MISMATCH = 2
+    UNSUPPORTED_VERSION = 3
+    AUTH_MISMATCH = 4
+    BUSY = 5
+    MALFORMED = 6
+    AUTH_FAILED = 7
+    SEQUENCE_ERROR = 8
+    INTERNAL = 9
 
 
 @dataclass(frozen=True)
@@ -11,7 +40,7 @@ class Hello:
     branches: int
     trunk_shape: tuple[int, int, int]
     branch_shape: tuple[int, int, int]
-    auth: bool = False
+    auth: int = 0                 # 0 plain, 1 authenticated (a received byte may be anything)
     nonce: bytes = b"\0" * 16
     name: str = ""
 
@@ -40,6 +69,15 @@ class Branches:
     seq: int
     data: bytes                   # N*C*H*W int8 values, branch order
     fog_us: int = 0               # fog compute time, microseconds
+
+
+@dataclass(frozen=True)
+class Decline:
+    """The fog answers TRUNK ``seq`` without branches (e.g. BUSY: it could not compute them
+    before the deadline); the session stays open."""
+
+    seq: int
+    code: int = Code.BUSY
 
 
 @dataclass(frozen=True)
@@ -73,16 +111,5 @@ class _NeedData:
 
 NEED_DATA = _NeedData()
 
-# Refusal / error codes (docs/protocol.md section 2)
-FINGERPRINT_MISMATCH = 1
-SHAPE_MISMATCH = 2
-UNSUPPORTED_VERSION = 3
-AUTH_MISMATCH = 4
-BUSY = 5
-MALFORMED = 6
-AUTH_FAILED = 7
-SEQUENCE_ERROR = 8
-INTERNAL = 9
-
-Event = Hello | Accept | Refuse | Trunk | Branches | Error | Close | ConnectionClosed | \
-    ProtocolViolation
+Event = Hello | Accept | Refuse | Trunk | Branches | Decline | Error | Close | \
+    ConnectionClosed | ProtocolViolation

@@ -3,43 +3,62 @@
 Blocking sockets with deadlines: the reply is read only after the verification branches are
 computed, so the link and the edge's own computation overlap as in the paper's latency model.
 The verified branches are chosen with ``secrets``, so a fog or a man in the middle cannot
-predict them.
+predict them. Nothing the link or the fog does stops the edge: a lost link, a refusal, a
+declined frame or an authentication failure each yields a pose from the fallback (or hover)
+and a reason, and the edge keeps reconnecting with backoff.
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
+import math
 import secrets
 import socket
 import time
-from dataclasses import asdict, dataclass, field
+from collections import Counter
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from branchguard.engine import Engine, IntegerModel
 from branchguard.errors import BranchguardError
 from branchguard.protocol import (
+    DEFAULT_MAX_PAYLOAD,
     NEED_DATA,
     Accept,
     Branches,
     Close,
+    Code,
     Connection,
     ConnectionClosed,
+    Decline,
     Error,
     Hello,
     ProtocolViolation,
     Refuse,
     Role,
+    State,
     Trunk,
 )
 from branchguard.runtime.trust import TrustMonitor, TrustState
 
 ON_ALARM = ("fallback", "hover")
 _rng = secrets.SystemRandom()
+log = logging.getLogger("branchguard.edge")
 
 
 class FogRefused(BranchguardError):
     """The fog refused the handshake; the reason names the difference."""
+
+    def __init__(self, code: int, reason: str):
+        super().__init__(f"fog refused the connection: {reason}")
+        self.code, self.reason = code, reason
+
+    @property
+    def transient(self) -> bool:
+        """Server busy: trying again later may succeed; every other refusal is a mismatch."""
+        return self.code == Code.BUSY
 
 
 @dataclass
@@ -50,11 +69,34 @@ class EdgeConfig:
                                     # trusting the fog blindly: for experiments only)
     deadline_ms: float = 250.0      # reply later than this after sending T = link loss
     on_alarm: str = "fallback"      # fallback (onboard Frontnet) or hover
-    recovery_frames: int = 30       # consecutive verified frames before trust returns
+    recovery_frames: int = 30       # verified frames since the last alarm before trust returns
     key: bytes | None = None        # pre-shared key: authenticated mode
     backend: str = "fast"
     name: str = "edge"
     backoff_s: tuple[float, float] = (0.1, 2.0)  # reconnect backoff: first, max
+    max_payload: int = DEFAULT_MAX_PAYLOAD
+
+    def check(self, model: IntegerModel) -> None:
+        """Every option a user can get wrong, checked before any work starts."""
+        model.check_split()
+        if not 0 <= self.verify <= model.num_branches:
+            raise BranchguardError(f"--verify must be in 1..{model.num_branches} (0 disables "
+                                   f"verification), got {self.verify}")
+        if self.on_alarm not in ON_ALARM:
+            raise BranchguardError(f"--on-alarm must be fallback or hover, got {self.on_alarm!r}")
+        if self.on_alarm == "fallback" and model.fallback is None:
+            raise BranchguardError("--on-alarm fallback needs a model file with a fallback")
+        if not (math.isfinite(self.deadline_ms) and self.deadline_ms > 0):
+            raise BranchguardError(f"--deadline-ms must be a positive number of milliseconds, "
+                                   f"got {self.deadline_ms}")
+        if self.recovery_frames < 1:
+            raise BranchguardError(f"--recovery-frames must be at least 1, got "
+                                   f"{self.recovery_frames}")
+        need = max(int(np.prod(model.trunk.out_shape)),
+                   4 + model.num_branches * int(np.prod(model.branches[0].out_shape)))
+        if need > self.max_payload:
+            raise BranchguardError(f"--max-payload {self.max_payload} is below this model's "
+                                   f"{need}-byte messages")
 
 
 @dataclass
@@ -63,26 +105,31 @@ class FrameRecord:
     t: float                        # seconds since the run started
     state: str
     source: str                     # fog, fallback or hover
-    branches_checked: list[int] = field(default_factory=list)
+    verified: list[int] = field(default_factory=list)  # the branches recomputed and compared
     match: bool | None = None
-    link: bool = False
+    link: bool = False              # a BRANCHES reply arrived before the deadline
     pose: list[float] | None = None
     truth: list[float] | None = None
     ms: dict = field(default_factory=dict)  # trunk, tx, verify, wait, fog, head, fallback, e2e
-    error: str = ""                 # why the link was lost, when it was
+    error: str = ""                 # why there was no usable reply, when there was none
+
+
+@dataclass
+class LinkStats:
+    """What happened to the link over a run (the report's counters)."""
+
+    timely: int = 0                 # BRANCHES before the deadline
+    declined: int = 0               # DECLINE: the fog was too busy for the frame
+    late: int = 0                   # no reply before the deadline
+    reconnects: int = 0             # successful handshakes after the first
+    refusals: Counter = field(default_factory=Counter)   # reason -> count
+    auth_failures: int = 0
+    errors: Counter = field(default_factory=Counter)     # why frames had no fog reply
 
 
 class EdgeRuntime:
-    def __init__(self, model: IntegerModel, cfg: EdgeConfig):
-        if not 0 <= cfg.verify <= model.num_branches:
-            raise BranchguardError(f"--verify must be in 1..{model.num_branches} (0 disables "
-                                   f"verification), got {cfg.verify}")
-        if cfg.on_alarm not in ON_ALARM:
-            raise BranchguardError(f"--on-alarm must be fallback or hover, got {cfg.on_alarm!r}")
-        if cfg.on_alarm == "fallback" and model.fallback is None:
-            raise BranchguardError("--on-alarm fallback needs a model file with a fallback")
-        if cfg.deadline_ms <= 0:
-            raise BranchguardError(f"--deadline-ms must be positive, got {cfg.deadline_ms}")
+    def __init__(self, model: IntegerModel, cfg: EdgeConfig, on_problem=None):
+        cfg.check(model)
         self.model, self.cfg = model, cfg
         self.engine = Engine(model, cfg.backend)
         self.engine.warm_up()
@@ -93,10 +140,23 @@ class EdgeRuntime:
         self.sock: socket.socket | None = None
         self.conn: Connection | None = None
         self.frames = 0
-        self.reconnects = 0
+        self.stats = LinkStats()
+        self._announced: set[str] = set()
+        self._on_problem = on_problem or (lambda msg: log.warning("%s", msg))
+        self._handshakes = 0
         self._backoff = cfg.backoff_s[0]
         self._next_attempt = 0.0
         self._t0 = time.perf_counter()
+
+    @property
+    def reconnects(self) -> int:
+        return self.stats.reconnects
+
+    def _announce(self, key: str, msg: str) -> None:
+        """Say a problem once (per distinct key), loudly: a drone log is read afterwards."""
+        if key not in self._announced:
+            self._announced.add(key)
+            self._on_problem(msg)
 
     # ---- connection --------------------------------------------------------------------
 
@@ -105,45 +165,61 @@ class EdgeRuntime:
         self.close()
         sock = socket.create_connection((self.cfg.host, self.cfg.port), timeout=timeout)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        conn = Connection(Role.EDGE, key=self.cfg.key)
+        conn = Connection(Role.EDGE, self.cfg.max_payload, key=self.cfg.key)
         hello = Hello(bytes.fromhex(self.model.fingerprint), self.model.num_branches,
-                      self.trunk_shape, self.branch_shape, self.cfg.key is not None,
+                      self.trunk_shape, self.branch_shape, int(self.cfg.key is not None),
                       secrets.token_bytes(16), self.cfg.name)
-        sock.sendall(conn.send(hello))
-        ev = self._read_event(sock, conn, time.perf_counter() + timeout)
+        try:
+            sock.sendall(conn.send(hello))
+            ev = self._read_event(sock, conn, time.perf_counter() + timeout)
+        except OSError:
+            sock.close()
+            raise
         if isinstance(ev, Refuse):
             sock.close()
-            raise FogRefused(f"fog refused the connection: {ev.reason}")
+            raise FogRefused(ev.code, ev.reason)
         if not isinstance(ev, Accept):
             sock.close()
             raise OSError(f"handshake failed: {_describe(ev)}")
         self.sock, self.conn = sock, conn
-        self._backoff = self.cfg.backoff_s[0]
+        self._handshakes += 1
+        if self._handshakes > 1:
+            self.stats.reconnects += 1
 
     def close(self) -> None:
         if self.sock is not None:
             with contextlib.suppress(OSError):
-                if self.conn is not None:
+                if self.conn is not None and self.conn.state is State.READY:
                     self.sock.sendall(self.conn.send(Close()))
             self.sock.close()
         self.sock = self.conn = None
+
+    def _schedule_retry(self) -> None:
+        """Wait before the next connection attempt: the backoff with jitter (so edges that
+        lost the same fog do not come back in step), then double it. Only a timely reply
+        resets it, not a handshake: a fog that accepts but cannot answer is not usable."""
+        self._next_attempt = time.perf_counter() + self._backoff * _rng.uniform(0.5, 1.0)
+        self._backoff = min(self._backoff * 2, self.cfg.backoff_s[1])
 
     def _drop(self) -> None:
         if self.sock is not None:
             self.sock.close()
         self.sock = self.conn = None
-        self._next_attempt = time.perf_counter() + self._backoff
+        self._schedule_retry()
 
     def _maybe_reconnect(self) -> None:
-        now = time.perf_counter()
-        if self.sock is not None or now < self._next_attempt:
+        if self.sock is not None or time.perf_counter() < self._next_attempt:
             return
         try:
             self.connect(timeout=min(0.5, self.cfg.deadline_ms / 1000))
-            self.reconnects += 1
+        except FogRefused as exc:
+            self.stats.refusals[exc.reason] += 1
+            self._announce(f"refused:{exc.reason}",
+                           f"the fog at {self.cfg.host}:{self.cfg.port} refused this edge: "
+                           f"{exc.reason}; flying on the {self.cfg.on_alarm} and retrying")
+            self._schedule_retry()
         except OSError:
-            self._backoff = min(self._backoff * 2, self.cfg.backoff_s[1])
-            self._next_attempt = time.perf_counter() + self._backoff
+            self._schedule_retry()
 
     @staticmethod
     def _read_event(sock: socket.socket, conn: Connection, deadline: float):
@@ -173,11 +249,13 @@ class EdgeRuntime:
         link, match, checked, fog_branches, error = False, None, [], None, "no connection"
         if self.sock is not None:
             try:
-                link, match, checked, fog_branches, error = self._exchange(t, ms)
+                link, match, checked, fog_branches, error, keep = self._exchange(t, ms)
             except OSError as exc:
-                link, error = False, f"socket: {exc}"
-            if not link:
+                link, error, keep = False, f"socket: {exc}", False
+            if not keep:
                 self._drop()
+        if not link:
+            self.stats.errors[error.split(":")[0]] += 1
         state = self.monitor.update(link, match)
         pose, source = None, self.cfg.on_alarm
         t_out = time.perf_counter()
@@ -196,6 +274,7 @@ class EdgeRuntime:
                            "" if link else error)
 
     def _exchange(self, t: np.ndarray, ms: dict):
+        """(link, match, verified branches, fog branches, error, keep the session)."""
         conn, sock = self.conn, self.sock
         t_send = time.perf_counter()
         deadline = t_send + self.cfg.deadline_ms / 1000
@@ -212,11 +291,19 @@ class EdgeRuntime:
         t_wait = time.perf_counter()
         ev = self._read_event(sock, conn, deadline)
         ms["wait"] = _ms(t_wait)
+        if isinstance(ev, Decline):
+            self.stats.declined += 1
+            why = "server busy" if ev.code == Code.BUSY else f"code {ev.code}"
+            return False, None, checked, None, f"declined: the fog declined the frame ({why})", \
+                True
         if not isinstance(ev, Branches):
+            self._classify_failure(ev)
             if isinstance(ev, ProtocolViolation):
                 with contextlib.suppress(OSError):
                     sock.sendall(conn.send(Error(ev.code, ev.reason)))
-            return False, None, checked, None, _describe(ev)
+            return False, None, checked, None, _describe(ev), False
+        self.stats.timely += 1
+        self._backoff = self.cfg.backoff_s[0]
         ms["fog"] = ev.fog_us / 1000
         n = self.branch_bytes
         # None when nothing was checked (verify = 0): an unverified reply is no evidence
@@ -224,7 +311,20 @@ class EdgeRuntime:
             else None
         branches = np.frombuffer(ev.data, np.int8).reshape(self.model.num_branches,
                                                            *self.branch_shape)
-        return True, match, checked, branches, ""
+        return True, match, checked, branches, "", True
+
+    def _classify_failure(self, ev) -> None:
+        if ev is None:
+            self.stats.late += 1
+        auth_code = getattr(ev, "code", None) == Code.AUTH_FAILED
+        if isinstance(ev, Error) and auth_code:
+            self.stats.auth_failures += 1
+            self._announce("auth", "authentication fails: the fog cannot open this edge's "
+                                   "sealed messages (do edge and fog use the same --key-file?)")
+        elif isinstance(ev, ProtocolViolation) and auth_code:
+            self.stats.auth_failures += 1
+            self._announce("auth", "authentication fails: the fog's replies do not open with "
+                                   "this edge's key (do edge and fog use the same --key-file?)")
 
 
 def _ms(t0: float) -> float:
@@ -233,15 +333,13 @@ def _ms(t0: float) -> float:
 
 def _describe(ev) -> str:
     if ev is None:
-        return "no reply before the deadline"
+        return "late: no reply before the deadline"
     if isinstance(ev, ProtocolViolation):
         return f"protocol: {ev.reason}"
     if isinstance(ev, Error):
         return f"fog error: {ev.reason}"
+    if isinstance(ev, Close):
+        return "closed: the fog closed the session"
     if isinstance(ev, ConnectionClosed):
-        return "the fog closed the connection"
-    return f"unexpected {type(ev).__name__}"
-
-
-def record_dict(r: FrameRecord) -> dict:
-    return asdict(r)
+        return "closed: the fog closed the connection"
+    return f"unexpected: {type(ev).__name__}"

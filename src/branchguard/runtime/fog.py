@@ -1,8 +1,13 @@
-"""The fog server: asyncio, many edges at once, branch computation micro-batched across edges.
+"""The fog server: asyncio, many edges at once, branch computation micro-batched across edges
+and shed so that every frame it computes can still be answered in time.
 
-Each connection runs the sans-IO protocol; TRUNK tensors from all connections go into one
-queue, and a batcher runs every tensor waiting there as one batch of the grouped
-all-branches computation in a worker thread, so the event loop stays responsive.
+Each connection runs the sans-IO protocol. TRUNK tensors from all sessions go into one
+queue in arrival order; a scheduler computes them in batches in a worker thread and
+predicts, from the measured cost of a batch, when each queued frame would be answered. A
+frame that could not be answered within ``budget_ms`` of its arrival is declined at once
+(DECLINE, server busy) instead of being computed for an edge that has stopped waiting; when
+several frames compete, the one whose session was served most in the last second goes, so
+an overloaded fog shares its capacity fairly. Work for closed connections is dropped.
 """
 
 from __future__ import annotations
@@ -11,211 +16,397 @@ import asyncio
 import concurrent.futures
 import contextlib
 import logging
+import math
 import secrets
 import signal
+import socket
 import time
-from dataclasses import dataclass
+from collections import deque
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from branchguard.engine import Engine, IntegerModel
+from branchguard.errors import BranchguardError
 from branchguard.protocol import (
+    DEFAULT_MAX_PAYLOAD,
     NEED_DATA,
     Accept,
     Branches,
     Close,
+    Code,
     Connection,
     ConnectionClosed,
+    Decline,
     Error,
     Hello,
+    LocalProtocolError,
+    Offer,
     ProtocolViolation,
     Refuse,
     Role,
+    State,
     Trunk,
+    refusal,
 )
-from branchguard.protocol import events as codes
 
 log = logging.getLogger("branchguard.fog")
+FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
 
 
 @dataclass(frozen=True)
-class Tamper:
-    """Fault injection: alter branch ``branch`` (-1: a random branch per reply) of every reply
-    whose seq is in [from_frame, to_frame) (to_frame 0: forever), flipping every value's LSB."""
+class Raw:
+    """A reply hook's answer: write these bytes instead of the BRANCHES message."""
 
-    branch: int = -1
-    from_frame: int = 1
-    to_frame: int = 0
-
-    def active(self, seq: int) -> bool:
-        return seq >= self.from_frame and (self.to_frame == 0 or seq < self.to_frame)
-
-    def apply(self, data: bytes, n: int, seq: int) -> bytes:
-        if not self.active(seq):
-            return data
-        k = self.branch if self.branch >= 0 else secrets.randbelow(n)
-        out = np.frombuffer(data, np.uint8).reshape(n, -1).copy()
-        out[k] ^= 1
-        return out.tobytes()
+    data: bytes
 
 
-class Batcher:
-    """Collects (trunk tensor, future) pairs and computes all branches batch by batch."""
+class Drop:
+    """A reply hook's answer: send nothing for this frame (the edge's deadline expires)."""
 
-    def __init__(self, engine: Engine, max_batch: int = 16):
-        self.engine, self.max_batch = engine, max_batch
-        self.queue: asyncio.Queue = asyncio.Queue()
+
+DROP = Drop()
+ReplyHook = Callable[[int, bytes, int], Awaitable["bytes | Raw | Drop"]]
+"""``await hook(seq, branch bytes, N)``: the bytes to send instead (fault injection and the
+attack suite plug in here; the runtime knows nothing about them)."""
+
+
+@dataclass
+class FogConfig:
+    backend: str = "fast"
+    key: bytes | None = None        # pre-shared key: authenticated mode only
+    max_batch: int = 16             # most frames computed in one batch
+    max_payload: int = DEFAULT_MAX_PAYLOAD
+    budget_ms: float = 200.0        # a frame not answerable within this of arrival: DECLINE
+    max_sessions: int = 64          # further HELLOs are refused with code 5 (server busy)
+
+
+def listen(host: str, port: int) -> socket.socket:
+    """A listening TCP socket, or a BranchguardError that names why there is none."""
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM,
+                                   flags=socket.AI_PASSIVE)
+    except (socket.gaierror, UnicodeError) as exc:
+        raise BranchguardError(f"--host {host!r}: cannot resolve this address ({exc})") from None
+    family, _, _, _, addr = infos[0]
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind(addr)
+        sock.listen(128)
+    except OSError as exc:
+        sock.close()
+        import errno
+
+        if exc.errno == errno.EADDRINUSE:
+            why = "the port is already in use (another fog?); pick another --port or 0"
+        elif exc.errno == errno.EADDRNOTAVAIL:
+            why = "the address is not on this machine"
+        else:
+            why = exc.strerror or str(exc)
+        raise BranchguardError(f"cannot listen on {host}:{port}: {why}") from None
+    sock.setblocking(False)
+    return sock
+
+
+class CostModel:
+    """Predicted seconds to compute all branches of a batch of ``b`` frames,
+    ``k * (a + c * b)``: ``a`` and ``c`` are timed at start-up, ``k`` (an average of measured
+    over predicted time) follows the machine's load as batches are computed."""
+
+    def __init__(self, a: float, c: float, alpha: float = 0.25):
+        self.a, self.c, self.alpha, self.k = a, c, alpha, 1.0
+
+    @classmethod
+    def measure(cls, engine: Engine, trunk_shape: tuple, max_batch: int) -> CostModel:
+        m = max(2, min(max_batch, 8))
+        x = np.zeros((m, *trunk_shape), np.int8)
+
+        def timed(b: int) -> float:
+            runs = []
+            for _ in range(3):
+                t0 = time.perf_counter()
+                engine.branches(x[:b])
+                runs.append(time.perf_counter() - t0)
+            return sorted(runs)[1]
+        t1, tm = timed(1), timed(m)
+        c = max((tm - t1) / (m - 1), 1e-5)
+        return cls(max(t1 - c, 0.0), c)
+
+    def predict(self, b: int) -> float:
+        return self.k * (self.a + self.c * b)
+
+    def observe(self, b: int, seconds: float) -> None:
+        ratio = min(max(seconds / (self.a + self.c * b), 0.1), 20.0)
+        self.k += self.alpha * (ratio - self.k)
+
+
+@dataclass(eq=False)
+class Job:
+    session: Session
+    seq: int
+    tensor: np.ndarray
+    deadline: float                 # monotonic seconds: answer by then or decline
+    slot: list = field(default_factory=list)
+
+
+class Session:
+    """One accepted edge: its protocol connection, and its replies written in seq order
+    (a frame declined at once waits behind an earlier frame still being computed)."""
+
+    def __init__(self, server: FogServer, conn: Connection, writer: asyncio.StreamWriter,
+                 peer: str, name: str):
+        self.server, self.conn, self.writer, self.peer, self.name = (server, conn, writer,
+                                                                     peer, name)
+        self.slots: deque[list] = deque()       # [seq, result or None]
+        self.outbox: asyncio.Queue = asyncio.Queue()
+        self.closed = False
+        self.served = self.declined = 0
+        self._credit, self._credit_t = 0.0, time.monotonic()
+        self.sender = asyncio.create_task(self._send_loop())
+
+    def credit(self, now: float) -> float:
+        """Frames served recently (exponentially forgotten): who has had the most."""
+        return self._credit * math.exp(-(now - self._credit_t) / FAIRNESS_WINDOW_S)
+
+    def open_slot(self, seq: int) -> list:
+        slot = [seq, None]
+        self.slots.append(slot)
+        return slot
+
+    def fill(self, slot: list, result) -> None:
+        if self.closed:
+            return
+        slot[1] = result
+        if isinstance(result, Decline):
+            self.declined += 1
+        else:
+            now = time.monotonic()
+            self._credit, self._credit_t = self.credit(now) + 1.0, now
+            self.served += 1
+        while self.slots and self.slots[0][1] is not None:
+            self.outbox.put_nowait(self.slots.popleft())
+
+    async def _send_loop(self) -> None:
+        hook, n = self.server.reply_hook, self.server.model.num_branches
+        with contextlib.suppress(asyncio.CancelledError, ConnectionError, LocalProtocolError):
+            while True:
+                seq, result = await self.outbox.get()
+                if self.closed or self.conn.state is not State.READY:
+                    return
+                if isinstance(result, Decline):
+                    self.writer.write(self.conn.send(result))
+                    continue
+                data, us = result
+                out = data if hook is None else await hook(seq, data, n)
+                if self.closed or self.conn.state is not State.READY:
+                    return
+                if isinstance(out, Drop):
+                    self.conn.skip(seq)
+                elif isinstance(out, Raw):
+                    self.conn.skip(seq)
+                    self.writer.write(out.data)
+                else:
+                    self.writer.write(self.conn.send(Branches(seq, out, us)))
+
+    def close(self) -> None:
+        self.closed = True
+        self.sender.cancel()
+
+
+class Scheduler:
+    """Frames of all sessions in arrival order (equal budgets make that deadline order),
+    computed in batches by one worker thread. Invariant after every change: by the cost
+    model, every queued frame is answered before its deadline."""
+
+    def __init__(self, engine: Engine, cost: CostModel, max_batch: int):
+        self.engine, self.cost, self.max_batch = engine, cost, max_batch
+        self.queue: list[Job] = []
+        self.busy_until: float | None = None   # predicted end of the running batch
+        self.wake = asyncio.Event()
         self.pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-branches")
-        self.batches = self.items = 0
+        self.batches = self.computed = self.declined = self.dropped = 0
 
-    async def compute(self, t: np.ndarray) -> tuple[np.ndarray, int]:
-        fut = asyncio.get_running_loop().create_future()
-        await self.queue.put((t, fut))
-        return await fut
+    def submit(self, job: Job) -> None:
+        self.queue.append(job)
+        self._shed(time.monotonic())
+        self.wake.set()
+
+    def forget(self, session: Session) -> None:
+        """Drop the queued frames of a session that has closed."""
+        before = len(self.queue)
+        self.queue = [j for j in self.queue if j.session is not session]
+        self.dropped += before - len(self.queue)
+
+    def _fit(self, start: float, i: int) -> int:
+        """The largest batch from queue[i] that finishes by queue[i]'s deadline (at least 1)."""
+        b = min(self.max_batch, len(self.queue) - i)
+        while b > 1 and start + self.cost.predict(b) > self.queue[i].deadline:
+            b -= 1
+        return b
+
+    def _first_late(self, now: float) -> int | None:
+        """Index of the first queued frame the batch plan answers after its deadline."""
+        t = max(now, self.busy_until or now)
+        i = 0
+        while i < len(self.queue):
+            b = self._fit(t, i)
+            t += self.cost.predict(b)
+            for j in range(i, i + b):
+                if t > self.queue[j].deadline:
+                    return j
+            i += b
+        return None
+
+    def _shed(self, now: float) -> None:
+        while (late := self._first_late(now)) is not None:
+            # of the frames up to the late one, decline the one whose session was served
+            # most recently; ties: the newest
+            victim = max(range(late + 1), key=lambda j: (self.queue[j].session.credit(now), j))
+            job = self.queue.pop(victim)
+            self.declined += 1
+            job.session.fill(job.slot, Decline(job.seq, Code.BUSY))
+
+    def _compute(self, x: np.ndarray) -> tuple[np.ndarray, float]:
+        t0 = time.perf_counter()
+        out = self.engine.branches(x)
+        return out, time.perf_counter() - t0
 
     async def run(self) -> None:
         loop = asyncio.get_running_loop()
         while True:
-            items = [await self.queue.get()]
-            while len(items) < self.max_batch and not self.queue.empty():
-                items.append(self.queue.get_nowait())
-            x = np.stack([t for t, _ in items])
-            t0 = time.perf_counter()
-            try:
-                out = await loop.run_in_executor(self.pool, self.engine.branches, x)
-            except Exception as exc:  # an engine bug must not kill the server
-                for _, fut in items:
-                    if not fut.done():
-                        fut.set_exception(exc)
+            while not self.queue:
+                self.wake.clear()
+                await self.wake.wait()
+            now = time.monotonic()
+            self._shed(now)
+            if not self.queue:
                 continue
-            us = int(1e6 * (time.perf_counter() - t0))
-            self.batches, self.items = self.batches + 1, self.items + len(items)
-            for i, (_, fut) in enumerate(items):
-                if not fut.done():
-                    fut.set_result((out[i], us))
+            b = self._fit(now, 0)
+            batch, self.queue = self.queue[:b], self.queue[b:]
+            self.busy_until = now + self.cost.predict(b)
+            try:
+                out, seconds = await loop.run_in_executor(
+                    self.pool, self._compute, np.stack([j.tensor for j in batch]))
+            except Exception:  # an engine bug must not kill the server: decline the frames
+                log.exception("computing a batch of %d frames failed", b)
+                for j in batch:
+                    j.session.fill(j.slot, Decline(j.seq, Code.INTERNAL))
+                continue
+            finally:
+                self.busy_until = None
+            self.cost.observe(b, seconds)
+            self.batches, self.computed = self.batches + 1, self.computed + b
+            us = int(1e6 * seconds)
+            for j, o in zip(batch, out, strict=True):
+                j.session.fill(j.slot, (o.tobytes(), us))
 
 
 class FogServer:
-    def __init__(self, model: IntegerModel, backend: str = "fast", key: bytes | None = None,
-                 tamper: Tamper | None = None, max_batch: int = 16,
-                 max_payload: int = 1 << 20, malicious=None):
-        self.model, self.key, self.tamper = model, key, tamper
-        self.malicious = malicious  # attacks.transforms.AttackConfig: a compromised fog
-        self._targeted = None
-        if malicious is not None and malicious.mode == "targeted":
-            from branchguard.attacks.transforms import Targeted
-
-            self._targeted = Targeted(model, malicious.target_x)
-        self.engine = Engine(model, backend)
+    def __init__(self, model: IntegerModel, cfg: FogConfig | None = None,
+                 reply_hook: ReplyHook | None = None):
+        model.check_split()
+        self.model, self.cfg = model, cfg or FogConfig()
+        self.reply_hook = reply_hook
+        self.engine = Engine(model, self.cfg.backend)
         self.engine.warm_up()
-        self.max_batch, self.max_payload = max_batch, max_payload
-        self.fingerprint = bytes.fromhex(model.fingerprint)
         self.trunk_shape = tuple(model.trunk.out_shape)
-        self.branch_shape = tuple(model.branches[0].out_shape)
-        self.connections = 0
-        self._server: asyncio.base_events.Server | None = None
+        self.cost = CostModel.measure(self.engine, self.trunk_shape, self.cfg.max_batch)
+        self.offer = Offer.for_model(model, self.cfg.key is not None, self.cfg.max_payload)
+        self.sessions: set[Session] = set()
+        self.connections = self.refused_busy = 0
+        self._handlers: set[asyncio.Task] = set()
+        self._writers: set[asyncio.StreamWriter] = set()
+        self._stopping = False
 
     def check_hello(self, h: Hello) -> Refuse | None:
-        """A refusal naming the difference, or None to accept."""
-        if h.fingerprint != self.fingerprint:
-            return Refuse(codes.FINGERPRINT_MISMATCH,
-                          f"model fingerprint mismatch: edge has {h.fingerprint.hex()[:16]}..., "
-                          f"fog serves {self.model.fingerprint[:16]}...")
-        if h.branches != self.model.num_branches or tuple(h.trunk_shape) != self.trunk_shape or \
-                tuple(h.branch_shape) != self.branch_shape:
-            return Refuse(codes.SHAPE_MISMATCH,
-                          f"shape mismatch: edge N={h.branches} T={h.trunk_shape} "
-                          f"B={h.branch_shape}, fog N={self.model.num_branches} "
-                          f"T={self.trunk_shape} B={self.branch_shape}")
-        if h.auth and self.key is None:
-            return Refuse(codes.AUTH_MISMATCH, "edge asks for authenticated mode; this fog has "
-                                               "no key (--key-file)")
-        if not h.auth and self.key is not None:
-            return Refuse(codes.AUTH_MISMATCH, "this fog requires authenticated mode; start the "
-                                               "edge with --key-file")
-        return None
+        """A refusal naming every difference, or server busy, or None to accept."""
+        refuse = refusal(h, self.offer)
+        if refuse is None and len(self.sessions) >= self.cfg.max_sessions:
+            self.refused_busy += 1
+            return Refuse(Code.BUSY, f"server busy: {len(self.sessions)} sessions open, the "
+                                     f"most this fog serves (--max-sessions)")
+        return refuse
 
     async def handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+        self._handlers.add(asyncio.current_task())
+        self._writers.add(writer)
+        try:
+            await self._handle(reader, writer)
+        except asyncio.CancelledError:  # shutdown; end quietly (see serve())
+            pass
+        finally:
+            self._handlers.discard(asyncio.current_task())
+            self._writers.discard(writer)
+            writer.close()
+
+    async def _handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         host, port = writer.get_extra_info("peername")[:2]
         peer = f"{host}:{port}"
-        conn = Connection(Role.FOG, self.max_payload, self.key)
+        conn = Connection(Role.FOG, self.cfg.max_payload, self.cfg.key)
         self.connections += 1
-        frames = 0
+        session: Session | None = None
+        budget = self.cfg.budget_ms / 1000
+        high_water = 4 * (conn.max_payload + 64)
         log.info("edge %s connected", peer)
         try:
             while True:
                 data = await reader.read(1 << 16)
                 conn.receive_data(data)
                 while (ev := conn.next_event()) is not NEED_DATA:
-                    if isinstance(ev, Hello):
-                        refusal = self.check_hello(ev)
-                        if refusal:
-                            writer.write(conn.send(refusal))
-                            log.info("edge %s refused: %s", peer, refusal.reason)
+                    if isinstance(ev, Trunk):
+                        t = np.frombuffer(ev.data, np.int8).reshape(self.trunk_shape)
+                        self.scheduler.submit(Job(session, ev.seq, t, time.monotonic() + budget,
+                                                  session.open_slot(ev.seq)))
+                    elif isinstance(ev, Hello):
+                        if self._stopping:
                             return
-                        writer.write(conn.send(Accept(self.fingerprint, self.model.num_branches,
+                        refuse = self.check_hello(ev)
+                        if refuse:
+                            writer.write(conn.send(refuse))
+                            log.info("edge %s refused: %s", peer, refuse.reason)
+                            return
+                        writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
                                                       secrets.token_bytes(16))))
+                        session = Session(self, conn, writer, peer, ev.name)
+                        self.sessions.add(session)
                         log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
                                  "authenticated" if ev.auth else "plain")
-                    elif isinstance(ev, Trunk):
-                        t = np.frombuffer(ev.data, np.int8).reshape(self.trunk_shape)
-                        out, us = await self.batcher.compute(t)
-                        reply = out.tobytes()
-                        if self.tamper is not None:
-                            reply = self.tamper.apply(reply, self.model.num_branches, ev.seq)
-                        if self.malicious is not None:
-                            wire = await self._malicious_reply(conn, ev.seq, reply, us)
-                            if wire is None:
-                                continue
-                            writer.write(wire)
-                        else:
-                            writer.write(conn.send(Branches(ev.seq, reply, us)))
-                        frames += 1
                     elif isinstance(ev, ProtocolViolation):
                         writer.write(conn.send(Error(ev.code, ev.reason)))
                         log.warning("edge %s protocol error: %s", peer, ev.reason)
                         return
                     elif isinstance(ev, (Close, ConnectionClosed, Error)):
                         why = f": {ev.reason}" if isinstance(ev, Error) else ""
-                        log.info("edge %s closed after %d frames%s", peer, frames, why)
+                        log.info("edge %s closed after %d frames%s", peer,
+                                 session.served if session else 0, why)
                         return
-                await writer.drain()
                 if not data:
                     return
-        except (ConnectionError, asyncio.IncompleteReadError) as exc:
-            log.info("edge %s dropped after %d frames (%s)", peer, frames, type(exc).__name__)
+                if writer.transport.get_write_buffer_size() > high_water:
+                    await writer.drain()  # an edge that does not read its replies: wait
+        except (ConnectionError, OSError) as exc:
+            log.info("edge %s dropped after %d frames (%s)", peer,
+                     session.served if session else 0, type(exc).__name__)
         finally:
-            writer.close()
+            if session is not None:
+                session.close()
+                self.sessions.discard(session)
+                self.scheduler.forget(session)
 
-    async def _malicious_reply(self, conn: Connection, seq: int, reply: bytes,
-                               us: int) -> bytes | None:
-        """A compromised fog: it holds the key, so only verification can catch it."""
-        from branchguard.attacks.transforms import transform_reply
-
-        cfg = self.malicious
-        if not cfg.active(seq):
-            cfg.history.append((seq, reply))
-            return conn.send(Branches(seq, reply, us))
-        if cfg.mode == "delay":
-            await asyncio.sleep((cfg.delay_ms + cfg.rng.uniform(0, cfg.jitter_ms)) / 1000)
-        elif cfg.mode == "drop" and cfg.rng.random() < cfg.drop_fraction:
-            conn.unanswered.popleft()  # never answer: the edge's deadline expires
-            return None
-        elif cfg.mode == "garbage":
-            conn.unanswered.popleft()
-            return b"XX" + bytes(30)
-        else:  # "reorder" from a fog means answering with the previous frame's branches
-            reply = transform_reply(cfg, seq, reply, self.model.num_branches, self._targeted)
-        return conn.send(Branches(seq, reply, us))
-
-    async def serve(self, host: str, port: int, ready=None) -> None:
-        """Serve until SIGINT/SIGTERM (or cancellation); ``ready(port)`` is called once bound."""
-        self.batcher = Batcher(self.engine, self.max_batch)
-        batch_task = asyncio.create_task(self.batcher.run())
-        self._server = await asyncio.start_server(self.handle, host, port)
-        bound = self._server.sockets[0].getsockname()[1]
-        log.info("fog listening on %s:%d, model %s, %d branches", host, bound,
-                 self.model.fingerprint[:16], self.model.num_branches)
+    async def serve(self, sock: socket.socket, ready: Callable[[int], None] | None = None) -> None:
+        """Serve on the listening ``sock`` until SIGINT/SIGTERM (or cancellation); ``ready``
+        is called with the port once serving. Stopping closes the listener, sends CLOSE to
+        every open session and ends without a traceback."""
+        self.scheduler = Scheduler(self.engine, self.cost, self.cfg.max_batch)
+        batch_task = asyncio.create_task(self.scheduler.run())
+        server = await asyncio.start_server(self.handle, sock=sock)
+        host, bound = sock.getsockname()[:2]
+        log.info("fog listening on %s:%d, model %s, %d branches, backend %s, budget %.0f ms "
+                 "(a batch of 1 takes %.1f ms, each further frame %.1f ms)", host, bound,
+                 self.model.fingerprint[:16], self.model.num_branches, self.cfg.backend,
+                 self.cfg.budget_ms, 1000 * self.cost.predict(1), 1000 * self.cost.c)
         if ready:
             ready(bound)
         stop = asyncio.Event()
@@ -226,9 +417,30 @@ class FogServer:
         try:
             await stop.wait()
         finally:
-            self._server.close()
-            await self._server.wait_closed()
-            batch_task.cancel()
-            self.batcher.pool.shutdown(wait=False)
-            log.info("fog stopped: %d connections, %d frames in %d batches", self.connections,
-                     self.batcher.items, self.batcher.batches)
+            await self._shutdown(server, batch_task)
+
+    async def _shutdown(self, server: asyncio.base_events.Server, batch_task: asyncio.Task) -> None:
+        self._stopping = True
+        server.close()
+        closed = 0
+        for s in list(self.sessions):
+            with contextlib.suppress(LocalProtocolError, ConnectionError, RuntimeError):
+                if s.conn.state is State.READY:
+                    s.writer.write(s.conn.send(Close(0)))
+                    closed += 1
+            s.close()
+        for w in list(self._writers):
+            w.close()  # the handlers see the end of stream and return
+        if self._handlers:
+            await asyncio.wait(list(self._handlers), timeout=2.0)
+        for t in list(self._handlers):
+            t.cancel()
+        batch_task.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await batch_task
+        self.scheduler.pool.shutdown(wait=False, cancel_futures=True)
+        sc = self.scheduler
+        log.info("fog stopped: %d connections (%d sessions closed with CLOSE, %d refused busy), "
+                 "%d frames computed in %d batches, %d declined (busy), %d dropped (edge gone)",
+                 self.connections, closed, self.refused_busy, sc.computed, sc.batches,
+                 sc.declined, sc.dropped)

@@ -54,9 +54,22 @@ def synth_sequence(frames: int, seed: int = 0, fps: float = 15.0) -> Iterator[tu
         world.close()
 
 
-def dataset_frames(path: str, frames: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+def open_dataset(path: str):
+    """Load a dataset file for ``dataset_frames`` (errors name the problem before any work)."""
     from branchguard.data.loaders import load_dataset
 
     ds = load_dataset(path)
-    for k in range(min(frames, len(ds))):
-        yield ds.images[k], ds.poses[k]
+    if len(ds) == 0:
+        from branchguard.errors import BranchguardError
+
+        raise BranchguardError(f"{path}: the dataset holds no frames")
+    return ds
+
+
+def dataset_frames(ds, frames: int, loop: bool = False) -> Iterator[tuple[np.ndarray,
+                                                                           np.ndarray]]:
+    """The dataset's frames in order, ``frames`` of them at most; with ``loop`` it starts
+    again from the first frame when it runs out."""
+    count = frames if loop else min(frames, len(ds))
+    for k in range(count):
+        yield ds.images[k % len(ds)], ds.poses[k % len(ds)]

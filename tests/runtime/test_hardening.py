@@ -1,0 +1,321 @@
+"""Hardening: no collapse under load, an edge that never stops flying, clean errors.
+
+Every case as a user meets it: real fog and edge processes, real sockets on 127.0.0.1.
+"""
+
+import json
+import re
+import socket
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from branchguard.engine import load_model
+from branchguard.protocol import (
+    NEED_DATA,
+    Branches,
+    Close,
+    Connection,
+    Decline,
+    Hello,
+    Role,
+    Trunk,
+)
+from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
+
+
+def cli(*args, timeout=120):
+    return subprocess.run([sys.executable, "-m", "branchguard", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def cli_bg(*args):
+    return subprocess.Popen([sys.executable, "-m", "branchguard", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+class RawEdge:
+    """A protocol client that computes nothing: it sends zero trunk tensors."""
+
+    def __init__(self, port: int, model, name: str = "raw"):
+        self.conn = Connection(Role.EDGE)
+        self.sock = socket.create_connection(("127.0.0.1", port), timeout=10)
+        self.t = bytes(int(np.prod(model.trunk.out_shape)))
+        self.sock.sendall(self.conn.send(Hello(
+            bytes.fromhex(model.fingerprint), model.num_branches, tuple(model.trunk.out_shape),
+            tuple(model.branches[0].out_shape), 0, bytes(16), name)))
+        self.accepted = self.next()
+
+    def send_trunk(self) -> int:
+        seq = self.conn.next_trunk_seq
+        self.sock.sendall(self.conn.send(Trunk(seq, self.t)))
+        return seq
+
+    def next(self):
+        while (ev := self.conn.next_event()) is NEED_DATA:
+            self.conn.receive_data(self.sock.recv(1 << 16))
+        return ev
+
+
+def stop_counts(log: str) -> dict:
+    m = re.search(r"(\d+) frames computed in \d+ batches, (\d+) declined \(busy\), (\d+) "
+                  r"dropped", log)
+    assert m, log
+    return dict(zip(("computed", "declined", "dropped"), map(int, m.groups()), strict=True))
+
+
+@pytest.mark.slow
+def test_overloaded_fog_declines_instead_of_queueing_and_recovers_at_once(
+        int_model, model_file, start_fog):
+    """16 edges keeping 4 frames each in flight, ~20x what a NumPy fog computes within its
+    200 ms budget: every reply still comes in time (the rest are declined at once), and a
+    fresh edge is served within a second of the load stopping."""
+    fog = start_fog(model_file, "--backend", "fast", "--budget-ms", "200")
+    stop, lock = threading.Event(), threading.Lock()
+    latencies, declined = [], []
+
+    def load(k: int) -> None:
+        e = RawEdge(fog.port, int_model, f"load-{k}")
+        sent = {e.send_trunk(): time.monotonic() for _ in range(4)}
+        while not stop.is_set():
+            ev = e.next()
+            waited = time.monotonic() - sent.pop(ev.seq)
+            with lock:
+                (latencies if isinstance(ev, Branches) else declined).append(waited)
+            sent[e.send_trunk()] = time.monotonic()
+        e.sock.close()
+
+    with ThreadPoolExecutor(16) as pool:
+        futures = [pool.submit(load, k) for k in range(16)]
+        time.sleep(4.0)
+        stop.set()
+        for f in futures:
+            f.result(timeout=30)
+    assert declined and latencies
+    assert max(latencies) < 1.0, sorted(latencies)[-5:]  # the old fog queued: seconds
+    t0 = time.monotonic()
+    edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=1000))
+    edge.connect()
+    rec = edge.step(np.zeros((96, 160), np.uint8))
+    assert rec.source == "fog" and time.monotonic() - t0 < 1.0
+    edge.close()
+
+
+def test_work_for_closed_connections_is_dropped(int_model, model_file, start_fog):
+    fog = start_fog(model_file, "--backend", "fast", "--budget-ms", "5000")
+    for k in range(10):  # 80 frames (2 s of computing), every edge gone at once
+        e = RawEdge(fog.port, int_model, f"gone-{k}")
+        for _ in range(8):
+            e.send_trunk()
+        e.sock.close()
+    time.sleep(1.0)
+    fog.stop()
+    counts = stop_counts(fog.text())
+    assert counts["dropped"] >= 40 and counts["computed"] <= 40, counts
+
+
+def test_sigterm_on_a_loaded_fog_closes_every_session_cleanly(int_model, model_file, start_fog):
+    fog = start_fog(model_file, "--backend", "fast", "--budget-ms", "5000")
+    edges = [RawEdge(fog.port, int_model, f"e{k}") for k in range(16)]
+    for e in edges:
+        for _ in range(8):
+            e.send_trunk()
+    time.sleep(0.3)
+    fog.proc.terminate()
+    assert fog.proc.wait(15) == 0
+    log = fog.text()
+    assert "Traceback" not in log and "Error" not in log, log
+    assert "16 sessions closed with CLOSE" in log, log
+    for e in edges:  # each edge reads what was answered, then the fog's CLOSE
+        while isinstance(ev := e.next(), (Branches, Decline)):
+            pass
+        assert isinstance(ev, Close), ev
+
+
+def test_max_sessions_refuses_busy_and_the_edge_flies_on(int_model, model_file, start_fog):
+    fog = start_fog(model_file, "--backend", "fast", "--max-sessions", "1")
+    first = RawEdge(fog.port, int_model)
+    edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=500,
+                                             backoff_s=(0.05, 0.1)))
+    rec = edge.step(np.zeros((96, 160), np.uint8))  # connects on the way: refused, busy
+    assert rec.source == "fallback" and rec.pose is not None
+    assert any("server busy" in r for r in edge.stats.refusals)
+    first.sock.close()
+    for _ in range(100):  # bounded: the edge retries with backoff and is served
+        time.sleep(0.02)
+        if edge.step(np.zeros((96, 160), np.uint8)).source == "fog":
+            break
+    assert edge.stats.timely >= 1
+    edge.close()
+
+
+def test_backoff_grows_through_accepted_but_useless_sessions(tiny_model_file, start_fog):
+    """A fog that accepts but never answers: the edge's backoff doubles on every lost frame
+    (a handshake does not reset it; only a timely reply does), with jitter."""
+    model = load_model(str(tiny_model_file()))
+    fog = start_fog(tiny_model_file(), "--malicious", "drop")
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=30,
+                                         backoff_s=(0.02, 0.64)))
+    edge.connect()
+    t_end = time.monotonic() + 2.5
+    while time.monotonic() < t_end:
+        edge.step(np.zeros((96, 160), np.uint8))
+        time.sleep(0.005)
+    # 0.02 + 0.04 + ... + 0.64 with jitter in [0.5, 1] of each: at most ~12 handshakes in
+    # 2.5 s (reset on every handshake, as before, gave one per ~50 ms: ~40)
+    assert 3 <= edge.reconnects <= 14, edge.reconnects
+    assert edge.stats.timely == 0 and edge.stats.late >= 4
+    waits = []
+    for _ in range(30):
+        edge._backoff = 0.4
+        before = time.perf_counter()
+        edge._schedule_retry()
+        waits.append(edge._next_attempt - before)
+    assert all(0.2 - 1e-3 <= w <= 0.4 + 1e-3 for w in waits) and len({round(w, 4)
+                                                                         for w in waits}) > 5
+
+
+@pytest.mark.slow
+def test_edge_memory_is_flat_over_ten_thousand_frames(tiny_model_file, start_fog, tmp_path,
+                                                       noise_dataset):
+    """The report is streamed: 10,000 frames through a fog use no more memory than 1,000
+    (keeping the records grew RSS by ~1.7 KB per frame before)."""
+    model = tiny_model_file()
+    fog = start_fog(model, "--backend", "fast")
+    data = noise_dataset(16)
+    rss = {}
+    for n in (1000, 10_000):
+        out = tmp_path / f"run-{n}.json"
+        r = cli("edge", "run", "--model", str(model), "--fog", f"127.0.0.1:{fog.port}",
+                "--source", str(data), "--loop", "--frames", str(n), "--json", str(out),
+                timeout=300)
+        assert r.returncode == 0, r.stderr
+        report = json.loads(out.read_text())
+        assert len(report["frames"]) == n and report["summary"]["fog_frames"] == n
+        rss[n] = report["summary"]["max_rss_mb"]
+    assert rss[10_000] - rss[1000] < 2.0, rss
+
+
+def test_refusal_mid_run_keeps_the_edge_flying(tiny_model_file, start_fog, tmp_path):
+    """The fog is replaced mid-run by one serving another model: the edge logs the refusal
+    once, flies on the fallback, keeps retrying, finishes every frame and writes the report."""
+    fog = start_fog(tiny_model_file(seed=0))
+    port = fog.port
+    out = tmp_path / "run.json"
+    edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
+                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "120", "--fps", "40",
+                  "--json", str(out))
+    time.sleep(1.5)
+    fog.stop(kill=True)
+    start_fog(tiny_model_file(seed=1), port=port)
+    stdout, stderr = edge.communicate(timeout=120)
+    assert edge.returncode == 0, stderr
+    report = json.loads(out.read_text())
+    s = report["summary"]
+    assert s["frames"] == 120 and all(f["pose"] is not None for f in report["frames"])
+    assert s["fog_frames"] > 0 and s["fallback_frames"] > 0
+    [(reason, count)] = s["refusals"].items()
+    assert "model fingerprint mismatch" in reason and count >= 1
+    assert stderr.count("refused this edge") == 1, stderr
+    assert "Traceback" not in stderr
+
+
+def test_edge_started_first_meets_a_wrong_fog(tiny_model_file, start_fog, tmp_path):
+    with socket.socket() as s:  # a port nobody listens on yet
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "run.json"
+    edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
+                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "200", "--fps", "40",
+                  "--json", str(out))
+    time.sleep(0.5)
+    start_fog(tiny_model_file(seed=1), port=port)  # up within ~2 s; the edge flies 5 s
+    _, stderr = edge.communicate(timeout=120)
+    assert edge.returncode == 3, stderr  # every frame ran; the fog was never usable
+    s = json.loads(out.read_text())["summary"]
+    assert s["frames"] == 200 and s["fallback_frames"] == 200 and s["refusals"]
+    assert "never answered a frame in time" in stderr.splitlines()[-1]
+
+
+def test_wrong_key_is_said_once_counted_and_fails_the_run(tiny_model_file, start_fog,
+                                                          key_files, tmp_path):
+    good, bad = key_files
+    fog = start_fog(tiny_model_file(), "--key-file", str(good))
+    out = tmp_path / "run.json"
+    r = cli("edge", "run", "--model", str(tiny_model_file()), "--fog", f"127.0.0.1:{fog.port}",
+            "--source", "synth", "--frames", "30", "--key-file", str(bad), "--json", str(out))
+    assert r.returncode == 3, r.stderr
+    assert r.stderr.count("authentication fails") == 1, r.stderr
+    assert "same --key-file" in r.stderr
+    s = json.loads(out.read_text())["summary"]
+    assert s["auth_failures"] >= 1 and s["fog_frames"] == 0 and s["frames"] == 30
+
+
+def test_refusal_names_every_difference_end_to_end(tiny_model_file, start_fog):
+    fog = start_fog(tiny_model_file(branches=4))
+    r = cli("edge", "run", "--model", str(tiny_model_file(branches=8)), "--fog",
+            f"127.0.0.1:{fog.port}", "--frames", "2")
+    assert r.returncode == 2, r.stderr
+    for text in ("model fingerprint mismatch", "branch count mismatch: edge N=8, fog N=4"):
+        assert text in r.stderr
+    fog.wait_for("branch count mismatch")
+
+
+def test_fog_default_backend_is_the_fastest_installed(tiny_model_file, start_fog):
+    from branchguard.engine import fastest_cpu_backend
+
+    fog = start_fog(tiny_model_file())
+    fog.wait_for(f"backend {fastest_cpu_backend()},")
+
+
+def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path):
+    """Each case exits 2 with one 'error:' line naming the problem, through a pipe (no
+    terminal wrapping), and before any work: no frame, no warm-up, no listening."""
+    import h5py
+
+    model = str(tiny_model_file())
+    bad_key = tmp_path / "latin1.key"
+    bad_key.write_bytes(b"\xe9" * 64)
+    bad_meta = tmp_path / "bad-meta.h5"
+    with h5py.File(bad_meta, "w") as f:
+        f["images"] = np.zeros((2, 96, 160), np.uint8)
+        f["poses"] = np.zeros((2, 4), np.float32)
+        f.attrs["meta"] = "{not json"
+    busy = socket.socket()
+    busy.bind(("127.0.0.1", 0))
+    busy.listen()
+    edge = ("edge", "run", "--model", model, "--fog", "127.0.0.1:9", "--frames", "3")
+    fog = ("fog", "serve", "--model", model)
+    long_path = "/no/such/" + "folder/" * 12 + "model.bgm"
+    cases = [
+        ((*edge, "--recovery-frames", "0"), "--recovery-frames must be at least 1"),
+        ((*edge, "--recovery-frames", "-3"), "--recovery-frames must be at least 1"),
+        ((*edge, "--deadline-ms", "nan"), "--deadline-ms must be a positive number"),
+        ((*edge, "--deadline-ms", "inf"), "--deadline-ms must be a positive number"),
+        ((*edge, "--source", "synth", "--seed", "-1"), "--seed must be 0 or more"),
+        ((*edge, "--key-file", str(bad_key)), "64 hexadecimal digits"),
+        ((*fog, "--key-file", str(bad_key)), "64 hexadecimal digits"),
+        ((*fog, "--port", str(busy.getsockname()[1])), "already in use"),
+        ((*fog, "--host", "192.0.2.1"), "not on this machine"),
+        ((*fog, "--host", "a..b"), "cannot resolve"),
+        (("edge", "run", "--model", model, "--fog", "a..b:5005"), "cannot resolve host 'a..b'"),
+        ((*fog, "--port", "0", "--port-file", str(tmp_path / "no" / "p")), "does not exist"),
+        ((*edge, "--source", str(bad_meta)), "'meta' attribute is not JSON"),
+        ((*edge, "--json", str(tmp_path / "missing" / "f.json")), "does not exist"),
+        (("edge", "run", "--model", long_path), "cannot read model file"),
+        ((*edge, "--no-such-option"), "No such option"),
+    ]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda c: cli(*c[0]), cases))
+    busy.close()
+    for (args, text), r in zip(cases, results, strict=True):
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2, (args, r.stderr)
+        assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0], \
+            (args, r.stderr)
+        assert r.stdout == "", (args, r.stdout)  # no frame ran, nothing was served
