@@ -88,15 +88,17 @@ def main() -> None:
                     help="comma-separated, from " + ", ".join(BACKENDS[1:]))
     ap.add_argument("--json", help="also write the rows here")
     args = ap.parse_args()
-    torch.set_num_threads(args.threads)
     qm = load_model(args.model)
     float_model, _ = load_checkpoint(args.ckpt)
-    with threadpool_limits(args.threads):
-        engines = {name: Engine(qm, name) for name in args.backends.split(",")}
-        rng = np.random.default_rng(0)
-        rows = []
-        for batch in (1, 8):
-            rows += bench_batch(batch, engines, float_model, rng, args.repeat)
+    # every engine computes with exactly args.threads threads (it sets BLAS, OpenMP, torch
+    # and Numba itself); the float32 baseline gets the same torch and BLAS threads
+    engines = {name: Engine(qm, name, threads=args.threads) for name in args.backends.split(",")}
+    threadpool_limits(args.threads)
+    torch.set_num_threads(args.threads)
+    rng = np.random.default_rng(0)
+    rows = []
+    for batch in (1, 8):
+        rows += bench_batch(batch, engines, float_model, rng, args.repeat)
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"{args.threads} thread(s), numpy {np.__version__}, torch {torch.__version__}")
     print(f"{'batch':>5} {'stage':<13} {'exact backend':<13} {'exact ms':>9} {'float32 ms':>10} "

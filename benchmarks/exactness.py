@@ -99,7 +99,7 @@ def main() -> None:
     images = np.random.default_rng(args.seed).integers(0, 256, (args.frames, 96, 160),
                                                        dtype=np.uint8)
     ref = reference_outputs(args.model, images, qm.fingerprint, args.seed, args.workers)
-    engines = {b: Engine(qm, b) for b in args.backends.split(",")}
+    engines = {b: Engine(qm, b, threads=args.threads) for b in args.backends.split(",")}
     if "torch" in engines or "int8" in engines:
         import torch
 

@@ -1,38 +1,35 @@
 """Every backend reproduces the committed golden vectors bit for bit."""
 
+import importlib.util
 import os
 
 import numpy as np
 import pytest
 
 from branchguard.engine import reference
-from branchguard.engine.fast import FastStage
 from branchguard.engine.golden import cases, load
+from branchguard.engine.model import stage_runner
+from branchguard.engine.prepare import prepare
 
 GOLDEN = os.path.join(os.path.dirname(__file__), "golden")
 NAMES = sorted(cases())
 
 
 def backends():
-    yield "reference", lambda s, x: reference.run_stage(s, x)
-    yield "fast", lambda s, x: FastStage(s)(x)
-    try:
-        from branchguard.engine.torch_backend import TorchStage
-    except ImportError:
-        return
-    yield "torch", lambda s, x: TorchStage(s, "cpu")(x)
-    try:
-        from branchguard.engine.int8 import Int8Stage
-    except ImportError:
-        return
-    yield "int8", lambda s, x: Int8Stage(s)(x)
+    yield "reference"
+    yield "fast"
+    if importlib.util.find_spec("torch"):
+        yield "torch"
+        if importlib.util.find_spec("numba"):
+            yield "int8"
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_golden(name):
     stage, x, expected = load(GOLDEN, name)
-    for backend, run in backends():
-        out = run(stage, x)
+    plan = prepare(stage)
+    for backend in backends():
+        out = stage_runner(plan, backend)(x)
         assert out.dtype == expected.dtype, backend
         assert np.array_equal(out, expected), f"{backend} differs on {name}"
 

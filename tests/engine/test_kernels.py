@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from branchguard.engine import reference
-from branchguard.engine.fast import FastStage
+from branchguard.engine.model import stage_runner
 from branchguard.engine.ops import (
     Conv,
     Flatten,
@@ -15,9 +15,10 @@ from branchguard.engine.ops import (
     MaxPool,
     Residual,
     Stage,
-    check_bounds,
     merge_branches,
 )
+from branchguard.engine.prepare import prepare
+from branchguard.errors import BranchguardError
 
 BACKENDS = ["fast"]
 try:
@@ -32,16 +33,7 @@ except ImportError:  # torch and numba are optional
 
 
 def run_backend(backend: str, ops, x):
-    stage = Stage(tuple(ops), x.shape[1:], ())
-    if backend == "fast":
-        return FastStage(stage)(x)
-    if backend == "int8":
-        from branchguard.engine.int8 import Int8Stage
-
-        return Int8Stage(stage)(x)
-    from branchguard.engine.torch_backend import TorchStage
-
-    return TorchStage(stage, "cpu")(x)
+    return stage_runner(prepare(Stage(tuple(ops), x.shape[1:], ())), backend)(x)
 
 
 def rand_requant(rng, c, lo=None, hi=2**31):
@@ -113,11 +105,39 @@ def test_requant_rounds_half_up_and_saturates():
     assert out.tolist() == [[2, -1, 1, 0, 3, 127]]
 
 
-def test_bounds_are_checked():
+def test_bounds_are_checked_when_a_stage_is_prepared():
+    """Invalid values fail in prepare() with BranchguardError, not in an assert that
+    ``python -O`` would strip."""
     w = np.ones((1, 70000), np.int8)
     stage = Stage((Linear(w, np.zeros(1, np.int32), requant=False),), (70000,), (1,), "int32")
-    with pytest.raises(ValueError, match="overflow int32"):
-        check_bounds(stage)
+    with pytest.raises(BranchguardError, match="can overflow the int32 accumulator"):
+        prepare(stage)
+    conv = Conv(np.ones((2, 2, 1, 1), np.int8), np.zeros(2, np.int32), np.full(2, 2**31),
+                np.full(2, 20))
+    with pytest.raises(BranchguardError, match="multiplier outside"):
+        prepare(Stage((conv,), (2, 4, 4), ()))
+
+
+def test_large_shifts_leave_the_float_path_and_stay_exact():
+    """Shifts up to 62 (the spec's range): where float64 can no longer hold the sums
+    exactly the plan says so, and every backend still equals the reference."""
+    rng = np.random.default_rng(5)
+    c = 6
+    for shift in (40, 53, 58, 62):
+        w = rng.integers(-127, 128, (c, c, 1, 1)).astype(np.int8)
+        mult = rng.integers(2**30, 2**31, c, dtype=np.int64)
+        conv = Conv(w, rng.integers(-2**20, 2**20, c).astype(np.int32), mult,
+                    np.full(c, shift, np.int64))
+        res = Residual((conv,), mult, mult[::-1].copy(), np.full(c, shift, np.int64))
+        plan = prepare(Stage((res,), (c, 5, 7), ()))
+        worst_add = 128 * (int(mult.max()) * 2) + 2**(shift - 1)
+        worst_requant = (c * 16_256 + int(np.abs(conv.bias).max())) * int(mult.max()) + \
+            2**(shift - 1)
+        assert plan.ops[0].exact_float == (worst_add < 2**53)
+        assert plan.ops[0].body[0].requant.exact_float == (worst_requant < 2**53)
+        x = rng.integers(-128, 128, (2, c, 5, 7)).astype(np.int8)
+        for backend in BACKENDS:
+            assert np.array_equal(run_backend(backend, [res], x), reference.run_ops([res], x))
 
 
 def test_merged_branches_equal_concatenation():
@@ -140,4 +160,4 @@ def test_merged_branches_equal_concatenation():
     x = rng.integers(-128, 128, (3, 8, 6, 10)).astype(np.int8)
     expected = np.concatenate([reference.run_stage(b, x) for b in branches], axis=1)
     assert np.array_equal(reference.run_stage(merged, x), expected)
-    assert np.array_equal(FastStage(merged)(x), expected)
+    assert np.array_equal(run_backend("fast", merged.ops, x), expected)

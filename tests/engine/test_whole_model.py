@@ -8,9 +8,10 @@ import pytest
 
 from branchguard.engine import Engine
 
-# The full 1,000-frame check of every backend against the reference, with 1 and 2 threads,
-# is benchmarks/exactness.py (results in docs/benchmarks.md); CI runs these sizes.
-FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "1000"))
+# The full 1,000-frame check of every backend against the reference, at batch 1 and 8 with
+# 1 and 2 threads, is benchmarks/exactness.py (results in docs/benchmarks.md); CI runs these
+# sizes (200 frames at batch 8, 40 at batch 1), and more with BRANCHGUARD_EXACT_FRAMES.
+FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "200"))
 REFERENCE_FRAMES = int(os.environ.get("BRANCHGUARD_REFERENCE_FRAMES", "16"))
 
 

@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from branchguard.engine import reference
-from branchguard.engine.ops import Stage, check_bounds, merge_branches
+from branchguard.engine.ops import Stage, merge_branches
+from branchguard.engine.prepare import StagePlan, prepare
 from branchguard.errors import BranchguardError
 
 BACKENDS = ("reference", "fast", "torch", "int8")
@@ -38,9 +39,13 @@ class IntegerModel:
     extra: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        for stage in (self.trunk, *self.branches, self.head,
-                      *([self.fallback] if self.fallback else [])):
-            check_bounds(stage)
+        # every stage is checked and planned once (engine/prepare.py); backends reuse the plans
+        self.plans: dict[str, StagePlan] = {"trunk": prepare(self.trunk, "trunk"),
+                                            "head": prepare(self.head, "head")}
+        for i, b in enumerate(self.branches):
+            self.plans[f"branch{i}"] = prepare(b, f"branch {i}")
+        if self.fallback is not None:
+            self.plans["fallback"] = prepare(self.fallback, "fallback")
 
     def check_split(self) -> None:
         """The shapes that make trunk, branches, head and fallback one split model
@@ -89,62 +94,81 @@ class IntegerModel:
         return out.astype(np.float64) * self.fallback_scale
 
 
+def stage_runner(plan: StagePlan, backend: str, device: str = "cpu", threads: int = 1):
+    """A callable computing one prepared stage on ``backend`` (batched NCHW in and out)."""
+    if backend == "reference":
+        return functools.partial(reference.run_stage, plan.stage)
+    if backend == "fast":
+        from branchguard.engine.fast import FastStage
+
+        return FastStage(plan)
+    if backend == "int8":
+        if device != "cpu":
+            raise BranchguardError("the int8 backend runs on the CPU only; use torch for "
+                                   f"device {device!r}")
+        try:
+            from branchguard.engine.int8 import Int8Stage
+        except ImportError as exc:
+            raise BranchguardError(f"the int8 backend needs torch and numba ({exc}); "
+                                   "install them or use the fast backend") from None
+        return Int8Stage(plan, threads)
+    if backend == "torch":
+        from branchguard.engine.torch_backend import TorchStage
+
+        return TorchStage(plan, device, threads)
+    raise BranchguardError(f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+
+
 class Engine:
     """Same calls on every backend: trunk, branch i, all branches, head, fallback (batched).
 
     Images are uint8 (B, 96, 160); T and branch tensors int8 NCHW; head/fallback int32 (B, 4).
+    ``threads`` is exactly how many threads the backend computes with: BLAS and OpenMP pools
+    (threadpoolctl), torch and Numba alike; the default of 1 keeps a small shared machine
+    from spin-waiting threads (measured here to slow GEMMs 100-fold).
     """
 
-    def __init__(self, model: IntegerModel, backend: str = "fast", device: str = "cpu"):
+    def __init__(self, model: IntegerModel, backend: str = "fast", device: str = "cpu",
+                 threads: int = 1):
         if backend not in BACKENDS:
             raise BranchguardError(
                 f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
-        self.model, self.backend = model, backend
-        merged = merge_branches(model.branches)
-        stages = {"trunk": model.trunk, "branches": merged, "head": model.head}
-        stages.update({f"branch{i}": b for i, b in enumerate(model.branches)})
-        if model.fallback is not None:
-            stages["fallback"] = model.fallback
-        if backend == "reference":
-            self._run = {k: functools.partial(reference.run_stage, s) for k, s in stages.items()}
-        elif backend == "fast":
-            from branchguard.engine.fast import FastStage
+        if threads < 1:
+            raise BranchguardError(f"threads must be at least 1, got {threads}")
+        from threadpoolctl import threadpool_limits
 
-            self._run = {k: FastStage(s) for k, s in stages.items()}
-        elif backend == "int8":
-            if device != "cpu":
-                raise BranchguardError("the int8 backend runs on the CPU only; use torch for "
-                                       f"device {device!r}")
-            try:
-                from branchguard.engine.int8 import Int8Stage
-            except ImportError as exc:
-                raise BranchguardError(f"the int8 backend needs torch and numba ({exc}); "
-                                       "install them or use the fast backend") from None
-            self._run = {k: Int8Stage(s) for k, s in stages.items()}
-        else:
-            from branchguard.engine.torch_backend import TorchStage
+        threadpool_limits(threads)  # process-wide, for the BLAS and OpenMP pools loaded now
+        self.model, self.backend, self.threads = model, backend, threads
+        plans = dict(model.plans)
+        plans["branches"] = prepare(merge_branches(model.branches), "branches")
+        self._run = {k: stage_runner(p, backend, device, threads) for k, p in plans.items()}
+        self._in = {k: p.in_shape for k, p in plans.items()}
 
-            self._run = {k: TorchStage(s, device) for k, s in stages.items()}
+    def _call(self, stage: str, x: np.ndarray) -> np.ndarray:
+        if tuple(x.shape[1:]) != self._in[stage]:
+            raise BranchguardError(f"the {stage} stage takes per-sample shape {self._in[stage]}, "
+                                   f"got {tuple(x.shape[1:])}")
+        return self._run[stage](x)
 
     def trunk(self, images: np.ndarray) -> np.ndarray:
-        return self._run["trunk"](reference.image_to_int8(_batch(images, 3)))
+        return self._call("trunk", reference.image_to_int8(_batch(images, 3)))
 
     def branch(self, t: np.ndarray, i: int) -> np.ndarray:
         if not 0 <= i < self.model.num_branches:
-            raise ValueError(f"branch {i} out of range 0..{self.model.num_branches - 1}")
-        return self._run[f"branch{i}"](_batch(t, 4))
+            raise BranchguardError(f"branch {i} out of range 0..{self.model.num_branches - 1}")
+        return self._call(f"branch{i}", _batch(t, 4))
 
     def branches(self, t: np.ndarray) -> np.ndarray:
         """All N branches as one grouped computation: (B, N*C_B, H_B, W_B)."""
-        return self._run["branches"](_batch(t, 4))
+        return self._call("branches", _batch(t, 4))
 
     def head(self, b: np.ndarray) -> np.ndarray:
-        return self._run["head"](_batch(b, 4))
+        return self._call("head", _batch(b, 4))
 
     def fallback(self, images: np.ndarray) -> np.ndarray:
         if "fallback" not in self._run:
-            raise ValueError("this model file has no fallback network")
-        return self._run["fallback"](reference.image_to_int8(_batch(images, 3)))
+            raise BranchguardError("this model file has no fallback network")
+        return self._call("fallback", reference.image_to_int8(_batch(images, 3)))
 
     def warm_up(self) -> None:
         """Run every stage once on a blank frame, so that one-time costs (Numba compiling,
@@ -165,5 +189,6 @@ class Engine:
 def _batch(x: np.ndarray, ndim: int) -> np.ndarray:
     x = np.asarray(x)
     if x.ndim != ndim:
-        raise ValueError(f"expected a batched array with {ndim} dimensions, got shape {x.shape}")
+        raise BranchguardError(f"expected a batched array with {ndim} dimensions, got shape "
+                               f"{x.shape}")
     return x

@@ -5,7 +5,7 @@ Ops are plain frozen dataclasses holding NumPy constants; a stage is a tuple of 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -91,7 +91,6 @@ class Stage:
     in_shape: tuple[int, ...]   # per-sample shape of the input (C, H, W) or (H, W) for images
     out_shape: tuple[int, ...]
     out_dtype: str = "int8"     # "int32" for the head and the fallback
-    meta: dict = field(default_factory=dict)
 
 
 def walk(ops) -> list:
@@ -102,21 +101,6 @@ def walk(ops) -> list:
         if isinstance(op, Residual):
             out.extend(walk(op.body))
     return out
-
-
-def check_bounds(stage: Stage) -> None:
-    """Raise ValueError if any layer could overflow the int32 accumulator (spec section 4)."""
-    for op in walk(stage.ops):
-        if isinstance(op, (Conv, Linear)):
-            if op.terms * PRODUCT_MAX + BIAS_LIMIT >= ACC_LIMIT:
-                raise ValueError(f"layer with K={op.terms} products can overflow int32")
-            if np.abs(op.bias.astype(np.int64)).max(initial=0) > BIAS_LIMIT:
-                raise ValueError("bias magnitude exceeds 2^30")
-        if isinstance(op, (Conv, Linear, GlobalAvgPool)) and op.mult is not None:
-            if (op.mult < 0).any() or (op.mult >= 2**31).any():
-                raise ValueError("requantization multiplier outside [0, 2^31)")
-            if (op.shift < 1).any() or (op.shift > 62).any():
-                raise ValueError("requantization shift outside [1, 62]")
 
 
 def merge_branches(branches: list[Stage]) -> Stage:
@@ -130,7 +114,7 @@ def merge_branches(branches: list[Stage]) -> Stage:
     ops = tuple(_merge_ops([b.ops[i] for b in branches], first_layer=(i == 0))
                 for i in range(len(first.ops)))
     c, *rest = first.out_shape
-    return Stage(ops, first.in_shape, (n * c, *rest), first.out_dtype, {"merged": n})
+    return Stage(ops, first.in_shape, (n * c, *rest), first.out_dtype)
 
 
 def _cat(arrays) -> np.ndarray:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from branchguard.engine.ops import Conv, Flatten, GlobalAvgPool, Linear, MaxPool, Residual, Stage
+from branchguard.errors import BranchguardError
 
 
 def requant(acc: np.ndarray, mult: np.ndarray, shift: np.ndarray, lo: int, hi: int,
@@ -40,8 +41,14 @@ def conv_acc(x: np.ndarray, op: Conv) -> np.ndarray:
                 window = xs[:, :, i:i + st * ho:st, j:j + st * wo:st]  # (b, cg, ho, wo)
                 acc[:, grp * opg:(grp + 1) * opg] += np.einsum("oc,bchw->bohw", ws[:, :, i, j],
                                                                window)
-    assert np.abs(acc).max(initial=0) < 2**31 - 2**30, "accumulator bound violated"
+    _check_accumulator(acc)
     return acc + op.bias.astype(np.int64)[None, :, None, None]
+
+
+def _check_accumulator(acc: np.ndarray) -> None:
+    """Section 4's bound, which makes every sum an int32: |sum of products| < 2^31 - 2^30."""
+    if np.abs(acc).max(initial=0) >= 2**31 - 2**30:
+        raise BranchguardError("accumulator bound of section 4 violated")
 
 
 def run_op(op, x: np.ndarray) -> np.ndarray:
@@ -69,12 +76,13 @@ def run_op(op, x: np.ndarray) -> np.ndarray:
     if isinstance(op, Flatten):  # section 7
         return x.reshape(x.shape[0], -1)
     if isinstance(op, Linear):  # section 7
-        acc = x.astype(np.int64) @ op.weight.astype(np.int64).T + op.bias.astype(np.int64)
-        assert np.abs(acc).max(initial=0) < 2**31, "accumulator bound violated"
+        acc = x.astype(np.int64) @ op.weight.astype(np.int64).T
+        _check_accumulator(acc)
+        acc = acc + op.bias.astype(np.int64)
         if not op.requant:
             return acc.astype(np.int32)
         return requant(acc, op.mult, op.shift, op.lo, op.hi)
-    raise TypeError(f"unknown op {type(op).__name__}")
+    raise BranchguardError(f"unknown op {type(op).__name__}")
 
 
 def run_ops(ops, x: np.ndarray) -> np.ndarray:
@@ -86,7 +94,7 @@ def run_ops(ops, x: np.ndarray) -> np.ndarray:
 def image_to_int8(images: np.ndarray) -> np.ndarray:
     """Section 1: uint8 camera images (B, H, W) -> int8 (B, 1, H, W) as v - 128."""
     if images.dtype != np.uint8:
-        raise ValueError(f"images must be uint8, got {images.dtype}")
+        raise BranchguardError(f"images must be uint8, got {images.dtype}")
     return (images.astype(np.int16) - 128).astype(np.int8)[:, None]
 
 

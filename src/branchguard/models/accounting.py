@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
-LAYER_KINDS = ("conv", "pointwise", "depthwise", "linear", "pool", "add")
+from branchguard.kinds import conv_kind
 
 
 @dataclass(frozen=True)
@@ -24,14 +24,6 @@ class LayerCost:
     params: int
     in_shape: tuple[int, ...]
     out_shape: tuple[int, ...]
-
-
-def _conv_kind(m: nn.Conv2d) -> str:
-    if m.groups == m.in_channels and m.groups > 1:
-        return "depthwise"
-    if m.kernel_size == (1, 1):
-        return "pointwise"
-    return "conv"
 
 
 def layer_costs(module: nn.Module, in_shape: tuple[int, ...],
@@ -48,7 +40,8 @@ def layer_costs(module: nn.Module, in_shape: tuple[int, ...],
             params = sum(p.numel() for p in m.parameters(recurse=False))
             if isinstance(m, nn.Conv2d):
                 k = m.kernel_size[0] * m.kernel_size[1] * (m.in_channels // m.groups)
-                costs.append(LayerCost(name, _conv_kind(m), n_out * k, params,
+                kind = conv_kind(m.in_channels, m.out_channels, m.groups, m.kernel_size)
+                costs.append(LayerCost(name, kind, n_out * k, params,
                                        tuple(x.shape[1:]), out))
             elif isinstance(m, nn.Linear):
                 costs.append(LayerCost(name, "linear", m.in_features * m.out_features, params,

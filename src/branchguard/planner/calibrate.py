@@ -15,20 +15,15 @@ import time
 
 import numpy as np
 
-from branchguard.engine.ops import Conv, GlobalAvgPool, Linear, MaxPool, Residual
-
-
-def _kind(op) -> str:
-    if isinstance(op, Conv):
-        cout, cg, kh, kw = op.weight.shape
-        if op.groups > 1 and cg == 1:
-            return "depthwise"
-        return "pointwise" if kh == kw == 1 else "conv"
-    if isinstance(op, Linear):
-        return "linear"
-    if isinstance(op, (GlobalAvgPool, MaxPool)):
-        return "pool"
-    return "add"
+from branchguard.engine.prepare import (
+    ConvPlan,
+    GapPlan,
+    LinearPlan,
+    MaxPoolPlan,
+    ResidualPlan,
+    StagePlan,
+)
+from branchguard.kinds import LAYER_KINDS
 
 
 def _timed(fn, x, repeat: int) -> float:
@@ -41,31 +36,24 @@ def _timed(fn, x, repeat: int) -> float:
     return statistics.median(ts)
 
 
-def _layer_samples(stage, x, repeat: int, out: list) -> np.ndarray:
-    from branchguard.engine.fast import _prepare
+def _layer_samples(plans, x, repeat: int, out: list) -> np.ndarray:
+    """Time every layer of ``plans`` on its real input; (kind, work, seconds) into ``out``."""
+    from branchguard.engine.fast import compile_op
 
-    for op in stage:
-        f = _prepare(op)
-        if isinstance(op, Residual):
-            body_x = x
-            body_t = 0.0
-            for sub in op.body:
-                body_x = _layer_samples([sub], body_x, repeat, out)
-            total = _timed(f, x, repeat)
-            body_t = sum(t for _, _, t in out[-len(op.body):])
-            out.append(("add", int(x[0].size), max(total - body_t, 1e-7)))
-            x = f(x)
-            continue
-        y = f(x)
-        if isinstance(op, (Conv, Linear)):
-            work = int(y[0].size) * op.terms
-        else:
-            work = int(y[0].size) if isinstance(op, GlobalAvgPool) else int(x[0].size)
-        if not isinstance(op, (Conv, Linear, GlobalAvgPool, MaxPool)):
-            x = y
-            continue
-        out.append((_kind(op), work, _timed(f, x, repeat)))
-        x = y
+    for p in plans:
+        f = compile_op(p)
+        if isinstance(p, ResidualPlan):
+            _layer_samples(p.body, x, repeat, out)
+            body_t = sum(t for _, _, t in out[-len(p.body):])
+            out.append(("add", int(x[0].size), max(_timed(f, x, repeat) - body_t, 1e-7)))
+        elif isinstance(p, (ConvPlan, LinearPlan)):
+            kind = p.kind if isinstance(p, ConvPlan) else "linear"
+            out.append((kind, int(np.prod(p.out_shape)) * p.terms, _timed(f, x, repeat)))
+        elif isinstance(p, GapPlan):
+            out.append(("pool", int(np.prod(p.out_shape)), _timed(f, x, repeat)))
+        elif isinstance(p, MaxPoolPlan):
+            out.append(("pool", int(x[0].size), _timed(f, x, repeat)))
+        x = f(x)
     return x
 
 
@@ -77,12 +65,13 @@ def calibrate_host(model, repeat: int = 15) -> dict:
     rng = np.random.default_rng(0)
     with threadpool_limits(1):
         img = rng.integers(-128, 128, (1, *model.trunk.in_shape)).astype(np.int8)
-        t = _layer_samples(model.trunk.ops, img, repeat, samples)
-        b = _layer_samples(model.branches[0].ops, t, repeat, samples)
+        plans: dict[str, StagePlan] = model.plans
+        t = _layer_samples(plans["trunk"].ops, img, repeat, samples)
+        b = _layer_samples(plans["branch0"].ops, t, repeat, samples)
         n = model.num_branches
-        _layer_samples(model.head.ops, np.concatenate([b] * n, axis=1), repeat, samples)
+        _layer_samples(plans["head"].ops, np.concatenate([b] * n, axis=1), repeat, samples)
     rate, overhead = {}, []
-    for kind in ("conv", "pointwise", "depthwise", "linear", "pool", "add"):
+    for kind in LAYER_KINDS:
         pts = [(w, s) for k, w, s in samples if k == kind]
         if len(pts) >= 2 and len({w for w, _ in pts}) >= 2:
             w, s = np.array(pts, dtype=np.float64).T

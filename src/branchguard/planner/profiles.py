@@ -6,7 +6,7 @@ import os
 from dataclasses import dataclass
 
 from branchguard.errors import BranchguardError
-from branchguard.models.accounting import LAYER_KINDS
+from branchguard.kinds import LAYER_KINDS
 
 try:
     import tomllib
