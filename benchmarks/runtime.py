@@ -1,6 +1,6 @@
 """Runtime on loopback: e2e latency by stage, protocol overhead, fog throughput vs edges.
 
-    python benchmarks/runtime.py --model models/mbv2-8.bgm --frames 300
+    python benchmarks/runtime.py --model models/mbv2-8.bgm --frames 1000 --verify 2
 
 1. One edge against a fog process: per-stage latency medians (trunk, TX, verify, wait = fog
    compute + RX, fog compute as reported by the fog, head) and e2e p50/p95.
@@ -17,34 +17,18 @@ import multiprocessing as mp
 import os
 import socket
 import statistics
-import subprocess
-import sys
 import tempfile
 import time
 
 import numpy as np
 
 
-def start_fog(model: str, backend: str, tmp: str) -> tuple[subprocess.Popen, int]:
-    port_file = os.path.join(tmp, f"port-{time.monotonic_ns()}")
-    proc = subprocess.Popen([sys.executable, "-m", "branchguard", "fog", "serve", "--model", model,
-                             "--port", "0", "--port-file", port_file, "--backend", backend],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 60
-    while not os.path.exists(port_file):
-        if proc.poll() is not None or time.monotonic() > deadline:
-            raise RuntimeError("fog did not start")
-        time.sleep(0.05)
-    with open(port_file) as f:
-        return proc, int(f.read())
-
-
-def stage_latency(model_path: str, port: int, frames: int) -> dict:
+def stage_latency(model_path: str, port: int, frames: int, verify: int) -> dict:
     from branchguard.engine import load_model
     from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
 
     qm = load_model(model_path)
-    edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, deadline_ms=5000))
+    edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=verify, deadline_ms=5000))
     edge.connect()
     images = np.random.default_rng(0).integers(0, 256, (frames, 96, 160), dtype=np.uint8)
     recs = [edge.step(im) for im in images]
@@ -135,22 +119,20 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--model", default="models/mbv2-8.bgm")
     ap.add_argument("--frames", type=int, default=300)
-    ap.add_argument("--backend", default="torch")
+    ap.add_argument("--backend", default="int8")
+    ap.add_argument("--verify", type=int, default=1, help="branches the edge verifies (K)")
     ap.add_argument("--seconds", type=float, default=8.0)
     args = ap.parse_args()
-    from threadpoolctl import threadpool_limits
+    from branchguard.sim.launch import fog_process
 
-    threadpool_limits(1)
-    with tempfile.TemporaryDirectory() as tmp:
-        fog, port = start_fog(args.model, args.backend, tmp)
-        try:
-            lat = stage_latency(args.model, port, args.frames)
-            proto = protocol_cost(args.model)
-            rates = {n: throughput(args.model, port, n, args.seconds) for n in (1, 2, 4, 8)}
-        finally:
-            fog.terminate()
-            fog.wait(10)
-    print(f"machine: {os.cpu_count()} cores; fog backend {args.backend}; {args.frames} frames")
+    # a long budget: this measures throughput, not shedding (benchmarks/overload.py)
+    with tempfile.TemporaryDirectory() as tmp, fog_process(
+            args.model, tmp, "--backend", args.backend, "--budget-ms", "60000") as fog:
+        lat = stage_latency(args.model, fog.port, args.frames, args.verify)
+        proto = protocol_cost(args.model)
+        rates = {n: throughput(args.model, fog.port, n, args.seconds) for n in (1, 2, 4, 8)}
+    print(f"machine: {os.cpu_count()} cores; fog backend {args.backend}; {args.frames} frames, "
+          f"K = {args.verify}")
     print("stage medians [ms]: " + ", ".join(f"{k} {lat[k]:.2f}" for k in
                                              ("trunk", "serialize", "tx", "verify", "wait", "fog",
                                               "head", "e2e")))

@@ -1,13 +1,97 @@
-"""The verified path (engine, protocol, edge/fog runtime) imports without torch."""
+"""The house's import rules: the verified path and the planner import without torch (or any
+optional package), and the packages of src/ import each other in one direction only."""
 
+import ast
+import pathlib
 import subprocess
 import sys
 
+SRC = pathlib.Path(__file__).parent.parent / "src" / "branchguard"
+OPTIONAL = ("torch", "numba", "pybullet", "scipy", "pandas")
+WITHOUT_OPTIONAL = ["branchguard.engine", "branchguard.protocol", "branchguard.protocol.vectors",
+                    "branchguard.runtime.edge", "branchguard.runtime.fog",
+                    "branchguard.runtime.report", "branchguard.runtime.trust",
+                    "branchguard.planner.costmodel", "branchguard.planner.profiles",
+                    "branchguard.planner.calibrate", "branchguard.sim.launch",
+                    "branchguard.sim.figures", "branchguard.sim.demo", "branchguard.sim.sources",
+                    "branchguard.detection", "branchguard.kinds", "branchguard.cli.main"]
 
-def test_verified_path_imports_without_torch():
+# package -> the packages it may import (README "Layout"); cli may import everything
+ALLOWED = {
+    "errors": set(), "kinds": set(), "detection": {"errors"},
+    "protocol": {"errors"},
+    "engine": {"errors", "kinds"},
+    "runtime": {"engine", "protocol", "errors"},
+    "models": {"kinds", "errors"},
+    "data": {"errors"},
+    "train": {"models", "data", "engine", "errors"},
+    "quant": {"models", "engine", "data", "errors"},
+    "planner": {"models", "engine", "kinds", "detection", "errors"},
+    "sim": {"runtime", "engine", "protocol", "data", "errors"},
+    "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
+}
+
+
+def test_verified_path_and_planner_import_without_optional_packages():
+    """As in a venv without torch, numba, pybullet, scipy or pandas: importing any of them
+    fails, and none of these modules tries."""
     code = ("import sys\n"
-            "import branchguard.engine, branchguard.protocol, branchguard.runtime.edge\n"
-            "import branchguard.runtime.fog, branchguard.runtime.demo, branchguard.cli.main\n"
-            "assert 'torch' not in sys.modules, 'torch was imported'\n")
+            + "".join(f"sys.modules[{m!r}] = None\n" for m in OPTIONAL)
+            + "".join(f"import {m}\n" for m in WITHOUT_OPTIONAL))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
+
+
+def package_of(path: pathlib.Path) -> str:
+    rel = path.relative_to(SRC).parts
+    name = rel[0].removesuffix(".py")
+    return "cli" if name == "__main__" else name
+
+
+def imports() -> dict[str, set[str]]:
+    """Package -> branchguard packages its modules import (at the top or inside functions)."""
+    graph: dict[str, set[str]] = {}
+    for path in SRC.rglob("*.py"):
+        src = package_of(path)
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                names = [node.module]
+            for name in names:
+                parts = name.split(".")
+                if parts[0] == "branchguard" and len(parts) > 1 and parts[1] != "__version__":
+                    graph.setdefault(src, set()).add(parts[1])
+    return graph
+
+
+def test_imports_point_one_way():
+    graph = imports()
+    for src, targets in graph.items():
+        if src in ("cli", "__init__"):
+            continue
+        bad = targets - ALLOWED[src] - {src}
+        assert not bad, f"{src} imports {sorted(bad)}"
+    # no cycle between packages
+    def reach(start, seen):
+        for t in graph.get(start, set()) - {start}:
+            if t not in seen:
+                seen.add(t)
+                reach(t, seen)
+        return seen
+    for pkg in graph:
+        if pkg not in ("cli", "__init__"):
+            assert pkg not in reach(pkg, set()), f"{pkg} imports itself through others"
+
+
+def test_no_private_names_across_packages():
+    """``from branchguard.X import _name`` only within package X."""
+    for path in SRC.rglob("*.py"):
+        src = package_of(path)
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and \
+                    node.module.startswith("branchguard."):
+                target = node.module.split(".")[1]
+                private = [a.name for a in node.names if a.name.startswith("_")]
+                assert target == src or not private, f"{path}: {private} from {node.module}"

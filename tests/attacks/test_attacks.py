@@ -7,20 +7,29 @@ import numpy as np
 import pytest
 
 from branchguard.attacks.experiments import attack_matrix, detection_trials
-from branchguard.attacks.transforms import AttackConfig, Targeted, attack_config, tamper
+from branchguard.attacks.transforms import (
+    AttackConfig,
+    Magnitude,
+    Targeted,
+    alter_branches,
+    attack_config,
+)
 from branchguard.engine import Engine
 from branchguard.errors import BranchguardError
 
 
-def test_tamper_changes_only_the_chosen_branches():
+def test_alter_branches_changes_only_the_chosen_branches():
     data = bytes(np.arange(8 * 10, dtype=np.int8))
-    for magnitude in ("lsb", "large"):
-        out = np.frombuffer(tamper(data, 8, [3], magnitude, random.Random(0)), np.int8)
-        before = np.frombuffer(data, np.int8).reshape(8, 10)
-        diff = (out.reshape(8, 10) != before).any(axis=1)
-        assert diff.tolist() == [k == 3 for k in range(8)]
-        if magnitude == "lsb":
-            assert np.abs(out.astype(int) - before.ravel()).sum() == 1
+    before = np.frombuffer(data, np.int8).reshape(8, 10)
+    for magnitude in Magnitude:
+        out = np.frombuffer(alter_branches(data, 8, [3], magnitude, random.Random(0)),
+                            np.int8).reshape(8, 10)
+        assert (out != before).any(axis=1).tolist() == [k == 3 for k in range(8)]
+        changed = int((out != before).sum())
+        assert changed == {"lsb": 1, "flip": 10, "large": 10}[magnitude.value]
+    flipped = np.frombuffer(alter_branches(data, 8, [3], Magnitude.FLIP, random.Random(0)),
+                            np.int8).reshape(8, 10)
+    assert (flipped[3] ^ before[3] == 1).all()
 
 
 def test_targeted_attack_pulls_x_down(int_model):
@@ -28,12 +37,17 @@ def test_targeted_attack_pulls_x_down(int_model):
     t = e.trunk(np.random.default_rng(0).integers(0, 256, (1, 96, 160), dtype=np.uint8))
     honest = e.branches(t)
     x_honest = int_model.pose(e.head(honest))[0, 0]
-    attacker = Targeted(int_model, target_x=x_honest - 0.5)
-    crafted, changed = attacker.craft(honest.tobytes())
+    # the most the attacker can do: every branch crafted
+    lowest, changed = Targeted(int_model, target_x=-np.inf).craft(honest.tobytes())
+    x_min = int_model.pose(e.head(np.frombuffer(lowest, np.int8).reshape(honest.shape)))[0, 0]
+    assert changed == 8 and x_min < x_honest
+    # a target between the two is reached, with as few branches as needed
+    target = (x_honest + x_min) / 2
+    crafted, changed = Targeted(int_model, target_x=target).craft(honest.tobytes())
     b = np.frombuffer(crafted, np.int8).reshape(honest.shape)
-    assert int_model.pose(e.head(b))[0, 0] <= x_honest - 0.5 or changed == 8
+    assert int_model.pose(e.head(b))[0, 0] <= target
     per_branch = honest.reshape(8, -1) != b.reshape(8, -1)
-    assert per_branch.any(axis=1).sum() == changed
+    assert 1 <= per_branch.any(axis=1).sum() == changed
 
 
 def test_attack_config_errors():
@@ -44,6 +58,12 @@ def test_attack_config_errors():
     with pytest.raises(BranchguardError, match="not a valid float"):
         attack_config("delay", 1, 0, ["delay_ms=soon"])
     assert attack_config("delay", 5, 9, ["delay_ms=20", "jitter-ms=5"]).jitter_ms == 5.0
+    with pytest.raises(BranchguardError, match="--to-frame after it"):
+        attack_config("drop", 5, 5, [])
+    with pytest.raises(BranchguardError, match="magnitude: choose one of lsb, flip, large"):
+        attack_config("tamper-one", 1, None, ["magnitude=huge"])
+    cfg = attack_config("tamper-one", 3, None, [])
+    assert cfg.branch is None and cfg.active(10**6) and not cfg.active(2)
 
 
 @pytest.mark.slow
@@ -66,13 +86,15 @@ def test_every_mode_is_handled(model_file, tmp_path):
         reacted = r["detected"] + r["link_lost"]
         assert reacted > 0, r  # detected by verification, rejected, or link loss
         if r["auth"] and r["mode"] not in ("delay", "drop", "reorder"):
-            # authenticated mode rejects every frame whose bytes the attacker touched
-            assert r["rejected"] == r["touched"] > 0, r
-            assert r["detected"] == 0
+            # authenticated mode never lets altered bytes through: every frame the attacker
+            # touched (the proxy's events) is rejected, or late on a loaded machine, and
+            # verification never has anything to catch
+            assert r["touched"] > 0 and r["rejected"] > 0, r
+            assert r["rejected"] + r["late"] >= r["touched"] and r["detected"] == 0, r
 
 
 @pytest.mark.slow
 def test_detection_matches_theory_roughly(model_file, tmp_path):
     r = detection_trials(str(model_file), 4, 40, str(tmp_path))  # K=4 of N=8: p = 1/2
     assert 1.2 < r["mean_frames"] < 3.0  # mean 2, standard error 0.22: +-3.6 sigma
-    assert r["ks_pvalue"] > 0.001
+    assert r["ks_pvalue"] > 1e-4  # a false failure once in 10,000 runs

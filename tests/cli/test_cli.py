@@ -35,8 +35,19 @@ def test_summary_json_schema():
 
 
 def test_summary_table_and_frontnet():
+    """PULP-Frontnet 160x32's MACs, counted by hand from its layer table (conv 5x5/2 + 2x2
+    pool, three (3x3/2, 3x3/1) blocks of 32, 64, 128 channels, linear to 4), in the table."""
+    layers = [  # (out channels, out H, out W, products per output)
+        (32, 48, 80, 5 * 5 * 1),
+        (32, 12, 20, 9 * 32), (32, 12, 20, 9 * 32),
+        (64, 6, 10, 9 * 32), (64, 6, 10, 9 * 64),
+        (128, 3, 5, 9 * 64), (128, 3, 5, 9 * 128),
+        (4, 1, 1, 128 * 3 * 5)]
+    macs = sum(c * h * w * k for c, h, w, k in layers)
     r = run("models", "summary", "--arch", "frontnet", "--config", "160x32")
-    assert r.returncode == 0 and "14.139" in r.stdout
+    assert r.returncode == 0 and f"{macs / 1e6:.3f}" in r.stdout
+    r = run("models", "summary", "--arch", "frontnet", "--config", "160x32", "--json")
+    assert json.loads(r.stdout)["macs"]["total"] == macs
 
 
 def test_invalid_configuration_is_one_line_without_traceback():

@@ -2,8 +2,9 @@
 
 import pytest
 
+from branchguard.detection import p_detect
 from branchguard.errors import BranchguardError
-from branchguard.planner.costmodel import StageCosts, evaluate, goal_search, p_detect
+from branchguard.planner.costmodel import StageCosts, evaluate, goal_search, grid
 from branchguard.planner.profiles import (
     DeviceProfile,
     LinkProfile,
@@ -86,5 +87,12 @@ def test_paper_configuration_and_goal_search():
     assert c.trunk_bytes == 7680
     r = evaluate(c, 1, dev, link)
     assert 100 < r.e2e_ms < 400  # a few frames per second, as the paper reports
+    # unreachable goal (30 fps on a GAP8): says so and gives the fastest row instead
     hit, closest, p = goal_search([8], 0.999999, 0.5, 30.0, dev, link)
-    assert hit is None and closest.fps >= 0  # unreachable goal: says so, gives the closest
+    rows = [r for k in range(1, 9) for r in grid([8], k, dev, link)]
+    assert hit is None and closest.fps == max(r.fps for r in rows) < 30.0
+    assert p == p_detect(closest.verify, 8, closest.fps, 0.5)
+    # a reachable goal: the lowest-latency row that meets it
+    hit, _, p = goal_search([8], 0.5, 2.0, 1.0, dev, link)
+    meeting = [r for r in rows if r.fps >= 1.0 and p_detect(r.verify, 8, r.fps, 2.0) >= 0.5]
+    assert hit is not None and hit.e2e_ms == min(r.e2e_ms for r in meeting) and p >= 0.5

@@ -2,60 +2,22 @@
 
 import os
 import socket
-import subprocess
-import sys
 import threading
-import time
 
 import pytest
 
 from branchguard.protocol.connection import HEADER, HEADER_BYTES
-
-
-class FogProcess:
-    def __init__(self, model, tmp_path, *args, port=0):
-        self.port_file = tmp_path / f"fog-{time.monotonic_ns()}.port"
-        self.log = tmp_path / f"fog-{time.monotonic_ns()}.log"
-        self._log = open(self.log, "w")  # noqa: SIM115 - closed in stop()
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "branchguard", "fog", "serve", "--model", str(model),
-             "--port", str(port), "--port-file", str(self.port_file), *args],
-            stdout=self._log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 60
-        while not self.port_file.exists():
-            assert self.proc.poll() is None, self.log.read_text()
-            assert time.monotonic() < deadline, "fog did not start"
-            time.sleep(0.05)
-        self.port = int(self.port_file.read_text())
-
-    def stop(self, kill=False):
-        if self.proc.poll() is None:
-            self.proc.kill() if kill else self.proc.terminate()
-            self.proc.wait(10)
-        if not self._log.closed:
-            self._log.close()
-
-    def text(self) -> str:
-        if not self._log.closed:
-            self._log.flush()
-        return self.log.read_text()
-
-    def wait_for(self, line: str, timeout: float = 15.0) -> str:
-        """The fog log once it contains ``line`` (the fog writes it asynchronously, after
-        the edge has already moved on); fails with the whole log after ``timeout`` s."""
-        deadline = time.monotonic() + timeout
-        while line not in (text := self.text()):
-            assert time.monotonic() < deadline, f"fog never logged {line!r}:\n{text}"
-            time.sleep(0.05)
-        return text
+from branchguard.sim.launch import fog_process
 
 
 @pytest.fixture
 def start_fog(tmp_path):
+    """``start(model, *args, port=0)``: a fog server process (sim.launch.ServerProcess),
+    stopped after the test."""
     fogs = []
 
     def start(model, *args, port=0):
-        fogs.append(FogProcess(model, tmp_path, *args, port=port))
+        fogs.append(fog_process(model, tmp_path, *args, port=port))
         return fogs[-1]
     yield start
     for f in fogs:

@@ -26,21 +26,23 @@ def edge_for(model, port, **kw) -> EdgeRuntime:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fog_backend", ["fast", "int8"])
-def test_thousand_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_backend):
-    """The edge (NumPy ``fast``) verifies a fog on another backend: 0 false alarms."""
+def test_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_backend):
+    """The edge (NumPy ``fast``) verifies a fog on another backend over real sockets: 0 false
+    alarms in 300 frames, 2 of 8 branches each (1,000 frames: benchmarks/runtime.py)."""
     if fog_backend == "int8":
         pytest.importorskip("numba")
     fog = start_fog(model_file, "--backend", fog_backend)
     edge = edge_for(int_model, fog.port, verify=2, deadline_ms=2000)
-    recs = [edge.step(im) for im in images(1000)]
+    recs = [edge.step(im) for im in images(300)]
     edge.close()
-    assert sum(r.match is True for r in recs) == 1000
+    assert sum(r.match is True for r in recs) == 300
     assert all(r.source == "fog" and r.state == "TRUSTED" for r in recs)
-    fog.wait_for("closed after 1000 frames")
+    assert fog.wait_for("closed", frames=300)["how"] == "Close"
 
 
 def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, start_fog):
-    fog = start_fog(model_file, "--tamper-branch", "3", "--tamper-from", "4")
+    fog = start_fog(model_file, "--malicious", "tamper-one", "--set", "branch=3", "--set",
+                    "magnitude=flip", "--from-frame", "4")
     edge = edge_for(int_model, fog.port, verify=8, deadline_ms=2000, recovery_frames=5)
     recs = [edge.step(im) for im in images(6)]
     edge.close()
@@ -48,7 +50,7 @@ def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, 
     assert [r.source for r in recs] == ["fog"] * 3 + ["fallback"] * 3
     assert recs[3].state == "ALARM"
     # with a single verified branch the alarm needs the attacked branch to be drawn
-    fog2 = start_fog(model_file, "--tamper-branch", "5", "--tamper-from", "1")
+    fog2 = start_fog(model_file, "--malicious", "tamper-one", "--set", "branch=5")
     edge = edge_for(int_model, fog2.port, verify=1, deadline_ms=2000, on_alarm="hover")
     recs = [edge.step(im) for im in images(80, 1)]
     edge.close()
@@ -91,7 +93,7 @@ def test_wrong_fingerprint_is_refused_on_both_sides(int_model, model_file, start
                         "synth", "--frames", "2"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "fingerprint mismatch" in r.stderr
     assert "Traceback" not in r.stderr
-    fog.wait_for("refused: model fingerprint mismatch")
+    assert "model fingerprint mismatch" in fog.wait_for("refused", code=1)["reason"]
 
 
 def test_authenticated_mode(int_model, model_file, start_fog, key_files):
@@ -103,7 +105,7 @@ def test_authenticated_mode(int_model, model_file, start_fog, key_files):
     # a wrong key: the first sealed TRUNK fails on the fog, the edge loses the link
     edge = edge_for(int_model, fog.port, key=load_key(str(bad)), deadline_ms=2000)
     assert edge.step(images(1)[0]).link is False
-    fog.wait_for("authentication failed")
+    fog.wait_for("protocol-error", code=7)
     # a plain edge is refused by an authenticated fog
     with pytest.raises(FogRefused, match="requires authenticated mode"):
         edge_for(int_model, fog.port)
@@ -131,7 +133,8 @@ def test_authenticated_mode_rejects_mitm(int_model, model_file, start_fog, key_f
     edge = edge_for(int_model, proxy.port, key=load_key(str(good)), deadline_ms=1500)
     first, second = edge.step(images(1)[0]), edge.step(images(1, 1)[0])
     assert first.match is True and second.link is False and second.source == "fallback"
-    fog.wait_for("authentication failed" if attack == "flip" else "TRUNK seq 1, expected 2")
+    # a flipped byte fails to open; a verbatim replay opens but carries an old seq
+    fog.wait_for("protocol-error", code=7 if attack == "flip" else 8)
 
 
 def test_trust_monitor_recovery_rule():

@@ -4,7 +4,6 @@ Every case as a user meets it: real fog and edge processes, real sockets on 127.
 """
 
 import json
-import re
 import socket
 import subprocess
 import sys
@@ -27,6 +26,14 @@ from branchguard.protocol import (
     Trunk,
 )
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
+
+
+def wait_for_frames(report, n: int, timeout: float = 60.0) -> None:
+    """Until the edge's streamed --json report holds ``n`` frame records (bounded)."""
+    deadline = time.monotonic() + timeout
+    while not report.exists() or report.read_text().count('"seq"') < n:
+        assert time.monotonic() < deadline, f"the edge wrote fewer than {n} frames"
+        time.sleep(0.02)
 
 
 def cli(*args, timeout=120):
@@ -60,13 +67,6 @@ class RawEdge:
         while (ev := self.conn.next_event()) is NEED_DATA:
             self.conn.receive_data(self.sock.recv(1 << 16))
         return ev
-
-
-def stop_counts(log: str) -> dict:
-    m = re.search(r"(\d+) frames computed in \d+ batches, (\d+) declined \(busy\), (\d+) "
-                  r"dropped", log)
-    assert m, log
-    return dict(zip(("computed", "declined", "dropped"), map(int, m.groups()), strict=True))
 
 
 @pytest.mark.slow
@@ -113,9 +113,9 @@ def test_work_for_closed_connections_is_dropped(int_model, model_file, start_fog
         for _ in range(8):
             e.send_trunk()
         e.sock.close()
-    time.sleep(1.0)
+    fog.wait_count("closed", 10, timeout=30)  # the fog saw every edge go
     fog.stop()
-    counts = stop_counts(fog.text())
+    [counts] = fog.events("stopped")
     assert counts["dropped"] >= 40 and counts["computed"] <= 40, counts
 
 
@@ -125,12 +125,11 @@ def test_sigterm_on_a_loaded_fog_closes_every_session_cleanly(int_model, model_f
     for e in edges:
         for _ in range(8):
             e.send_trunk()
-    time.sleep(0.3)
-    fog.proc.terminate()
-    assert fog.proc.wait(15) == 0
-    log = fog.text()
+    fog.wait_count("accepted", 16)
+    assert fog.stop() == 0  # SIGTERM, with frames queued and in flight
+    log = fog.log()
     assert "Traceback" not in log and "Error" not in log, log
-    assert "16 sessions closed with CLOSE" in log, log
+    assert fog.events("stopped")[0]["closed_sessions"] == 16
     for e in edges:  # each edge reads what was answered, then the fog's CLOSE
         while isinstance(ev := e.next(), (Branches, Decline)):
             pass
@@ -210,7 +209,7 @@ def test_refusal_mid_run_keeps_the_edge_flying(tiny_model_file, start_fog, tmp_p
     edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
                   f"127.0.0.1:{port}", "--source", "synth", "--frames", "120", "--fps", "40",
                   "--json", str(out))
-    time.sleep(1.5)
+    wait_for_frames(out, 30)  # flying on the right fog
     fog.stop(kill=True)
     start_fog(tiny_model_file(seed=1), port=port)
     stdout, stderr = edge.communicate(timeout=120)
@@ -233,7 +232,7 @@ def test_edge_started_first_meets_a_wrong_fog(tiny_model_file, start_fog, tmp_pa
     edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
                   f"127.0.0.1:{port}", "--source", "synth", "--frames", "200", "--fps", "40",
                   "--json", str(out))
-    time.sleep(0.5)
+    wait_for_frames(out, 1)  # the edge flies first, on its fallback
     start_fog(tiny_model_file(seed=1), port=port)  # up within ~2 s; the edge flies 5 s
     _, stderr = edge.communicate(timeout=120)
     assert edge.returncode == 3, stderr  # every frame ran; the fog was never usable
@@ -263,14 +262,14 @@ def test_refusal_names_every_difference_end_to_end(tiny_model_file, start_fog):
     assert r.returncode == 2, r.stderr
     for text in ("model fingerprint mismatch", "branch count mismatch: edge N=8, fog N=4"):
         assert text in r.stderr
-    fog.wait_for("branch count mismatch")
+    assert "branch count mismatch" in fog.wait_for("refused")["reason"]
 
 
 def test_fog_default_backend_is_the_fastest_installed(tiny_model_file, start_fog):
     from branchguard.engine import fastest_cpu_backend
 
     fog = start_fog(tiny_model_file())
-    fog.wait_for(f"backend {fastest_cpu_backend()},")
+    assert fog.ready["backend"] == fastest_cpu_backend()
 
 
 def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path):

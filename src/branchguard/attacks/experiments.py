@@ -5,57 +5,20 @@ from __future__ import annotations
 
 import math
 import os
-import subprocess
-import sys
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
-from branchguard.errors import BranchguardError
+from branchguard.detection import DTS, cdf
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
 from branchguard.runtime.trust import TrustMonitor
-
-DTS = (0.5, 1.0, 1.5, 2.0)
-
-
-class Process:
-    """A `branchguard ...` server subprocess that reports its port through a file."""
-
-    def __init__(self, args: list[str], workdir: str, name: str):
-        stamp = time.monotonic_ns()
-        self.port_file = os.path.join(workdir, f"{name}-{stamp}.port")
-        self.log_path = os.path.join(workdir, f"{name}-{stamp}.log")  # one log per process
-        self._log = open(self.log_path, "a")  # noqa: SIM115 - closed in stop()
-        self.proc = subprocess.Popen([sys.executable, "-m", "branchguard", *args, "--port-file",
-                                      self.port_file], stdout=self._log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 60
-        while not os.path.exists(self.port_file):
-            if self.proc.poll() is not None or time.monotonic() > deadline:
-                self.stop()
-                raise BranchguardError(f"{name} did not start; see {self.log_path}")
-            time.sleep(0.05)
-        with open(self.port_file) as f:
-            self.port = int(f.read())
-
-    def stop(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-        self._log.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.stop()
+from branchguard.sim.figures import timeline_figure
+from branchguard.sim.launch import ServerProcess, fog_process
 
 
-def fog(model: str, workdir: str, *extra: str) -> Process:
-    return Process(["fog", "serve", "--model", model, "--port", "0", *extra], workdir, "fog")
+def fog(model: str, workdir: str, *extra: str) -> ServerProcess:
+    return fog_process(model, workdir, *extra)
 
 
 def random_model_file(branches: int, workdir: str) -> str:
@@ -80,10 +43,6 @@ def _images(n: int = 16) -> np.ndarray:
     return np.random.default_rng(7).integers(0, 256, (n, 96, 160), dtype=np.uint8)
 
 
-def theory_cdf(n: np.ndarray, p: float) -> np.ndarray:
-    return 1.0 - (1.0 - p) ** np.floor(n)
-
-
 def detection_trials(model_path: str, verify: int, trials: int, workdir: str,
                      progress=None) -> dict:
     """``trials`` independent attacks (fresh session each; one random branch tampered in
@@ -96,21 +55,23 @@ def detection_trials(model_path: str, verify: int, trials: int, workdir: str,
     n = qm.num_branches
     images = _images()
     frames, seconds, frame_s = [], [], []
-    with fog(model_path, workdir, "--tamper-branch", "-1", "--tamper-from", "1") as f:
+    with fog(model_path, workdir, "--malicious", "tamper-one", "--set", "magnitude=flip") as f:
         edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", f.port, verify=verify, deadline_ms=2000,
                                           backoff_s=(0.001, 0.01)))
         for trial in range(trials):
             edge.connect()
             edge.monitor = TrustMonitor(edge.cfg.recovery_frames)
             t0 = time.perf_counter()
-            for k in range(1, 100 * n + 1):  # bounded; P(no detection) = (1-K/N)^(100N)
-                rec = edge.step(images[(trial + k) % len(images)])
-                if rec.match is False:
+            k = 0  # verified frames: a frame without a usable reply is no trial
+            for step in range(1, 200 * n + 1):  # bounded; P(no detection) = (1-K/N)^(100N)
+                rec = edge.step(images[(trial + step) % len(images)])
+                k += rec.match is not None
+                if rec.match is False or k >= 100 * n:
                     break
             dt = time.perf_counter() - t0
             frames.append(k)
             seconds.append(dt)
-            frame_s.append(dt / k)
+            frame_s.append(dt / step)  # the frame rate counts every frame
             if progress:
                 progress()
         edge.close()
@@ -124,12 +85,12 @@ def detection_trials(model_path: str, verify: int, trials: int, workdir: str,
         # u = F(n - 1) + V (F(n) - F(n - 1)), V ~ U(0, 1), is exactly uniform under the
         # theory, and is tested against U(0, 1) (seeded, so the result is reproducible).
         v = np.random.default_rng(0).random(len(f_arr))
-        lo, hi = theory_cdf(f_arr - 1, p), theory_cdf(f_arr, p)
+        lo, hi = cdf(f_arr - 1, p), cdf(f_arr, p)
         ks = stats.kstest(lo + v * (hi - lo), "uniform")
     return {"branches": n, "verify": verify, "trials": trials, "fps": fps,
             "frames_to_detect": frames, "seconds_to_detect": seconds,
             "p_within": {f"{dt}": float(np.mean(s_arr <= dt)) for dt in DTS},
-            "theory_within": {f"{dt}": float(theory_cdf(np.array(math.floor(fps * dt)), p))
+            "theory_within": {f"{dt}": float(cdf(np.array(math.floor(fps * dt)), p))
                               for dt in DTS},
             "mean_frames": float(f_arr.mean()), "theory_mean_frames": 1.0 / p,
             "ks_statistic": None if ks is None else float(ks.statistic),
@@ -150,7 +111,7 @@ def detection_figure(results: list[dict], path: str) -> None:
         label = f"N={r['branches']} K={r['verify']}"
         line = axes[0].step(xs, [np.mean(f <= x) for x in xs], where="post",
                             label=f"{label} measured")[0]
-        axes[0].plot(xs, theory_cdf(xs, p), "--", color=line.get_color(),
+        axes[0].plot(xs, cdf(xs, p), "--", color=line.get_color(),
                      label=f"{label} theory (KS p = {r['ks_pvalue']:.2f})")
     axes[0].set_xlabel("attacked frames until detection")
     axes[0].set_ylabel("P(detected)")
@@ -184,7 +145,7 @@ def security_timeline(model_path: str, workdir: str, phases: TimelinePhases,
                       target_x: float = 1.0, seed: int = 0) -> dict:
     """The paper's in-field demo on the runtime, with an oracle of the honest pose."""
     from branchguard.engine import Engine, load_model
-    from branchguard.runtime.sources import synth_sequence
+    from branchguard.sim.sources import synth_sequence
 
     qm = load_model(model_path)
     oracle = Engine(qm, "fast")
@@ -202,14 +163,14 @@ def security_timeline(model_path: str, workdir: str, phases: TimelinePhases,
             rec = edge.step(image, truth)
             honest = oracle.infer(image[None])[0]
             rows.append({"seq": k, "t": rec.t, "state": rec.state, "source": rec.source,
-                         "match": rec.match, "verify": edge.cfg.verify,
-                         "x": None if rec.pose is None else rec.pose[0],
-                         "x_honest": float(honest[0]), "x_truth": float(truth[0])})
+                         "match": rec.match, "link": rec.link, "verify": edge.cfg.verify,
+                         "pose": rec.pose, "honest": [float(v) for v in honest],
+                         "truth": [float(v) for v in truth]})
         edge.close()
 
     def mean_shift(lo, hi):
-        v = [r["x"] - r["x_honest"] for r in rows if lo <= r["seq"] < hi and r["x"] is not None
-             and r["source"] == "fog"]
+        v = [r["pose"][0] - r["honest"][0] for r in rows if lo <= r["seq"] < hi and
+             r["pose"] is not None and r["source"] == "fog"]
         return float(np.mean(v)) if v else None
     det = next((r for r in rows if r["seq"] >= verify_from and r["match"] is False), None)
     t_verify = next(r["t"] for r in rows if r["seq"] == verify_from)
@@ -229,35 +190,14 @@ def security_timeline(model_path: str, workdir: str, phases: TimelinePhases,
             "frames": rows}
 
 
-def timeline_figure(result: dict, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows, ph = result["frames"], result["phases"]
-    seq = [r["seq"] for r in rows]
-    fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
-    axes[0].plot(seq, [r["x_truth"] for r in rows], "k-", lw=1, label="truth")
-    axes[0].plot(seq, [r["x_honest"] for r in rows], color="tab:green", lw=1,
-                 label="honest fog estimate")
-    axes[0].plot(seq, [r["x"] if r["x"] is not None else np.nan for r in rows], ".",
-                 color="tab:blue", ms=3, label="edge output")
-    axes[0].set_ylabel("x [m]")
-    axes[0].legend(fontsize=8)
-    src = {"fog": 0, "fallback": 1, "hover": 2}
-    axes[1].scatter(seq, [src[r["source"]] for r in rows], s=6,
-                    c=["tab:red" if r["match"] is False else "tab:gray" for r in rows])
-    axes[1].set_yticks(range(3), list(src))
-    axes[1].set_xlabel("frame")
-    for ax in axes:
-        ax.axvspan(ph["attack_start"], ph["verification_on"], color="tab:orange", alpha=0.15)
-        ax.axvspan(ph["verification_on"], ph["attack_end"], color="tab:red", alpha=0.12)
-    axes[0].set_title("targeted attack: unverified (orange) then verified (red); red dots = "
-                      "alarms")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+def security_timeline_figure(result: dict, path: str) -> None:
+    ph = result["phases"]
+    timeline_figure(result["frames"], path,
+                    [(ph["attack_start"], ph["verification_on"], "tab:orange",
+                      "targeted attack, unverified"),
+                     (ph["verification_on"], ph["attack_end"], "tab:red",
+                      "the same attack, verified")], pose="x",
+                    title="targeted attack: unverified (orange) then verified (red)")
 
 
 def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | None,
@@ -280,9 +220,10 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
             port = servers[0].port
         else:
             real = fog(model_path, workdir, *auth)
-            proxy = Process(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
-                             f"127.0.0.1:{real.port}", "--mode", mode, "--model", model_path,
-                             *extra], workdir, f"proxy-{mode}-{'auth' if key else 'plain'}")
+            proxy = ServerProcess(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
+                                   f"127.0.0.1:{real.port}", "--mode", mode, "--model",
+                                   model_path, *extra], workdir,
+                                  f"proxy-{mode}-{'auth' if key else 'plain'}")
             servers, port = [real, proxy], proxy.port
         try:
             edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=verify, deadline_ms=250,
@@ -296,11 +237,8 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
         finally:
             for s in servers:
                 s.stop()
-        if where == "fog":
-            touched = frames  # a malicious fog attacks every frame from the first
-        else:
-            with open(servers[1].log_path) as f:
-                touched = sum("touched frame" in line for line in f)
+        # a malicious fog attacks every frame from the first; the proxy reports each it touches
+        touched = frames if where == "fog" else len(servers[1].events("touched"))
         first = next((r for r in recs if r.match is False or not r.link), None)
         out.append({
             "mode": mode, "where": where, "auth": key is not None, "frames": frames,
@@ -308,6 +246,7 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
             "detected": sum(r.match is False for r in recs),
             "rejected": sum(not r.link and r.error.startswith(("protocol", "fog error"))
                             for r in recs),
+            "late": sum(r.error.startswith("late") for r in recs),
             "link_lost": sum(not r.link for r in recs),
             "fog_output": sum(r.source == "fog" for r in recs),
             "first_reaction_frame": first.seq if first else None,

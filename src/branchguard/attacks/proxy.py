@@ -10,8 +10,15 @@ from __future__ import annotations
 import asyncio
 import logging
 import struct
+from collections.abc import Callable
 
-from branchguard.attacks.transforms import AttackConfig, Targeted, transform_reply
+from branchguard.attacks.transforms import (
+    AttackConfig,
+    AttackMode,
+    Garbage,
+    Targeted,
+    transform_reply,
+)
 from branchguard.protocol import MessageType
 from branchguard.protocol.connection import HEADER, HEADER_BYTES, SEALED
 
@@ -32,15 +39,23 @@ async def _messages(reader: asyncio.StreamReader):
 
 
 class MitmProxy:
-    def __init__(self, cfg: AttackConfig, upstream: tuple[str, int], model=None):
+    def __init__(self, cfg: AttackConfig, upstream: tuple[str, int], model=None,
+                 on_event: Callable[[dict], None] | None = None):
         self.cfg, self.upstream = cfg, upstream
-        self.targeted = Targeted(model, cfg.target_x) if cfg.mode == "targeted" else None
+        self.targeted = Targeted(model, cfg.target_x) if cfg.mode is AttackMode.TARGETED \
+            else None
         self.n = model.num_branches if model is not None else None
         self.touched = 0
+        self._on_event = on_event
+
+    def emit(self, event: str, **fields) -> None:
+        if self._on_event is not None:
+            self._on_event({"event": event, **fields})
 
     def _touch(self, seq: int) -> None:
         self.touched += 1
-        log.info("touched frame %d (%s)", seq, self.cfg.mode)
+        log.info("touched frame %d (%s)", seq, self.cfg.mode.value)
+        self.emit("touched", seq=seq, mode=self.cfg.mode.value)
 
     def _rewrite(self, msg: bytes) -> bytes:
         """One BRANCHES message after a byte-level attack."""
@@ -48,15 +63,13 @@ class MitmProxy:
         payload = msg[HEADER_BYTES:]
         cfg = self.cfg
         if flags & SEALED:  # no key: alter the ciphertext blindly, or replay old ciphertext
-            cfg.history.append((seq, payload))
-            if cfg.mode in ("replay", "stale"):
-                lag = cfg.replay_lag if cfg.mode == "replay" else 1
-                old = [d for s, d in cfg.history if s == seq - lag]
-                return msg[:HEADER_BYTES] + old[0] if old else msg
+            cfg.remember(seq, payload)
+            if cfg.mode in (AttackMode.REPLAY, AttackMode.STALE):
+                old = cfg.earlier(seq)
+                return msg if old is None else msg[:HEADER_BYTES] + old
             i = cfg.rng.randrange(4, len(payload))
             return msg[:HEADER_BYTES] + payload[:i] + bytes([payload[i] ^ 1]) + payload[i + 1:]
-        n = self.n or 1
-        data = transform_reply(cfg, seq, payload[4:], n, self.targeted)
+        data = transform_reply(cfg, seq, payload[4:], self.n or 1, self.targeted)
         return msg[:HEADER_BYTES] + payload[:4] + data
 
     async def _down(self, fog_r, edge_w) -> None:
@@ -65,27 +78,28 @@ class MitmProxy:
             mtype, seq = msg[3], HEADER.unpack_from(msg)[5]
             if mtype != MessageType.BRANCHES or not cfg.active(seq):
                 if mtype == MessageType.BRANCHES:
-                    cfg.history.append((seq, msg[HEADER_BYTES:] if msg[4] & SEALED else
-                                        msg[HEADER_BYTES + 4:]))
+                    cfg.remember(seq, msg[HEADER_BYTES:] if msg[4] & SEALED else
+                                 msg[HEADER_BYTES + 4:])
                 edge_w.write(msg)
                 await edge_w.drain()
                 continue
             mode = cfg.mode
-            if mode in ("drop", "delay", "reorder", "garbage"):
+            if mode in (AttackMode.DROP, AttackMode.DELAY, AttackMode.REORDER,
+                        AttackMode.GARBAGE):
                 self._touch(seq)
-            if mode == "drop":
+            if mode is AttackMode.DROP:
                 if cfg.rng.random() < cfg.drop_fraction:
                     continue
-            elif mode == "delay":
+            elif mode is AttackMode.DELAY:
                 await asyncio.sleep((cfg.delay_ms + cfg.rng.uniform(0, cfg.jitter_ms)) / 1000)
-            elif mode == "reorder":
+            elif mode is AttackMode.REORDER:
                 if held is None:
                     held = msg
                     continue
                 edge_w.write(msg)
                 msg, held = held, None
-            elif mode == "garbage":
-                if cfg.garbage == "truncate":
+            elif mode is AttackMode.GARBAGE:
+                if cfg.garbage is Garbage.TRUNCATE:
                     edge_w.write(msg[:len(msg) // 2])
                     await edge_w.drain()
                     edge_w.close()
@@ -126,10 +140,13 @@ class MitmProxy:
             edge_w.close()
             fog_w.close()
 
-    async def serve(self, host: str, port: int, ready=None) -> None:
-        server = await asyncio.start_server(self.handle, host, port)
-        bound = server.sockets[0].getsockname()[1]
-        log.info("attack proxy %s on %s:%d -> %s:%d", self.cfg.mode, host, bound, *self.upstream)
+    async def serve(self, sock, ready=None) -> None:
+        """Serve on the listening ``sock`` until cancelled; ``ready(port)`` once serving."""
+        server = await asyncio.start_server(self.handle, sock=sock)
+        host, bound = sock.getsockname()[:2]
+        log.info("attack proxy %s on %s:%d -> %s:%d", self.cfg.mode.value, host, bound,
+                 *self.upstream)
+        self.emit("listening", host=host, port=bound, mode=self.cfg.mode.value)
         if ready:
             ready(bound)
         async with server:

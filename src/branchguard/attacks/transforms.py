@@ -1,12 +1,14 @@
-"""What an attacker does to one BRANCHES reply: shared by the MITM proxy and a malicious fog.
+"""What an attacker does to BRANCHES replies, shared by the MITM proxy and a compromised fog.
 
-Each mode is a ``ReplyAttack`` taking (seq, branch tensors as bytes) and returning the bytes
-to send instead. Modes that act on message boundaries (reorder, delay, drop, garbage) are
-handled by the proxy/fog loop, which asks ``timing`` and ``framing`` what to do.
+``AttackConfig`` says which mode attacks which frames; ``alter_branches`` and
+``transform_reply`` produce the branch bytes of the byte-level modes; ``MaliciousFog`` is the
+fog's reply hook (runtime/fog.py), which also handles the modes that act on messages
+(delay, drop, garbage). The proxy (attacks/proxy.py) handles those itself.
 """
 
 from __future__ import annotations
 
+import enum
 import random
 import secrets
 from collections import deque
@@ -16,43 +18,84 @@ import numpy as np
 
 from branchguard.errors import BranchguardError
 
-MODES = ("tamper-one", "tamper-all", "targeted", "replay", "reorder", "stale", "delay", "drop",
-         "garbage")
-BYTE_MODES = ("tamper-one", "tamper-all", "targeted", "replay", "stale", "garbage")
+
+class AttackMode(str, enum.Enum):
+    TAMPER_ONE = "tamper-one"     # alter one branch (fixed, or drawn per frame)
+    TAMPER_ALL = "tamper-all"     # alter every branch
+    TARGETED = "targeted"         # craft branches so the head outputs x <= target_x
+    REPLAY = "replay"             # answer with the reply of replay_lag frames ago
+    REORDER = "reorder"           # swap consecutive replies (a fog: answer with the previous)
+    STALE = "stale"               # answer with the previous frame's reply
+    DELAY = "delay"               # hold each reply delay_ms (+ jitter)
+    DROP = "drop"                 # never answer a share of frames
+    GARBAGE = "garbage"           # break the framing
+
+
+class Magnitude(str, enum.Enum):
+    LSB = "lsb"                   # one value of the branch moves by one
+    FLIP = "flip"                 # every value's least significant bit flips
+    LARGE = "large"               # every value becomes a different random byte
+
+
+class Garbage(str, enum.Enum):
+    CORRUPT = "corrupt"           # a bad magic in the header
+    TRUNCATE = "truncate"         # half a message, then close
+
+
+MODES = tuple(m.value for m in AttackMode)
 
 
 @dataclass
 class AttackConfig:
-    mode: str
+    mode: AttackMode
     from_frame: int = 1
-    to_frame: int = 0              # first frame no longer attacked; 0 = never stops
-    branch: int = -1               # tamper-one: fixed branch, -1 = random per frame
-    magnitude: str = "large"       # tamper-*: lsb (one value +-1) or large (random values)
+    to_frame: int | None = None    # first frame no longer attacked; None: never stops
+    branch: int | None = None      # tamper-one: this branch, or None for one drawn per frame
+    magnitude: Magnitude = Magnitude.LARGE
     target_x: float = 1.0          # targeted: pose x the head should output (metres)
     replay_lag: int = 10           # replay: answer with the reply of this many frames ago
     delay_ms: float = 0.0          # delay: fixed latency added to each reply
     jitter_ms: float = 0.0         # delay: uniform extra latency 0..jitter
     drop_fraction: float = 1.0     # drop: share of replies dropped
-    garbage: str = "corrupt"       # garbage: corrupt (header bytes) or truncate (and close)
+    garbage: Garbage = Garbage.CORRUPT
     seed: int = 0
     history: deque = field(default_factory=lambda: deque(maxlen=256))
 
     def __post_init__(self) -> None:
-        if self.mode not in MODES:
+        try:
+            self.mode = AttackMode(self.mode)
+        except ValueError:
             raise BranchguardError(f"unknown attack mode {self.mode!r}: choose one of "
-                                   f"{', '.join(MODES)}")
-        if self.magnitude not in ("lsb", "large"):
-            raise BranchguardError("--magnitude must be lsb or large")
+                                   f"{', '.join(MODES)}") from None
+        for name, kind in (("magnitude", Magnitude), ("garbage", Garbage)):
+            try:
+                setattr(self, name, kind(getattr(self, name)))
+            except ValueError:
+                raise BranchguardError(f"--set {name}: choose one of "
+                                       f"{', '.join(k.value for k in kind)}") from None
         if not 0 <= self.drop_fraction <= 1:
-            raise BranchguardError("--drop-fraction must be in [0, 1]")
-        if self.garbage not in ("corrupt", "truncate"):
-            raise BranchguardError("--garbage must be corrupt or truncate")
+            raise BranchguardError("--set drop_fraction must be in [0, 1]")
         if self.delay_ms < 0 or self.jitter_ms < 0 or self.replay_lag < 1:
-            raise BranchguardError("delays must be >= 0 and --replay-lag >= 1")
+            raise BranchguardError("delays must be >= 0 and replay_lag >= 1")
+        if self.from_frame < 1 or (self.to_frame is not None and self.to_frame <= self.from_frame):
+            raise BranchguardError("--from-frame must be >= 1 and --to-frame after it")
+        if self.branch is not None and self.branch < 0:
+            raise BranchguardError("--set branch must be 0 or more (leave it out for a branch "
+                                   "drawn per frame)")
         self.rng = random.Random(self.seed)
 
     def active(self, seq: int) -> bool:
-        return seq >= self.from_frame and (self.to_frame == 0 or seq < self.to_frame)
+        """Whether reply ``seq`` (the TRUNK seq of its session) is attacked."""
+        return seq >= self.from_frame and (self.to_frame is None or seq < self.to_frame)
+
+    def remember(self, seq: int, data: bytes) -> None:
+        self.history.append((seq, data))
+
+    def earlier(self, seq: int) -> bytes | None:
+        """The remembered reply that replay (replay_lag frames back) or stale, reorder (one
+        frame back) sends for ``seq``, if there is one yet."""
+        lag = self.replay_lag if self.mode is AttackMode.REPLAY else 1
+        return next((d for s, d in self.history if s == seq - lag), None)
 
 
 _SETTABLE = {"branch": int, "magnitude": str, "target_x": float, "replay_lag": int,
@@ -60,7 +103,8 @@ _SETTABLE = {"branch": int, "magnitude": str, "target_x": float, "replay_lag": i
              "seed": int}
 
 
-def attack_config(mode: str, from_frame: int, to_frame: int, settings: list[str]) -> AttackConfig:
+def attack_config(mode: str, from_frame: int, to_frame: int | None,
+                  settings: list[str]) -> AttackConfig:
     """AttackConfig from CLI options; ``settings`` are KEY=VALUE strings (docs/security.md)."""
     kwargs = {}
     for item in settings:
@@ -74,23 +118,22 @@ def attack_config(mode: str, from_frame: int, to_frame: int, settings: list[str]
         except ValueError:
             raise BranchguardError(f"--set {item!r}: {value!r} is not a valid "
                                    f"{_SETTABLE[key].__name__}") from None
-    if from_frame < 1 or to_frame < 0:
-        raise BranchguardError("--from-frame must be >= 1 and --to-frame >= 0")
     return AttackConfig(mode, from_frame, to_frame, **kwargs)
 
 
-def tamper(data: bytes, n: int, which: list[int], magnitude: str, rng: random.Random) -> bytes:
-    """Alter branches ``which``: one value by one LSB, or every value to random bytes."""
+def alter_branches(data: bytes, n: int, which: list[int], magnitude: Magnitude,
+                   rng: random.Random) -> bytes:
+    """The branch bytes with branches ``which`` altered by ``magnitude``."""
     out = np.frombuffer(data, np.int8).reshape(n, -1).copy()
     for k in which:
-        if magnitude == "lsb":
+        if magnitude is Magnitude.LSB:
             i = rng.randrange(out.shape[1])
             out[k, i] = out[k, i] + 1 if out[k, i] < 127 else out[k, i] - 1
+        elif magnitude is Magnitude.FLIP:
+            out[k] ^= 1
         else:
             fresh = np.frombuffer(rng.randbytes(out.shape[1]), np.int8)
-            same = fresh == out[k]
-            fresh = np.where(same, fresh ^ 1, fresh)  # make sure every value changes
-            out[k] = fresh
+            out[k] = np.where(fresh == out[k], fresh ^ 1, fresh)  # every value changes
     return out.tobytes()
 
 
@@ -132,51 +175,37 @@ class Targeted:
 def transform_reply(cfg: AttackConfig, seq: int, data: bytes, n: int,
                     targeted: Targeted | None = None) -> bytes:
     """The branch bytes an attacker sends for reply ``seq`` (byte-level modes)."""
-    cfg.history.append((seq, data))
+    cfg.remember(seq, data)
     if not cfg.active(seq):
         return data
-    if cfg.mode == "tamper-one":
-        k = cfg.branch if cfg.branch >= 0 else secrets.randbelow(n)
-        return tamper(data, n, [k], cfg.magnitude, cfg.rng)
-    if cfg.mode == "tamper-all":
-        return tamper(data, n, list(range(n)), cfg.magnitude, cfg.rng)
-    if cfg.mode == "targeted":
-        assert targeted is not None, "targeted mode needs the model"
+    if cfg.mode is AttackMode.TAMPER_ONE:
+        k = cfg.branch if cfg.branch is not None else secrets.randbelow(n)
+        if k >= n:
+            raise BranchguardError(f"--set branch={k}: the model has branches 0..{n - 1}")
+        return alter_branches(data, n, [k], cfg.magnitude, cfg.rng)
+    if cfg.mode is AttackMode.TAMPER_ALL:
+        return alter_branches(data, n, list(range(n)), cfg.magnitude, cfg.rng)
+    if cfg.mode is AttackMode.TARGETED:
+        if targeted is None:
+            raise BranchguardError("the targeted attack needs the model")
         return targeted.craft(data)[0]
-    if cfg.mode in ("replay", "stale", "reorder"):  # a fog "reorders" by answering stale
-        lag = cfg.replay_lag if cfg.mode == "replay" else 1
-        old = [d for s, d in cfg.history if s == seq - lag]
-        return old[0] if old else data
+    if cfg.mode in (AttackMode.REPLAY, AttackMode.STALE, AttackMode.REORDER):
+        old = cfg.earlier(seq)  # a fog "reorders" by answering with the previous reply
+        return data if old is None else old
     return data
 
 
-class FlipBranch:
-    """Fault injection as a fog reply hook: from frame ``from_frame`` to ``to_frame``
-    (exclusive; 0 = forever) flip the least significant bit of every value of branch
-    ``branch``, or of a branch drawn for each reply with -1."""
-
-    def __init__(self, branch: int = -1, from_frame: int = 1, to_frame: int = 0):
-        self.branch, self.from_frame, self.to_frame = branch, from_frame, to_frame
-
-    def active(self, seq: int) -> bool:
-        return seq >= self.from_frame and (self.to_frame == 0 or seq < self.to_frame)
-
-    async def __call__(self, seq: int, data: bytes, n: int) -> bytes:
-        if not self.active(seq):
-            return data
-        k = self.branch if self.branch >= 0 else secrets.randbelow(n)
-        out = np.frombuffer(data, np.uint8).reshape(n, -1).copy()
-        out[k] ^= 1
-        return out.tobytes()
-
-
 class MaliciousFog:
-    """A compromised fog as a reply hook: it holds the key, so only verification can catch
-    it (docs/security.md)."""
+    """A compromised fog as the fog server's reply hook: it holds the key, so only the
+    edge's verification can catch it (docs/security.md)."""
 
     def __init__(self, cfg: AttackConfig, model):
         self.cfg = cfg
-        self.targeted = Targeted(model, cfg.target_x) if cfg.mode == "targeted" else None
+        self.targeted = Targeted(model, cfg.target_x) if cfg.mode is AttackMode.TARGETED \
+            else None
+        if cfg.branch is not None and cfg.branch >= model.num_branches:
+            raise BranchguardError(f"--set branch={cfg.branch}: the model has branches "
+                                   f"0..{model.num_branches - 1}")
 
     async def __call__(self, seq: int, data: bytes, n: int):
         import asyncio
@@ -185,14 +214,13 @@ class MaliciousFog:
 
         cfg = self.cfg
         if not cfg.active(seq):
-            cfg.history.append((seq, data))
+            cfg.remember(seq, data)
             return data
-        if cfg.mode == "delay":
+        if cfg.mode is AttackMode.DELAY:
             await asyncio.sleep((cfg.delay_ms + cfg.rng.uniform(0, cfg.jitter_ms)) / 1000)
             return data
-        if cfg.mode == "drop" and cfg.rng.random() < cfg.drop_fraction:
+        if cfg.mode is AttackMode.DROP and cfg.rng.random() < cfg.drop_fraction:
             return DROP  # never answer: the edge's deadline expires
-        if cfg.mode == "garbage":
+        if cfg.mode is AttackMode.GARBAGE:
             return Raw(b"XX" + bytes(30))
-        # "reorder" from a fog means answering with the previous frame's branches
         return transform_reply(cfg, seq, data, n, self.targeted)

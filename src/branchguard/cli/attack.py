@@ -23,22 +23,29 @@ def proxy(
     mode: str = typer.Option(..., help="tamper-one, tamper-all, targeted, replay, reorder, "
                                        "stale, delay, drop or garbage."),
     from_frame: int = typer.Option(1, help="First attacked frame (reply seq)."),
-    to_frame: int = typer.Option(0, help="First frame after the attack (0: never stops)."),
+    to_frame: int | None = typer.Option(None, help="First frame after the attack (default: "
+                                                   "never stops)."),
     model: str | None = typer.Option(None, help="The model (.bgm): needed by targeted."),
     set_: list[str] = typer.Option([], "--set", help="Attack parameter KEY=VALUE, repeatable: "
                                                      "branch, magnitude, target_x, replay_lag, "
                                                      "delay_ms, jitter_ms, drop_fraction, "
                                                      "garbage, seed."),
     port_file: str | None = typer.Option(None, help="Write the bound port here."),
+    events: str | None = typer.Option(None, help="Append one JSON line per event here "
+                                                 "(listening, touched)."),
 ) -> None:
     """A man in the middle between edge and fog (for your own test rigs on loopback)."""
     import asyncio
 
     from branchguard.attacks.proxy import MitmProxy
     from branchguard.attacks.transforms import attack_config
+    from branchguard.cli.runtime import _check_folder, event_writer, on_ready
+    from branchguard.runtime.fog import listen as listen_on
 
     cfg = attack_config(mode, from_frame, to_frame, set_)
     host, port = _parse_hostport(listen, "--listen", any_port=True)
+    _check_folder(port_file, "--port-file")
+    _check_folder(events, "--events")
     qm = None
     if model:
         from branchguard.engine import load_model
@@ -46,17 +53,13 @@ def proxy(
         qm = load_model(model)
     if mode in ("targeted", "tamper-one", "tamper-all") and qm is None:
         raise BranchguardError(f"--mode {mode} needs --model (the attacker knows the model)")
+    upstream_addr = _parse_hostport(upstream, "--upstream")
+    sock = listen_on(host, port)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
-
-    def ready(bound: int) -> None:
-        if port_file:
-            with open(port_file + ".partial", "w") as f:
-                f.write(str(bound))
-            os.replace(port_file + ".partial", port_file)
-    proxy_server = MitmProxy(cfg, _parse_hostport(upstream, "--upstream"), qm)
+    proxy_server = MitmProxy(cfg, upstream_addr, qm, event_writer(events))
     with contextlib.suppress(KeyboardInterrupt):
-        asyncio.run(proxy_server.serve(host, port, ready))
+        asyncio.run(proxy_server.serve(sock, on_ready(port_file)))
 
 
 def _workdir(out: str | None, default: str) -> str:
@@ -120,13 +123,17 @@ def security_timeline_command(
     """Normal flight, targeted attack unverified, the same attack verified, attack over."""
     import json
 
-    from branchguard.attacks.experiments import TimelinePhases, security_timeline, timeline_figure
+    from branchguard.attacks.experiments import (
+        TimelinePhases,
+        security_timeline,
+        security_timeline_figure,
+    )
 
     work = _workdir(out, "timeline")
     r = security_timeline(model, work, TimelinePhases(), target_x)
     with open(os.path.join(work, "timeline.json"), "w") as f:
         json.dump(r, f, indent=2)
-    timeline_figure(r, os.path.join(work, "timeline.png"))
+    security_timeline_figure(r, os.path.join(work, "timeline.png"))
     shift = r["x_shift_unverified_m"]
     print(f"unverified attack moved x by {shift:+.2f} m on average" if shift is not None else
           "no fog output during the unverified attack")

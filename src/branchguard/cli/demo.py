@@ -20,7 +20,7 @@ def demo_command(
     out: str | None = typer.Option(None, help="Output folder (default runs/demo-<timestamp>)."),
 ) -> None:
     """Fog and edge processes on loopback; the fog tampers mid-run; the edge detects it."""
-    from branchguard.runtime.demo import DemoConfig, run_demo
+    from branchguard.sim.demo import DemoConfig, run_demo
 
     if frames < 1 or not 1 <= attack_from < attack_to:
         raise BranchguardError("need frames >= 1 and 1 <= --attack-from < --attack-to")

@@ -15,12 +15,9 @@ console = Console()
 def build_float_model(arch: str, branches: int, trunk_cut: int, head_cut: int,
                       branch_width: str, config: str):
     """Construct a float model from CLI options (torch is imported only here)."""
-    from branchguard.train.trainer import build_model
+    from branchguard.models.config import ModelConfig
 
-    if arch == "mbv2":
-        return build_model({"arch": "mbv2", "branches": branches, "trunk_cut": trunk_cut,
-                            "head_cut": head_cut, "branch_width": branch_width})
-    return build_model({"arch": arch, "config": config})
+    return ModelConfig(arch, branches, trunk_cut, head_cut, branch_width, config).build()
 
 
 def _mmac(n: int) -> str:

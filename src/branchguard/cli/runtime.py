@@ -22,16 +22,6 @@ fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
 
 
-def _limit_threads(threads: int) -> None:
-    """Cap BLAS/OpenMP and torch threads: edge and fog often share a machine's few cores, and
-    oversubscribed BLAS threads that spin-wait are measured here to slow GEMMs 100-fold."""
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(threads)
-    if "torch" in sys.modules:
-        sys.modules["torch"].set_num_threads(threads)
-
-
 def _check_threads(threads: int) -> None:
     if threads < 1:
         raise BranchguardError(f"--threads must be at least 1, got {threads}")
@@ -55,13 +45,13 @@ def _resolve(host: str, port: int, option: str) -> None:
         raise BranchguardError(f"{option}: cannot resolve host {host!r} ({exc})") from None
 
 
-def _check_port_file(port_file: str | None) -> None:
-    if port_file:
-        folder = os.path.dirname(os.path.abspath(port_file))
+def _check_folder(path: str | None, option: str) -> None:
+    if path:
+        folder = os.path.dirname(os.path.abspath(path))
         if not os.path.isdir(folder):
-            raise BranchguardError(f"--port-file {port_file}: folder {folder} does not exist")
+            raise BranchguardError(f"{option} {path}: folder {folder} does not exist")
         if not os.access(folder, os.W_OK):
-            raise BranchguardError(f"--port-file {port_file}: folder {folder} is not writable")
+            raise BranchguardError(f"{option} {path}: folder {folder} is not writable")
 
 
 def write_port_file(port_file: str, port: int) -> None:
@@ -72,28 +62,32 @@ def write_port_file(port_file: str, port: int) -> None:
     os.replace(tmp, port_file)
 
 
+def event_writer(path: str | None):
+    """``--events``: a callable appending each event as one JSON line (flushed), or None."""
+    if not path:
+        return None
+    f = open(path, "a", buffering=1)  # noqa: SIM115 - open for the process's lifetime
+    return lambda event: f.write(json.dumps(event) + "\n")
+
+
+def on_ready(port_file: str | None):
+    def ready(bound: int) -> None:
+        if port_file:
+            write_port_file(port_file, bound)
+    return ready
+
+
 def _check_payload(max_payload: int) -> None:
     if not 1024 <= max_payload <= 2**32 - 1:
         raise BranchguardError(f"--max-payload must be 1024..4294967295 bytes, got {max_payload}")
 
 
-def _fog_hook(qm, tamper_branch, tamper_from, tamper_to, malicious, from_frame, to_frame,
-              set_):
-    if tamper_branch is not None and malicious:
-        raise BranchguardError("--tamper-branch and --malicious are two attacks: choose one")
-    if tamper_branch is not None:
-        from branchguard.attacks.transforms import FlipBranch
+def _fog_hook(qm, malicious, from_frame, to_frame, set_):
+    if not malicious:
+        return None
+    from branchguard.attacks.transforms import MaliciousFog, attack_config
 
-        if not -1 <= tamper_branch < qm.num_branches:
-            raise BranchguardError(f"--tamper-branch must be -1..{qm.num_branches - 1}")
-        if tamper_from < 1 or tamper_to < 0:
-            raise BranchguardError("--tamper-from must be >= 1 and --tamper-to >= 0")
-        return FlipBranch(tamper_branch, tamper_from, tamper_to)
-    if malicious:
-        from branchguard.attacks.transforms import MaliciousFog, attack_config
-
-        return MaliciousFog(attack_config(malicious, from_frame, to_frame, set_), qm)
-    return None
+    return MaliciousFog(attack_config(malicious, from_frame, to_frame, set_), qm)
 
 
 @fog_app.command("serve")
@@ -109,21 +103,22 @@ def fog_serve(
                                                 "many ms of its arrival is declined (server "
                                                 "busy); keep it below the edges' "
                                                 "--deadline-ms by the link's round trip."),
-    max_sessions: int = typer.Option(64, help="Sessions served at once; more edges are "
+    max_sessions: int = typer.Option(512, help="Sessions served at once; more edges are "
                                               "refused as busy."),
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
-    tamper_branch: int | None = typer.Option(None, help="Fault injection: alter this branch "
-                                                        "of every reply (-1: a random one)."),
-    tamper_from: int = typer.Option(1, help="Fault injection starts at this frame (seq)."),
-    tamper_to: int = typer.Option(0, help="...and stops before this frame (0: never)."),
     port_file: str | None = typer.Option(None, help="Write the bound port here once listening."),
-    threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
-    malicious: str | None = typer.Option(None, help="Act as a compromised fog with this attack "
-                                                    "mode (docs/security.md)."),
-    from_frame: int = typer.Option(1, help="--malicious: first attacked frame."),
-    to_frame: int = typer.Option(0, help="--malicious: first frame after the attack (0 never)."),
+    threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
+    events: str | None = typer.Option(None, help="Append one JSON line per event here "
+                                                 "(listening, accepted, refused, closed, "
+                                                 "stopped)."),
+    malicious: str | None = typer.Option(None, help="Fault injection: act as a compromised "
+                                                    "fog with this attack mode, e.g. "
+                                                    "tamper-one (docs/security.md)."),
+    from_frame: int = typer.Option(1, help="--malicious: first attacked frame (TRUNK seq)."),
+    to_frame: int | None = typer.Option(None, help="--malicious: first frame after the attack "
+                                                   "(default: never stops)."),
     set_: list[str] = typer.Option([], "--set", help="--malicious: attack parameter KEY=VALUE "
-                                                     "(repeatable)."),
+                                                     "(repeatable), e.g. magnitude=flip."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -145,26 +140,19 @@ def fog_serve(
                                f"{', '.join(BACKENDS)}")
     _check_payload(max_payload)
     _check_threads(threads)
-    _check_port_file(port_file)
+    _check_folder(port_file, "--port-file")
+    _check_folder(events, "--events")
     qm = load_model(model)
     qm.check_split()
     key = load_key(key_file) if key_file else None
-    hook = _fog_hook(qm, tamper_branch, tamper_from, tamper_to, malicious, from_frame, to_frame,
-                     set_)
+    hook = _fog_hook(qm, malicious, from_frame, to_frame, set_)
     sock = listen(host, port)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
-    _limit_threads(threads)
     cfg = FogConfig(backend or fastest_cpu_backend(), key, max_batch, max_payload, budget_ms,
-                    max_sessions)
-    server = FogServer(qm, cfg, hook)
-    _limit_threads(threads)
-
-    def ready(bound: int) -> None:
-        if port_file:
-            write_port_file(port_file, bound)
-
-    asyncio.run(server.serve(sock, ready))
+                    max_sessions, threads)
+    server = FogServer(qm, cfg, hook, event_writer(events))
+    asyncio.run(server.serve(sock, on_ready(port_file)))
 
 
 class _Stop(Exception):
@@ -196,7 +184,7 @@ def edge_run(
                                                              "summary here (streamed)."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
     backend: str = typer.Option("fast", help=BACKEND_HELP),
-    threads: int = typer.Option(1, help="Compute threads (BLAS, torch)."),
+    threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
 ) -> None:
     """Run the edge: verify the fog on random branches, fall back on mismatch or link loss.
@@ -208,7 +196,7 @@ def edge_run(
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
     from branchguard.runtime.report import RunReport
-    from branchguard.runtime.sources import dataset_frames, open_dataset, synth_sequence
+    from branchguard.sim.sources import dataset_frames, open_dataset, synth_sequence
 
     if frames < 1:
         raise BranchguardError(f"--frames must be at least 1, got {frames}")
@@ -225,14 +213,13 @@ def edge_run(
         raise BranchguardError("--loop replays a dataset file; --source synth is endless")
     qm = load_model(model)
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
-                     load_key(key_file) if key_file else None, backend, max_payload=max_payload)
+                     load_key(key_file) if key_file else None, backend, max_payload=max_payload,
+                     threads=threads)
     cfg.check(qm)
-    report = RunReport(json_out)
+    report = RunReport(json_out)  # opens the file now: a bad path fails before any frame
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
                         format="branchguard edge: %(message)s")
-    _limit_threads(threads)
     edge = EdgeRuntime(qm, cfg)
-    _limit_threads(threads)
     try:
         edge.connect()
     except FogRefused as exc:

@@ -65,7 +65,8 @@ def evaluate_command(
 ) -> None:
     """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
     from branchguard.data.loaders import load_dataset
-    from branchguard.train.evaluate import evaluate_predictions, predict_any, scatter_figure
+    from branchguard.train.evaluate import predict_any, scatter_figure
+    from branchguard.train.metrics import pose_metrics
 
     if part not in ("split", "fallback"):
         raise BranchguardError(f"--part must be split or fallback, got {part!r}")
@@ -73,7 +74,7 @@ def evaluate_command(
     if not len(ds):
         raise BranchguardError(f"{data}: no frames to evaluate")
     pred = predict_any(model, ds, part)
-    metrics = evaluate_predictions(ds.poses, pred)
+    metrics = pose_metrics(ds.poses, pred)
     if json_out:
         os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
         with open(json_out, "w") as f:

@@ -6,6 +6,7 @@ import torch
 from torch import nn
 
 from branchguard.errors import BranchguardError
+from branchguard.models.config import ModelConfig
 
 # config -> (input height, input width, channels c, flattened features)
 FRONTNET_CONFIGS = {
@@ -29,7 +30,7 @@ class Frontnet(nn.Module):
             raise BranchguardError(
                 f"unknown Frontnet config {config!r}: choose one of {', '.join(FRONTNET_CONFIGS)}")
         h, w, c, fc = FRONTNET_CONFIGS[config]
-        self.config = {"arch": "frontnet", "config": config}
+        self.config = ModelConfig("frontnet", frontnet=config).as_dict()
         self.input_shape = (1, h, w)
         self.features = nn.Sequential(
             nn.Conv2d(1, c, 5, 2, 2, bias=False), nn.BatchNorm2d(c), nn.ReLU(inplace=True),

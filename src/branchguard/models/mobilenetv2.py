@@ -15,6 +15,7 @@ import torch
 from torch import nn
 
 from branchguard.errors import BranchguardError
+from branchguard.models.config import ModelConfig
 
 INPUT_SHAPE = (1, 96, 160)
 OUTPUTS = 4
@@ -26,7 +27,6 @@ LAST_CHANNELS = 1280
 # Cut ID -> index of the last feature before the cut: after the stem, after the first block
 # of each group, after the final 1x1 conv. Reproduces the paper's 25.7 MMAC trunk at ID 3.
 CUT_FEATURE_INDEX = (0, 1, 2, 4, 7, 11, 14, 17, 18)
-BRANCH_WIDTHS = ("budget", "split")
 # Budget-mode channel counts are multiples of this, so branches keep SIMD-friendly widths.
 CHANNEL_DIVISOR = 4
 
@@ -127,9 +127,7 @@ def _check_config(branches: int, trunk_cut: int, head_cut: int, branch_width: st
     if head_cut <= trunk_cut:
         raise BranchguardError(
             f"head cut {head_cut} must be after trunk cut {trunk_cut} (head_cut > trunk_cut)")
-    if branch_width not in BRANCH_WIDTHS:
-        raise BranchguardError(
-            f"unknown branch_width {branch_width!r}: choose one of {', '.join(BRANCH_WIDTHS)}")
+    ModelConfig(branch_width=branch_width)  # one place checks the choice
 
 
 def _split_scale(branches: int, first: int, last: int) -> Callable[[int], int]:
@@ -216,8 +214,7 @@ class MultiBranchMobileNetV2(nn.Module):
                  branch_width: str = "budget", dropout: float = 0.2):
         super().__init__()
         _check_config(branches, trunk_cut, head_cut, branch_width)
-        self.config = {"arch": "mbv2", "branches": branches, "trunk_cut": trunk_cut,
-                       "head_cut": head_cut, "branch_width": branch_width}
+        self.config = ModelConfig("mbv2", branches, trunk_cut, head_cut, branch_width).as_dict()
         self.num_branches, self.trunk_cut, self.head_cut = branches, trunk_cut, head_cut
         self.branch_width = branch_width
         k_trunk, k_head = CUT_FEATURE_INDEX[trunk_cut], CUT_FEATURE_INDEX[head_cut]

@@ -2,7 +2,7 @@
 
     A trunk, B TX of T, C the K verified branches, D RX of all branch outputs, E head,
     F = e2e = A + max(C, B + fog + D) + E  (the edge verifies while the link is busy),
-    fps = 1 / F,  P(detect within dt) = 1 - (1 - K/N) ** floor(fps * dt).
+    fps = 1 / F,  P(detect within dt) = 1 - (1 - K/N) ** floor(fps * dt) (detection.py).
 
 ``fog`` is the fog's compute time, 0 unless a fog device profile is given (the paper
 assumes a fog orders of magnitude faster than the drone).
@@ -14,10 +14,9 @@ import functools
 import math
 from dataclasses import asdict, dataclass
 
+from branchguard.detection import DTS, p_detect
 from branchguard.errors import BranchguardError
 from branchguard.planner.profiles import DeviceProfile, LinkProfile
-
-DTS = (0.5, 1.0, 1.5, 2.0)
 
 
 @dataclass(frozen=True)
@@ -93,13 +92,6 @@ def evaluate(c: StageCosts, verify: int, device: DeviceProfile, link: LinkProfil
     e2e = a + max(verify * one, b + f_ms + d) + e
     return Row(c.branches, verify, c.trunk_cut, c.head_cut, a, b, verify * one, d, e, f_ms, e2e,
                1000.0 / e2e)
-
-
-def p_detect(verify: int, branches: int, fps: float, dt: float) -> float:
-    """P(a one-branch attack is detected within dt seconds): 1 - (1 - K/N)^floor(fps dt)."""
-    if not 1 <= verify <= branches:
-        raise BranchguardError(f"verify K={verify} must be in 1..N={branches}")
-    return 1.0 - (1.0 - verify / branches) ** math.floor(fps * dt)
 
 
 def grid(branches: list[int], verify: int, device: DeviceProfile, link: LinkProfile,

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from branchguard.planner.costmodel import DTS, Row
+from branchguard.detection import DTS
+from branchguard.planner.costmodel import Row
 
 PANELS = (("trunk_ms", "A: trunk"), ("tx_ms", "B: TX of T"), ("branch_ms", "C: verified branch"),
           ("rx_ms", "D: RX of all branches"), ("head_ms", "E: head"), ("e2e_ms", "F: end to end"))

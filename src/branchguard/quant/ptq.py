@@ -9,7 +9,7 @@ head reads one int8 tensor.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -75,7 +75,6 @@ class FLinear:
     bias: torch.Tensor
     final: bool
     range: float = 0.0
-    extra: dict = field(default_factory=dict)
 
 
 def _fold(conv: nn.Conv2d, bn: nn.BatchNorm2d) -> tuple[torch.Tensor, torch.Tensor]:

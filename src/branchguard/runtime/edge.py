@@ -11,6 +11,7 @@ and a reason, and the edge keeps reconnecting with backoff.
 from __future__ import annotations
 
 import contextlib
+import enum
 import logging
 import math
 import secrets
@@ -43,9 +44,15 @@ from branchguard.protocol import (
 )
 from branchguard.runtime.trust import TrustMonitor, TrustState
 
-ON_ALARM = ("fallback", "hover")
 _rng = secrets.SystemRandom()
 log = logging.getLogger("branchguard.edge")
+
+
+class OnAlarm(str, enum.Enum):
+    """What the edge outputs when it cannot use the fog (alarm, recovery, link loss)."""
+
+    FALLBACK = "fallback"           # the onboard PULP-Frontnet's pose
+    HOVER = "hover"                 # no pose: the drone holds position
 
 
 class FogRefused(BranchguardError):
@@ -68,13 +75,14 @@ class EdgeConfig:
     verify: int = 1                 # K branches recomputed per frame (0: no verification,
                                     # trusting the fog blindly: for experiments only)
     deadline_ms: float = 250.0      # reply later than this after sending T = link loss
-    on_alarm: str = "fallback"      # fallback (onboard Frontnet) or hover
+    on_alarm: OnAlarm = OnAlarm.FALLBACK
     recovery_frames: int = 30       # verified frames since the last alarm before trust returns
     key: bytes | None = None        # pre-shared key: authenticated mode
     backend: str = "fast"
     name: str = "edge"
     backoff_s: tuple[float, float] = (0.1, 2.0)  # reconnect backoff: first, max
     max_payload: int = DEFAULT_MAX_PAYLOAD
+    threads: int = 1                # compute threads of the engine
 
     def check(self, model: IntegerModel) -> None:
         """Every option a user can get wrong, checked before any work starts."""
@@ -82,9 +90,12 @@ class EdgeConfig:
         if not 0 <= self.verify <= model.num_branches:
             raise BranchguardError(f"--verify must be in 1..{model.num_branches} (0 disables "
                                    f"verification), got {self.verify}")
-        if self.on_alarm not in ON_ALARM:
-            raise BranchguardError(f"--on-alarm must be fallback or hover, got {self.on_alarm!r}")
-        if self.on_alarm == "fallback" and model.fallback is None:
+        try:
+            self.on_alarm = OnAlarm(self.on_alarm)
+        except ValueError:
+            raise BranchguardError(f"--on-alarm must be fallback or hover, got "
+                                   f"{self.on_alarm!r}") from None
+        if self.on_alarm is OnAlarm.FALLBACK and model.fallback is None:
             raise BranchguardError("--on-alarm fallback needs a model file with a fallback")
         if not (math.isfinite(self.deadline_ms) and self.deadline_ms > 0):
             raise BranchguardError(f"--deadline-ms must be a positive number of milliseconds, "
@@ -131,7 +142,7 @@ class EdgeRuntime:
     def __init__(self, model: IntegerModel, cfg: EdgeConfig, on_problem=None):
         cfg.check(model)
         self.model, self.cfg = model, cfg
-        self.engine = Engine(model, cfg.backend)
+        self.engine = Engine(model, cfg.backend, threads=cfg.threads)
         self.engine.warm_up()
         self.monitor = TrustMonitor(cfg.recovery_frames)
         self.trunk_shape = tuple(model.trunk.out_shape)
@@ -216,7 +227,8 @@ class EdgeRuntime:
             self.stats.refusals[exc.reason] += 1
             self._announce(f"refused:{exc.reason}",
                            f"the fog at {self.cfg.host}:{self.cfg.port} refused this edge: "
-                           f"{exc.reason}; flying on the {self.cfg.on_alarm} and retrying")
+                           f"{exc.reason}; flying on the {self.cfg.on_alarm.value} and "
+                           f"retrying")
             self._schedule_retry()
         except OSError:
             self._schedule_retry()
@@ -246,10 +258,10 @@ class EdgeRuntime:
         t = self.engine.trunk(image[None])
         ms["trunk"] = _ms(t_start)
         self._maybe_reconnect()
-        link, match, checked, fog_branches, error = False, None, [], None, "no connection"
+        link, match, verified, fog_branches, error = False, None, [], None, "no connection"
         if self.sock is not None:
             try:
-                link, match, checked, fog_branches, error, keep = self._exchange(t, ms)
+                link, match, verified, fog_branches, error, keep = self._exchange(t, ms)
             except OSError as exc:
                 link, error, keep = False, f"socket: {exc}", False
             if not keep:
@@ -257,18 +269,18 @@ class EdgeRuntime:
         if not link:
             self.stats.errors[error.split(":")[0]] += 1
         state = self.monitor.update(link, match)
-        pose, source = None, self.cfg.on_alarm
+        pose, source = None, self.cfg.on_alarm.value
         t_out = time.perf_counter()
         if state is TrustState.TRUSTED:
             b = fog_branches.reshape(1, -1, *self.branch_shape[1:])
             pose, source = self.model.pose(self.engine.head(b))[0], "fog"
             ms["head"] = _ms(t_out)
-        elif self.cfg.on_alarm == "fallback":
+        elif self.cfg.on_alarm is OnAlarm.FALLBACK:
             pose = self.model.fallback_pose(self.engine.fallback(image[None]))[0]
             ms["fallback"] = _ms(t_out)
         ms["e2e"] = _ms(t_start)
         return FrameRecord(self.frames, time.perf_counter() - self._t0, state.value, source,
-                           checked, match, link,
+                           verified, match, link,
                            None if pose is None else [float(v) for v in pose],
                            None if truth is None else [float(v) for v in truth], ms,
                            "" if link else error)
@@ -284,9 +296,9 @@ class EdgeRuntime:
         sock.sendall(wire)
         ms["tx"] = _ms(t_send)
         t_verify = time.perf_counter()
-        checked = sorted(_rng.sample(range(self.model.num_branches), self.cfg.verify))
+        verified = sorted(_rng.sample(range(self.model.num_branches), self.cfg.verify))
         # (verify = 0 checks nothing: the fog is trusted blindly)
-        expected = {i: self.engine.branch(t, i).tobytes() for i in checked}
+        expected = {i: self.engine.branch(t, i).tobytes() for i in verified}
         ms["verify"] = _ms(t_verify)
         t_wait = time.perf_counter()
         ev = self._read_event(sock, conn, deadline)
@@ -294,24 +306,24 @@ class EdgeRuntime:
         if isinstance(ev, Decline):
             self.stats.declined += 1
             why = "server busy" if ev.code == Code.BUSY else f"code {ev.code}"
-            return False, None, checked, None, f"declined: the fog declined the frame ({why})", \
+            return False, None, verified, None, f"declined: the fog declined the frame ({why})", \
                 True
         if not isinstance(ev, Branches):
             self._classify_failure(ev)
             if isinstance(ev, ProtocolViolation):
                 with contextlib.suppress(OSError):
                     sock.sendall(conn.send(Error(ev.code, ev.reason)))
-            return False, None, checked, None, _describe(ev), False
+            return False, None, verified, None, _describe(ev), False
         self.stats.timely += 1
         self._backoff = self.cfg.backoff_s[0]
         ms["fog"] = ev.fog_us / 1000
         n = self.branch_bytes
-        # None when nothing was checked (verify = 0): an unverified reply is no evidence
-        match = all(ev.data[i * n:(i + 1) * n] == expected[i] for i in checked) if checked \
+        # None when nothing was verified (verify = 0): an unverified reply is no evidence
+        match = all(ev.data[i * n:(i + 1) * n] == expected[i] for i in verified) if verified \
             else None
         branches = np.frombuffer(ev.data, np.int8).reshape(self.model.num_branches,
                                                            *self.branch_shape)
-        return True, match, checked, branches, "", True
+        return True, match, verified, branches, "", True
 
     def _classify_failure(self, ev) -> None:
         if ev is None:

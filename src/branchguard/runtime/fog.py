@@ -79,7 +79,8 @@ class FogConfig:
     max_batch: int = 16             # most frames computed in one batch
     max_payload: int = DEFAULT_MAX_PAYLOAD
     budget_ms: float = 200.0        # a frame not answerable within this of arrival: DECLINE
-    max_sessions: int = 64          # further HELLOs are refused with code 5 (server busy)
+    max_sessions: int = 512         # further HELLOs are refused with code 5 (server busy)
+    threads: int = 1                # compute threads of the engine
 
 
 def listen(host: str, port: int) -> socket.socket:
@@ -305,11 +306,13 @@ class Scheduler:
 
 class FogServer:
     def __init__(self, model: IntegerModel, cfg: FogConfig | None = None,
-                 reply_hook: ReplyHook | None = None):
+                 reply_hook: ReplyHook | None = None,
+                 on_event: Callable[[dict], None] | None = None):
         model.check_split()
         self.model, self.cfg = model, cfg or FogConfig()
         self.reply_hook = reply_hook
-        self.engine = Engine(model, self.cfg.backend)
+        self._on_event = on_event
+        self.engine = Engine(model, self.cfg.backend, threads=self.cfg.threads)
         self.engine.warm_up()
         self.trunk_shape = tuple(model.trunk.out_shape)
         self.cost = CostModel.measure(self.engine, self.trunk_shape, self.cfg.max_batch)
@@ -319,6 +322,11 @@ class FogServer:
         self._handlers: set[asyncio.Task] = set()
         self._writers: set[asyncio.StreamWriter] = set()
         self._stopping = False
+
+    def emit(self, event: str, **fields) -> None:
+        """One structured event (``--events``: a JSON line) for programs that watch the fog."""
+        if self._on_event is not None:
+            self._on_event({"event": event, **fields})
 
     def check_hello(self, h: Hello) -> Refuse | None:
         """A refusal naming every difference, or server busy, or None to accept."""
@@ -366,6 +374,8 @@ class FogServer:
                         if refuse:
                             writer.write(conn.send(refuse))
                             log.info("edge %s refused: %s", peer, refuse.reason)
+                            self.emit("refused", peer=peer, code=int(refuse.code),
+                                      reason=refuse.reason)
                             return
                         writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
                                                       secrets.token_bytes(16))))
@@ -373,14 +383,19 @@ class FogServer:
                         self.sessions.add(session)
                         log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
                                  "authenticated" if ev.auth else "plain")
+                        self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
                     elif isinstance(ev, ProtocolViolation):
                         writer.write(conn.send(Error(ev.code, ev.reason)))
                         log.warning("edge %s protocol error: %s", peer, ev.reason)
+                        self.emit("protocol-error", peer=peer, code=int(ev.code),
+                                  reason=ev.reason, frames=session.served if session else 0)
                         return
                     elif isinstance(ev, (Close, ConnectionClosed, Error)):
                         why = f": {ev.reason}" if isinstance(ev, Error) else ""
                         log.info("edge %s closed after %d frames%s", peer,
                                  session.served if session else 0, why)
+                        self.emit("closed", peer=peer, frames=session.served if session else 0,
+                                  how=type(ev).__name__)
                         return
                 if not data:
                     return
@@ -389,6 +404,8 @@ class FogServer:
         except (ConnectionError, OSError) as exc:
             log.info("edge %s dropped after %d frames (%s)", peer,
                      session.served if session else 0, type(exc).__name__)
+            self.emit("closed", peer=peer, frames=session.served if session else 0,
+                      how=type(exc).__name__)
         finally:
             if session is not None:
                 session.close()
@@ -407,6 +424,8 @@ class FogServer:
                  "(a batch of 1 takes %.1f ms, each further frame %.1f ms)", host, bound,
                  self.model.fingerprint[:16], self.model.num_branches, self.cfg.backend,
                  self.cfg.budget_ms, 1000 * self.cost.predict(1), 1000 * self.cost.c)
+        self.emit("listening", host=host, port=bound, backend=self.cfg.backend,
+                  fingerprint=self.model.fingerprint, budget_ms=self.cfg.budget_ms)
         if ready:
             ready(bound)
         stop = asyncio.Event()
@@ -444,3 +463,6 @@ class FogServer:
                  "%d frames computed in %d batches, %d declined (busy), %d dropped (edge gone)",
                  self.connections, closed, self.refused_busy, sc.computed, sc.batches,
                  sc.declined, sc.dropped)
+        self.emit("stopped", connections=self.connections, closed_sessions=closed,
+                  refused_busy=self.refused_busy, computed=sc.computed, batches=sc.batches,
+                  declined=sc.declined, dropped=sc.dropped)

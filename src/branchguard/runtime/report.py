@@ -81,7 +81,7 @@ class RunReport:
     def summary(self, stats, wall_s: float) -> dict:
         return {"frames": self.frames, "fog_frames": self.fog,
                 "fallback_frames": self.fallback, "hover_frames": self.hover,
-                "verified": self.verified, "mismatches": self.mismatches,
+                "verified_frames": self.verified, "mismatches": self.mismatches,
                 "link_lost_frames": self.link_lost, "timely_replies": stats.timely,
                 "declined": stats.declined, "late": stats.late,
                 "reconnects": stats.reconnects, "refusals": dict(stats.refusals),

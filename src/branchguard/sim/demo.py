@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from branchguard.sim.figures import timeline_figure
+
 
 @dataclass
 class DemoConfig:
@@ -50,7 +52,7 @@ def summarize(records: list[dict], cfg: DemoConfig, wall_s: float) -> dict:
     return {
         "frames": n, "fps": n / wall_s if wall_s > 0 else 0.0,
         "latency_ms": {"p50": float(np.percentile(e2e, 50)), "p95": float(np.percentile(e2e, 95))},
-        "verified": sum(r["match"] is not None for r in records),
+        "verified_frames": sum(r["match"] is not None for r in records),
         "mismatches": sum(mismatch),
         "false_alarms": sum(m and not a for m, a in zip(mismatch, in_attack, strict=True)),
         "attack": {"start_frame": cfg.attack_from, "end_frame": cfg.attack_to - 1,
@@ -64,43 +66,6 @@ def summarize(records: list[dict], cfg: DemoConfig, wall_s: float) -> dict:
         "pose_mae": {"fog": mae("fog"), "fallback": mae("fallback")},
         "config": {k: v for k, v in vars(cfg).items() if k != "out"},
     }
-
-
-def timeline_figure(records: list[dict], cfg: DemoConfig, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    seq = np.array([r["seq"] for r in records])
-    fig, axes = plt.subplots(3, 1, figsize=(11, 7), sharex=True)
-    sources = ["fog", "fallback", "hover"]
-    colors = {"fog": "tab:green", "fallback": "tab:orange", "hover": "tab:red"}
-    ys = [sources.index(r["source"]) for r in records]
-    axes[0].scatter(seq, ys, c=[colors[r["source"]] for r in records], s=8)
-    axes[0].set_yticks(range(3), sources)
-    axes[0].set_title("output source (fog = verified fog branches + head)")
-    ok = [r["seq"] for r in records if r["match"] is True]
-    bad = [r["seq"] for r in records if r["match"] is False]
-    lost = [r["seq"] for r in records if not r["link"]]
-    axes[1].vlines(ok, 0, 1, colors="tab:green", lw=0.8, label="verified branch matched")
-    axes[1].vlines(bad, 0, 1, colors="tab:red", lw=2.0, label="mismatch (alarm)")
-    axes[1].vlines(lost, 0, 0.5, colors="tab:gray", lw=0.8, label="link lost")
-    axes[1].set_yticks([])
-    axes[1].legend(loc="upper right", fontsize=8)
-    axes[1].set_title("random-branch verification")
-    err = [np.linalg.norm(np.subtract(r["pose"][:3], r["truth"][:3]))
-           if r["pose"] is not None and r["truth"] is not None else np.nan for r in records]
-    axes[2].plot(seq, err, lw=1)
-    axes[2].set_ylabel("position error [m]")
-    axes[2].set_xlabel("frame")
-    axes[2].set_title("pose error against ground truth")
-    for ax in axes:
-        ax.axvspan(cfg.attack_from, cfg.attack_to, color="tab:red", alpha=0.12,
-                   label="fog tampering")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
@@ -127,60 +92,36 @@ def _live_table(records: list[dict], cfg: DemoConfig, t0: float):
     return table
 
 
-def _fog_backend() -> str:
-    """The fastest exact backend installed (int8 with torch + numba, else NumPy)."""
-    from branchguard.engine import fastest_cpu_backend
-
-    return fastest_cpu_backend()
-
-
 def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:
     """Start the fog, run the edge with a live view, stop the fog; (records, wall seconds)."""
     from rich.live import Live
 
     from branchguard.errors import BranchguardError
+    from branchguard.sim.launch import fog_process
 
-    port_file = os.path.join(cfg.out, "fog.port")
-    cli = [sys.executable, "-m", "branchguard"]
-    with open(os.path.join(cfg.out, "fog.log"), "w") as fog_log:
-        fog = subprocess.Popen(cli + ["fog", "serve", "--model", cfg.model, "--port", "0",
-                                      "--port-file", port_file, "--tamper-branch", "-1",
-                                      "--tamper-from", str(cfg.attack_from),
-                                      "--tamper-to", str(cfg.attack_to),
-                                      "--backend", _fog_backend()],
-                               stdout=fog_log, stderr=subprocess.STDOUT)
-        try:
-            deadline = time.monotonic() + 60
-            while not os.path.exists(port_file):
-                if fog.poll() is not None or time.monotonic() > deadline:
-                    raise BranchguardError(f"the fog server did not start; see {fog_log.name}")
-                time.sleep(0.05)
-            with open(port_file) as f:
-                port = int(f.read())
-            edge = subprocess.Popen(
-                cli + ["edge", "run", "--model", cfg.model, "--fog", f"127.0.0.1:{port}",
-                       "--source", "synth", "--frames", str(cfg.frames), "--verify",
-                       str(cfg.verify), "--deadline-ms", str(cfg.deadline_ms),
-                       "--recovery-frames", str(cfg.recovery_frames), "--seed", str(cfg.seed),
-                       "--jsonl"],
-                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            records: list[dict] = []
-            t0 = time.perf_counter()
-            with Live(_live_table(records, cfg, t0), console=console,
-                      refresh_per_second=8) as view:
-                for line in edge.stdout:
-                    if line.startswith("{"):
-                        records.append(json.loads(line))
-                        view.update(_live_table(records, cfg, t0))
-            wall = time.perf_counter() - t0
-            if edge.wait() != 0:
-                raise BranchguardError(f"the edge process failed: {edge.stderr.read().strip()}")
-        finally:
-            fog.terminate()
-            try:
-                fog.wait(10)
-            except subprocess.TimeoutExpired:
-                fog.kill()
+    # the fog alters one branch drawn per reply, flipping every value's lowest bit
+    fog = fog_process(cfg.model, cfg.out, "--malicious", "tamper-one", "--set", "magnitude=flip",
+                      "--from-frame", str(cfg.attack_from), "--to-frame", str(cfg.attack_to))
+    try:
+        edge = subprocess.Popen(
+            [sys.executable, "-m", "branchguard", "edge", "run", "--model", cfg.model, "--fog",
+             f"127.0.0.1:{fog.port}", "--source", "synth", "--frames", str(cfg.frames),
+             "--verify", str(cfg.verify), "--deadline-ms", str(cfg.deadline_ms),
+             "--recovery-frames", str(cfg.recovery_frames), "--seed", str(cfg.seed), "--jsonl"],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        records: list[dict] = []
+        t0 = time.perf_counter()
+        with Live(_live_table(records, cfg, t0), console=console, refresh_per_second=8) as view:
+            for line in edge.stdout:
+                if line.startswith("{"):
+                    records.append(json.loads(line))
+                    view.update(_live_table(records, cfg, t0))
+        wall = time.perf_counter() - t0
+        if edge.wait() != 0:
+            raise BranchguardError(f"the edge process failed: {edge.stderr.read().strip()}")
+    finally:
+        fog.stop()
+        os.replace(fog.log_path, os.path.join(cfg.out, "fog.log"))
     return records, wall
 
 
@@ -188,7 +129,7 @@ def _print_summary(report: dict, console) -> None:
     a, lat = report["attack"], report["latency_ms"]
     console.print(f"[bold]{report['frames']} frames[/] at {report['fps']:.1f} fps, "
                   f"e2e p50 {lat['p50']:.1f} ms / p95 {lat['p95']:.1f} ms")
-    console.print(f"verified {report['verified']}, mismatches {report['mismatches']}, false "
+    console.print(f"verified {report['verified_frames']}, mismatches {report['mismatches']}, false "
                   f"alarms {report['false_alarms']}; fog output {report['fog_frames']}, "
                   f"fallback {report['fallback_frames']}, hover {report['hover_frames']}")
     if a["detected_frame"]:
@@ -217,7 +158,8 @@ def run_demo(cfg: DemoConfig) -> dict:
         json.dump(report, f, indent=2)
     with open(os.path.join(cfg.out, "frames.json"), "w") as f:
         json.dump(records, f)
-    timeline_figure(records, cfg, os.path.join(cfg.out, "timeline.png"))
+    timeline_figure(records, os.path.join(cfg.out, "timeline.png"),
+                    [(cfg.attack_from, cfg.attack_to, "tab:red", "fog tampering")])
     _print_summary(report, console)
     console.print(f"wrote {cfg.out}/report.json and {cfg.out}/timeline.png")
     return report

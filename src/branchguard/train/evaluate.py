@@ -35,10 +35,6 @@ def predict_any(model_path: str, ds: PoseDataset, part: str = "split",
     raise BranchguardError(f"{model_path}: expected a .pt checkpoint or a .bgm model file")
 
 
-def evaluate_predictions(y_true: np.ndarray, y_pred: np.ndarray) -> dict:
-    return pose_metrics(y_true, y_pred)
-
-
 def scatter_figure(y_true: np.ndarray, y_pred: np.ndarray, path: str, title: str = "") -> None:
     """Prediction vs truth per output, with the identity line and R2 in each panel."""
     import matplotlib

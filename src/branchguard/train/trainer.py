@@ -20,6 +20,7 @@ from torch import nn
 
 from branchguard.data.loaders import PoseDataset, load_dataset
 from branchguard.errors import BranchguardError
+from branchguard.models.config import ModelConfig
 from branchguard.train.metrics import pose_metrics
 
 
@@ -50,24 +51,12 @@ class TrainConfig:
 
 def build_model(model_config: dict) -> nn.Module:
     """A float model from the ``config`` dict every branchguard model carries."""
-    from branchguard.models import Frontnet, MultiBranchMobileNetV2
-
-    cfg = dict(model_config)
-    arch = cfg.pop("arch", None)
-    if arch == "mbv2":
-        return MultiBranchMobileNetV2(**cfg)
-    if arch == "frontnet":
-        return Frontnet(**cfg)
-    raise BranchguardError(f"unknown arch {arch!r}: choose mbv2 or frontnet")
+    return ModelConfig.from_dict(model_config).build()
 
 
 def model_config_of(cfg: TrainConfig) -> dict:
-    if cfg.arch == "mbv2":
-        return {"arch": "mbv2", "branches": cfg.branches, "trunk_cut": cfg.trunk_cut,
-                "head_cut": cfg.head_cut, "branch_width": cfg.branch_width}
-    if cfg.arch == "frontnet":
-        return {"arch": "frontnet", "config": cfg.frontnet_config}
-    raise BranchguardError(f"unknown arch {cfg.arch!r}: choose mbv2 or frontnet")
+    return ModelConfig(cfg.arch, cfg.branches, cfg.trunk_cut, cfg.head_cut, cfg.branch_width,
+                       cfg.frontnet_config).as_dict()
 
 
 def images_to_tensor(images: np.ndarray) -> torch.Tensor:
