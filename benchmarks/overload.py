@@ -15,6 +15,8 @@ a few client processes; each edge count gets a fresh fog process.
 - goodput: replies that arrived before the edge's deadline and verified, per second;
 - fairness: Jain's index of the edges' goodputs (1 = equal shares, 1/M = one edge gets all);
 - p95: 95th percentile of send-to-reply time of those replies;
+- busy: frames an edge flew without the fog because it was declined or waiting as a DECLINE
+  asked;
 - fresh edge: after the largest load stops, seconds until a new edge's first timely reply.
 
 ``--burn K`` runs K processes that spin on the CPU while the edges run (started after the
@@ -250,7 +252,7 @@ def main() -> None:
               f"{capacity:.1f} frames/s (16 edges back to back, no deadline); load average "
               f"{os.getloadavg()[0]:.2f}", flush=True)
         print("| edges | offered/s | goodput/s | of capacity | Jain | p95 ms | per edge min-max "
-              "| declined/s | reconnects | mismatches |")
+              "| busy/s | reconnects | mismatches |")
         print("|---|---|---|---|---|---|---|---|---|---|", flush=True)
         fresh = None
         for m in edge_counts:

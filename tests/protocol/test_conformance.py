@@ -37,6 +37,6 @@ def test_vectors_cover_every_code_and_message_type():
         assert f"error {code}" in outcomes
     for code in (1, 2, 4, 5):
         assert f"refuse {code}" in outcomes
-    for kind in ("accept", "trunk 1", "branches 1", "decline 1 5", "close 0", "closed",
+    for kind in ("accept", "trunk 1", "branches 1", "decline 1 5 250", "close 0", "closed",
                  "peer-error 7"):
         assert kind in outcomes

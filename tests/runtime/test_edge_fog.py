@@ -51,7 +51,9 @@ def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, 
     assert recs[3].state == "ALARM"
     # with a single verified branch the alarm needs the attacked branch to be drawn
     fog2 = start_fog(model_file, "--malicious", "tamper-one", "--set", "branch=5")
-    edge = edge_for(int_model, fog2.port, verify=1, deadline_ms=2000, on_alarm="hover")
+    # (recovery longer than the run: trust cannot come back, which 30 frames allowed 1.8 %)
+    edge = edge_for(int_model, fog2.port, verify=1, deadline_ms=2000, on_alarm="hover",
+                    recovery_frames=100)
     recs = [edge.step(im) for im in images(80, 1)]
     edge.close()
     assert all((r.match is False) == (r.verified == [5]) for r in recs)

@@ -318,3 +318,46 @@ def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path)
         assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0], \
             (args, r.stderr)
         assert r.stdout == "", (args, r.stdout)  # no frame ran, nothing was served
+
+
+def test_edge_waits_as_a_declining_fog_asks(tiny_model_file):
+    """A fog that declines frame 1 with 'retry after 300 ms': the edge sends nothing more for
+    300 ms (flying those frames on its fallback), then asks again on the same session."""
+    from branchguard.protocol import Accept, Decline
+
+    model = load_model(str(tiny_model_file()))
+    listener = socket.create_server(("127.0.0.1", 0))
+    trunks = []
+
+    def fog():
+        sock, _ = listener.accept()
+        conn = Connection(Role.FOG)
+        with sock:
+            while data := sock.recv(1 << 16):
+                conn.receive_data(data)
+                while (ev := conn.next_event()) is not NEED_DATA:
+                    if isinstance(ev, Hello):
+                        sock.sendall(conn.send(Accept(ev.fingerprint, ev.branches)))
+                    elif isinstance(ev, Trunk):
+                        trunks.append(time.monotonic())
+                        reply = Decline(ev.seq, 5, 300) if ev.seq == 1 else \
+                            Branches(ev.seq, bytes(conn.branches_bytes))
+                        sock.sendall(conn.send(reply))
+                    else:
+                        return
+    threading.Thread(target=fog, daemon=True).start()
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", listener.getsockname()[1], verify=0,
+                                         deadline_ms=500))
+    edge.connect()
+    recs = []
+    for _ in range(60):
+        recs.append(edge.step(np.zeros((96, 160), np.uint8)))
+        time.sleep(0.01)
+        if recs[-1].source == "fog":
+            break
+    edge.close()
+    listener.close()
+    assert len(trunks) == 2 and trunks[1] - trunks[0] >= 0.3 - 0.01, trunks
+    assert edge.stats.declined == 1 and edge.stats.waited >= 10 and edge.reconnects == 0
+    assert recs[1].error.startswith("declined: waiting") and recs[1].source == "fallback"
+    assert recs[-1].source == "fog"

@@ -43,6 +43,7 @@ SEALED = 0x01
 _HELLO_FIXED = struct.Struct("<32sH3H3HB16sB")
 _ACCEPT = struct.Struct("<32sH16s")
 _CODE_REASON = struct.Struct("<HH")
+_DECLINE = struct.Struct("<HH")   # code, retry after (ms)
 _EVENT_TYPES = {Hello: T.HELLO, Accept: T.ACCEPT, Refuse: T.REFUSE, Trunk: T.TRUNK,
                 Branches: T.BRANCHES, Error: T.ERROR, Close: T.CLOSE, Decline: T.DECLINE}
 
@@ -324,11 +325,11 @@ class Connection:
     def _parse_decline(self, seq: int, payload: bytes):
         if bad := self._check_answer("DECLINE", seq):
             return bad
-        if len(payload) != 2:
-            return self._fail(Code.MALFORMED, f"DECLINE payload must be 2 bytes, got "
-                                              f"{len(payload)}")
+        if len(payload) != _DECLINE.size:
+            return self._fail(Code.MALFORMED, f"DECLINE payload must be {_DECLINE.size} bytes, "
+                                              f"got {len(payload)}")
         self._unanswered.popleft()
-        return Decline(seq, int.from_bytes(payload, "little"))
+        return Decline(seq, *_DECLINE.unpack(payload))
 
     def _start_session(self, fog_nonce: bytes, accept_payload: bytes) -> None:
         if self.key is None:
@@ -403,7 +404,7 @@ class Connection:
 
     def _build_decline(self, d: Decline):
         self._answer("DECLINE", d.seq)
-        return d.seq, int(d.code).to_bytes(2, "little")
+        return d.seq, _DECLINE.pack(int(d.code), min(max(int(d.retry_after_ms), 0), 65535))
 
     def _build_error(self, e: Error):
         return self.next_seq, _code_reason(e.code, e.reason)

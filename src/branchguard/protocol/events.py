@@ -74,10 +74,12 @@ class Branches:
 @dataclass(frozen=True)
 class Decline:
     """The fog answers TRUNK ``seq`` without branches (e.g. BUSY: it could not compute them
-    before the deadline); the session stays open."""
+    before the deadline); the session stays open. ``retry_after_ms``: how long the fog
+    expects this edge to wait before its next TRUNK is served (0: no estimate)."""
 
     seq: int
     code: int = Code.BUSY
+    retry_after_ms: int = 0
 
 
 @dataclass(frozen=True)

@@ -164,6 +164,9 @@ def vectors() -> list[dict]:
                                                                              "error 6"])
     fog("unsealed_trunk_in_authenticated_mode", auth_hello + trunk(1), acc + ["error 7"],
         auth=True)
+    fog("unsealed_hello_in_authenticated_session", auth_hello + t1s + hello(auth=1),
+        acc + ["trunk 1", "error 7"], auth=True,
+        note="the sealing check comes before the state check (section 1)")
     fog("sealed_trunk_in_plain_mode", hello() + t1s, acc + ["error 7"])
     fog("sealed_hello", sealed(s, E2F, 1, 0, ah), ["error 7"], auth=True,
         note="no session exists before the handshake")
@@ -178,8 +181,9 @@ def vectors() -> list[dict]:
     a = msg(2, 0, accept_payload())
     edge("accept_then_branches", a + branches(1) + branches(2),
          acc + ["branches 1", "branches 2", "closed"], sent=2)
-    edge("decline_keeps_the_session", a + msg(8, 1, b"\5\0") + branches(2),
-         acc + ["decline 1 5", "branches 2", "closed"], sent=2)
+    edge("decline_keeps_the_session", a + msg(8, 1, b"\5\0\xfa\0") + branches(2),
+         acc + ["decline 1 5 250", "branches 2", "closed"], sent=2,
+         note="DECLINE: code 5 (busy), retry after 250 ms")
     edge("accept_other_fingerprint", msg(2, 0, accept_payload(fp=OTHER_FP)), ["error 1"])
     edge("accept_seq_1", msg(2, 1, accept_payload()), ["error 8"])
     edge("accept_wrong_length", msg(2, 0, accept_payload()[:-1]), ["error 6"])
@@ -190,8 +194,8 @@ def vectors() -> list[dict]:
     edge("branches_wrong_seq", a + branches(2), acc + ["error 8"], sent=2)
     edge("branches_none_outstanding", a + branches(1), acc + ["error 8"], sent=0)
     edge("branches_wrong_length", a + msg(5, 1, b"\0" * 4), acc + ["error 6"], sent=1)
-    edge("decline_wrong_length", a + msg(8, 1, b"\5"), acc + ["error 6"], sent=1)
-    edge("decline_wrong_seq", a + msg(8, 2, b"\5\0"), acc + ["error 8"], sent=2)
+    edge("decline_wrong_length", a + msg(8, 1, b"\5\0"), acc + ["error 6"], sent=1)
+    edge("decline_wrong_seq", a + msg(8, 2, b"\5\0\0\0"), acc + ["error 8"], sent=2)
     edge("close_from_the_fog", a + branches(1) + msg(7, 2, b"\0\0"),
          acc + ["branches 1", "close 0", "closed"], sent=2)
     edge("authenticated_branches", msg(2, 0, ap) + sealed(s, F2E, 5, 1, b1),
@@ -237,7 +241,8 @@ def document() -> dict:
 # ---- the runner: this implementation against a vector file --------------------------------
 
 _OUTCOMES = {Trunk: lambda e: f"trunk {e.seq}", Branches: lambda e: f"branches {e.seq}",
-             Decline: lambda e: f"decline {e.seq} {e.code}", Close: lambda e: f"close {e.code}",
+             Decline: lambda e: f"decline {e.seq} {e.code} {e.retry_after_ms}",
+             Close: lambda e: f"close {e.code}",
              Refuse: lambda e: f"refuse {e.code}", Error: lambda e: f"peer-error {e.code}",
              ProtocolViolation: lambda e: f"error {e.code}",
              ConnectionClosed: lambda e: "closed", Accept: lambda e: "accept"}

@@ -131,6 +131,7 @@ class LinkStats:
 
     timely: int = 0                 # BRANCHES before the deadline
     declined: int = 0               # DECLINE: the fog was too busy for the frame
+    waited: int = 0                 # frames not sent because a DECLINE said to wait
     late: int = 0                   # no reply before the deadline
     reconnects: int = 0             # successful handshakes after the first
     refusals: Counter = field(default_factory=Counter)   # reason -> count
@@ -157,6 +158,7 @@ class EdgeRuntime:
         self._handshakes = 0
         self._backoff = cfg.backoff_s[0]
         self._next_attempt = 0.0
+        self._quiet_until = 0.0      # a DECLINE's retry hint: send nothing before this
         self._t0 = time.perf_counter()
 
     @property
@@ -259,7 +261,11 @@ class EdgeRuntime:
         ms["trunk"] = _ms(t_start)
         self._maybe_reconnect()
         link, match, verified, fog_branches, error = False, None, [], None, "no connection"
-        if self.sock is not None:
+        if self.sock is not None and time.perf_counter() < self._quiet_until:
+            # the fog said when it could serve this edge again: do not ask before then
+            self.stats.waited += 1
+            error = "declined: waiting as the busy fog asked"
+        elif self.sock is not None:
             try:
                 link, match, verified, fog_branches, error, keep = self._exchange(t, ms)
             except OSError as exc:
@@ -305,6 +311,7 @@ class EdgeRuntime:
         ms["wait"] = _ms(t_wait)
         if isinstance(ev, Decline):
             self.stats.declined += 1
+            self._quiet_until = time.perf_counter() + min(ev.retry_after_ms, 2000) / 1000
             why = "server busy" if ev.code == Code.BUSY else f"code {ev.code}"
             return False, None, verified, None, f"declined: the fog declined the frame ({why})", \
                 True

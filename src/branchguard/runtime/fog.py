@@ -5,9 +5,10 @@ Each connection runs the sans-IO protocol. TRUNK tensors from all sessions go in
 queue in arrival order; a scheduler computes them in batches in a worker thread and
 predicts, from the measured cost of a batch, when each queued frame would be answered. A
 frame that could not be answered within ``budget_ms`` of its arrival is declined at once
-(DECLINE, server busy) instead of being computed for an edge that has stopped waiting; when
-several frames compete, the one whose session was served most in the last second goes, so
-an overloaded fog shares its capacity fairly. Work for closed connections is dropped.
+(DECLINE, server busy, with a hint of when to try again) instead of being computed for an
+edge that has stopped waiting; when several frames compete, the one whose session was served
+most in the last second goes, so an overloaded fog shares its capacity fairly. Work for
+closed connections is dropped.
 """
 
 from __future__ import annotations
@@ -164,7 +165,8 @@ class Session:
         self.outbox: asyncio.Queue = asyncio.Queue()
         self.closed = False
         self.served = self.declined = 0
-        self._credit, self._credit_t = 0.0, time.monotonic()
+        self._credit = 0.0
+        self._credit_t = self.last_served = time.monotonic()
         self.sender = asyncio.create_task(self._send_loop())
 
     def credit(self, now: float) -> float:
@@ -185,6 +187,7 @@ class Session:
         else:
             now = time.monotonic()
             self._credit, self._credit_t = self.credit(now) + 1.0, now
+            self.last_served = now
             self.served += 1
         while self.slots and self.slots[0][1] is not None:
             self.outbox.put_nowait(self.slots.popleft())
@@ -228,10 +231,13 @@ class Scheduler:
         self.wake = asyncio.Event()
         self.pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-branches")
         self.batches = self.computed = self.declined = self.dropped = 0
+        self._asking: dict[Session, float] = {}  # session -> when it last sent a frame
 
     def submit(self, job: Job) -> None:
+        now = time.monotonic()
+        self._asking[job.session] = now
         self.queue.append(job)
-        self._shed(time.monotonic())
+        self._shed(now)
         self.wake.set()
 
     def forget(self, session: Session) -> None:
@@ -239,6 +245,18 @@ class Scheduler:
         before = len(self.queue)
         self.queue = [j for j in self.queue if j.session is not session]
         self.dropped += before - len(self.queue)
+        self._asking.pop(session, None)
+
+    def retry_after_ms(self, session: Session, now: float) -> int:
+        """When a declined session's next frame would be served: sessions that asked in the
+        last second share the fog's full-batch rate evenly, so each gets one frame per
+        (sessions / rate) seconds, less the time since it was last served (at most 2 s)."""
+        for s, t in list(self._asking.items()):
+            if now - t > FAIRNESS_WINDOW_S:
+                del self._asking[s]
+        rate = self.max_batch / self.cost.predict(self.max_batch)
+        wait = len(self._asking) / rate - (now - session.last_served)
+        return int(1000 * min(max(wait, 0.0), 2.0))
 
     def _fit(self, start: float, i: int) -> int:
         """The largest batch from queue[i] that finishes by queue[i]'s deadline (at least 1)."""
@@ -267,7 +285,8 @@ class Scheduler:
             victim = max(range(late + 1), key=lambda j: (self.queue[j].session.credit(now), j))
             job = self.queue.pop(victim)
             self.declined += 1
-            job.session.fill(job.slot, Decline(job.seq, Code.BUSY))
+            job.session.fill(job.slot, Decline(job.seq, Code.BUSY,
+                                               self.retry_after_ms(job.session, now)))
 
     def _compute(self, x: np.ndarray) -> tuple[np.ndarray, float]:
         t0 = time.perf_counter()

@@ -83,7 +83,7 @@ class RunReport:
                 "fallback_frames": self.fallback, "hover_frames": self.hover,
                 "verified_frames": self.verified, "mismatches": self.mismatches,
                 "link_lost_frames": self.link_lost, "timely_replies": stats.timely,
-                "declined": stats.declined, "late": stats.late,
+                "declined": stats.declined, "waited": stats.waited, "late": stats.late,
                 "reconnects": stats.reconnects, "refusals": dict(stats.refusals),
                 "auth_failures": stats.auth_failures, "no_fog_reason": dict(stats.errors),
                 "fog_usable": stats.timely > 0, "wall_s": wall_s,
