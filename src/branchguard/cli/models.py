@@ -8,6 +8,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from branchguard.cli import options
+
 app = typer.Typer(no_args_is_help=True)
 console = Console()
 
@@ -26,12 +28,12 @@ def _mmac(n: int) -> str:
 
 @app.command()
 def summary(
-    arch: str = typer.Option("mbv2", help="mbv2 (multi-branch MobileNetV2) or frontnet."),
-    branches: int = typer.Option(8, help="Number of branches N (mbv2)."),
-    trunk_cut: int = typer.Option(3, help="Trunk cut ID 0..7 (mbv2)."),
-    head_cut: int = typer.Option(8, help="Head cut ID 1..8, after the trunk cut (mbv2)."),
-    branch_width: str = typer.Option("budget", help="budget (~1/N MACs each) or split (C/N)."),
-    config: str = typer.Option("160x32", help="Frontnet config: 160x32, 160x16 or 80x32."),
+    arch: str = options.ARCH,
+    branches: int = options.BRANCHES,
+    trunk_cut: int = options.TRUNK_CUT,
+    head_cut: int = options.HEAD_CUT,
+    branch_width: str = options.BRANCH_WIDTH,
+    config: str = options.FRONTNET_CONFIG,
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of a table."),
     layers: bool = typer.Option(False, "--layers", help="Include per-layer costs (JSON) / rows."),
 ) -> None:

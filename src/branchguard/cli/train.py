@@ -8,18 +8,19 @@ import os
 import typer
 from rich.console import Console
 
+from branchguard.cli import options
 from branchguard.errors import BranchguardError
 
 console = Console()
 
 
 def train_command(
-    arch: str = typer.Option("mbv2", help="mbv2 or frontnet."),
-    branches: int = typer.Option(8, help="mbv2: number of branches N."),
-    trunk_cut: int = typer.Option(3, help="mbv2: trunk cut ID."),
-    head_cut: int = typer.Option(8, help="mbv2: head cut ID."),
-    branch_width: str = typer.Option("budget", help="mbv2: budget or split."),
-    config: str = typer.Option("160x32", help="frontnet: 160x32, 160x16 or 80x32."),
+    arch: str = options.ARCH,
+    branches: int = options.BRANCHES,
+    trunk_cut: int = options.TRUNK_CUT,
+    head_cut: int = options.HEAD_CUT,
+    branch_width: str = options.BRANCH_WIDTH,
+    config: str = options.FRONTNET_CONFIG,
     data: str = typer.Option(..., help="Training dataset file."),
     val: str | None = typer.Option(None, help="Validation file (default: 10 % of --data)."),
     max_train: int | None = typer.Option(None, help="Use only the first N training frames."),

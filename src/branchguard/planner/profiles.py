@@ -91,21 +91,19 @@ def link_from_dict(d: dict, path: str = "<link>") -> LinkProfile:
                        if "packet_overhead_bytes" in d else 0)
 
 
+def _load(kind: str, known: tuple, from_dict, name: str | None, path: str | None):
+    """A shipped profile by ``name`` (profiles/NAME.toml), or the file at ``path``."""
+    if not path:
+        if name not in known:
+            raise BranchguardError(f"unknown {kind} {name!r}: choose {', '.join(known)} or "
+                                   f"pass --{kind}-file")
+        path = os.path.join(_DIR, f"{name}.toml")
+    return from_dict(_read(path), path)
+
+
 def load_device(name: str | None = None, path: str | None = None) -> DeviceProfile:
-    if path:
-        return device_from_dict(_read(path), path)
-    if name not in DEVICES:
-        raise BranchguardError(f"unknown device {name!r}: choose {', '.join(DEVICES)} or pass "
-                               f"--device-file")
-    p = os.path.join(_DIR, f"{name}.toml")
-    return device_from_dict(_read(p), p)
+    return _load("device", DEVICES, device_from_dict, name, path)
 
 
 def load_link(name: str | None = None, path: str | None = None) -> LinkProfile:
-    if path:
-        return link_from_dict(_read(path), path)
-    if name not in LINKS:
-        raise BranchguardError(f"unknown link {name!r}: choose {', '.join(LINKS)} or pass "
-                               f"--link-file")
-    p = os.path.join(_DIR, f"{name}.toml")
-    return link_from_dict(_read(p), p)
+    return _load("link", LINKS, link_from_dict, name, path)
