@@ -123,7 +123,7 @@ def fog_serve(
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
 
-    from branchguard.engine import BACKENDS, fastest_cpu_backend, load_model
+    from branchguard.engine import BACKENDS, load_model
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.fog import FogConfig, FogServer, listen
 
@@ -149,8 +149,7 @@ def fog_serve(
     sock = listen(host, port)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
-    cfg = FogConfig(backend or fastest_cpu_backend(), key, max_batch, max_payload, budget_ms,
-                    max_sessions, threads)
+    cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads)
     server = FogServer(qm, cfg, hook, event_writer(events))
     asyncio.run(server.serve(sock, on_ready(port_file)))
 

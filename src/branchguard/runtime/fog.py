@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from branchguard.engine import Engine, IntegerModel
+from branchguard.engine import Engine, IntegerModel, fastest_cpu_backend
 from branchguard.errors import BranchguardError
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
@@ -75,7 +75,7 @@ attack suite plug in here; the runtime knows nothing about them)."""
 
 @dataclass
 class FogConfig:
-    backend: str = "fast"
+    backend: str | None = None      # None: the fastest exact backend installed (int8, fast)
     key: bytes | None = None        # pre-shared key: authenticated mode only
     max_batch: int = 16             # most frames computed in one batch
     max_payload: int = DEFAULT_MAX_PAYLOAD
@@ -329,6 +329,8 @@ class FogServer:
                  on_event: Callable[[dict], None] | None = None):
         model.check_split()
         self.model, self.cfg = model, cfg or FogConfig()
+        if self.cfg.backend is None:
+            self.cfg.backend = fastest_cpu_backend()
         self.reply_hook = reply_hook
         self._on_event = on_event
         self.engine = Engine(model, self.cfg.backend, threads=self.cfg.threads)
