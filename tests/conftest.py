@@ -88,3 +88,19 @@ def tiny_model_file(tmp_path_factory):
             save_model(make_tiny_model(branches, seed), str(path))
         return path
     return make
+
+
+@pytest.fixture
+def start_fog(tmp_path):
+    """``start(model, *args, port=0)``: a fog server process (sim.launch.ServerProcess),
+    stopped after the test."""
+    from branchguard.sim.launch import fog_process
+
+    fogs = []
+
+    def start(model, *args, port=0):
+        fogs.append(fog_process(model, tmp_path, *args, port=port))
+        return fogs[-1]
+    yield start
+    for f in fogs:
+        f.stop()

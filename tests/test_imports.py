@@ -1,5 +1,6 @@
-"""The house's import rules: the verified path and the planner import without torch (or any
-optional package), and the packages of src/ import each other in one direction only."""
+"""The house's import rules: the verified path, the planner and the fleet pool's module
+import without torch or Ray (or any optional package), and the packages of src/ import each
+other in one direction only."""
 
 import ast
 import pathlib
@@ -7,10 +8,11 @@ import subprocess
 import sys
 
 SRC = pathlib.Path(__file__).parent.parent / "src" / "branchguard"
-OPTIONAL = ("torch", "numba", "pybullet", "scipy", "pandas")
+OPTIONAL = ("torch", "numba", "pybullet", "scipy", "pandas", "ray")
 WITHOUT_OPTIONAL = ["branchguard.engine", "branchguard.protocol", "branchguard.protocol.vectors",
                     "branchguard.runtime.edge", "branchguard.runtime.fog",
                     "branchguard.runtime.report", "branchguard.runtime.trust",
+                    "branchguard.runtime.metrics", "branchguard.fleet.ray_pool",
                     "branchguard.planner.costmodel", "branchguard.planner.profiles",
                     "branchguard.planner.calibrate", "branchguard.sim.launch",
                     "branchguard.sim.figures", "branchguard.sim.demo", "branchguard.sim.sources",
@@ -28,6 +30,7 @@ ALLOWED = {
     "quant": {"models", "engine", "data", "errors"},
     "planner": {"models", "engine", "kinds", "detection", "errors"},
     "sim": {"runtime", "engine", "protocol", "data", "errors"},
+    "fleet": {"runtime", "engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
 }
 

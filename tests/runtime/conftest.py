@@ -7,21 +7,6 @@ import threading
 import pytest
 
 from branchguard.protocol.connection import HEADER, HEADER_BYTES
-from branchguard.sim.launch import fog_process
-
-
-@pytest.fixture
-def start_fog(tmp_path):
-    """``start(model, *args, port=0)``: a fog server process (sim.launch.ServerProcess),
-    stopped after the test."""
-    fogs = []
-
-    def start(model, *args, port=0):
-        fogs.append(fog_process(model, tmp_path, *args, port=port))
-        return fogs[-1]
-    yield start
-    for f in fogs:
-        f.stop()
 
 
 class Proxy:

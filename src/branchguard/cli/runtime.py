@@ -111,6 +111,15 @@ def fog_serve(
     events: str | None = typer.Option(None, help="Append one JSON line per event here "
                                                  "(listening, accepted, refused, closed, "
                                                  "stopped)."),
+    metrics_port: int | None = typer.Option(None, help="Serve Prometheus metrics on this port "
+                                                       "(0: any free one; docs/fleet.md)."),
+    metrics_host: str = typer.Option("127.0.0.1", help="Address of the metrics endpoint."),
+    pool: str = typer.Option("local", help="Where branches are computed: local (this "
+                                           "process) or ray (Ray Serve replicas; needs the "
+                                           "fleet extra)."),
+    replicas: int = typer.Option(1, help="--pool ray: replicas of the model."),
+    ray_address: str | None = typer.Option(None, help="--pool ray: join this Ray cluster "
+                                                      "(default: start a local one)."),
     malicious: str | None = typer.Option(None, help="Fault injection: act as a compromised "
                                                     "fog with this attack mode, e.g. "
                                                     "tamper-one (docs/security.md)."),
@@ -146,12 +155,39 @@ def fog_serve(
     qm.check_split()
     key = load_key(key_file) if key_file else None
     hook = _fog_hook(qm, malicious, from_frame, to_frame, set_)
+    if pool not in ("local", "ray"):
+        raise BranchguardError(f"--pool must be local or ray, got {pool!r}")
+    if replicas < 1:
+        raise BranchguardError(f"--replicas must be at least 1, got {replicas}")
+    if metrics_port is not None and not 0 <= metrics_port < 65536:
+        raise BranchguardError(f"--metrics-port must be 0..65535, got {metrics_port}")
     sock = listen(host, port)
+    metrics, bound_metrics = None, None
+    if metrics_port is not None:
+        from branchguard.runtime.metrics import FogMetrics
+
+        metrics = FogMetrics()
+        try:
+            bound_metrics = metrics.serve(metrics_host, metrics_port)
+        except OSError as exc:
+            raise BranchguardError(f"cannot serve metrics on {metrics_host}:{metrics_port}: "
+                                   f"{exc.strerror or exc}") from None
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
     cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads)
-    server = FogServer(qm, cfg, hook, event_writer(events))
-    asyncio.run(server.serve(sock, on_ready(port_file)))
+    compute_pool = None
+    if pool == "ray":
+        from branchguard.engine import fastest_cpu_backend
+        from branchguard.fleet.ray_pool import RayPool
+
+        compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas,
+                               backend or fastest_cpu_backend(), threads, ray_address)
+    server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
+    server.metrics_port = bound_metrics
+    try:
+        asyncio.run(server.serve(sock, on_ready(port_file)))
+    finally:
+        server.close()
 
 
 class _Stop(Exception):

@@ -51,6 +51,7 @@ from branchguard.protocol import (
     Trunk,
     refusal,
 )
+from branchguard.runtime.metrics import FogMetrics
 
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
@@ -121,7 +122,9 @@ class CostModel:
         self.a, self.c, self.alpha, self.k = a, c, alpha, 1.0
 
     @classmethod
-    def measure(cls, engine: Engine, trunk_shape: tuple, max_batch: int) -> CostModel:
+    def measure(cls, compute: Callable[[np.ndarray], object], trunk_shape: tuple,
+                max_batch: int) -> CostModel:
+        """Time ``compute`` (all branches of a batch, blocking) on batches of 1 and of 8."""
         m = max(2, min(max_batch, 8))
         x = np.zeros((m, *trunk_shape), np.int8)
 
@@ -129,7 +132,7 @@ class CostModel:
             runs = []
             for _ in range(3):
                 t0 = time.perf_counter()
-                engine.branches(x[:b])
+                compute(x[:b])
                 runs.append(time.perf_counter() - t0)
             return sorted(runs)[1]
         t1, tm = timed(1), timed(m)
@@ -149,8 +152,31 @@ class Job:
     session: Session
     seq: int
     tensor: np.ndarray
-    deadline: float                 # monotonic seconds: answer by then or decline
+    arrival: float                  # monotonic seconds
+    deadline: float                 # answer by then or decline
     slot: list = field(default_factory=list)
+
+
+class LocalPool:
+    """Compute on the fog's own engine, one batch at a time in a worker thread (the event
+    loop keeps serving connections meanwhile)."""
+
+    concurrency = 1                 # batches in flight at once
+    replicas = 1
+
+    def __init__(self, engine: Engine):
+        self.engine = engine
+        self._thread = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-compute")
+
+    def compute_blocking(self, x: np.ndarray) -> np.ndarray:
+        return self.engine.branches(x)
+
+    async def compute(self, x: np.ndarray) -> np.ndarray:
+        return await asyncio.get_running_loop().run_in_executor(self._thread,
+                                                                 self.engine.branches, x)
+
+    def close(self) -> None:
+        self._thread.shutdown(wait=False, cancel_futures=True)
 
 
 class Session:
@@ -221,16 +247,17 @@ class Session:
 
 class Scheduler:
     """Frames of all sessions in arrival order (equal budgets make that deadline order),
-    computed in batches by one worker thread. Invariant after every change: by the cost
-    model, every queued frame is answered before its deadline."""
+    computed in batches by the pool, up to ``pool.concurrency`` batches at once. Invariant
+    after every change: by the cost model, every queued frame is answered before its
+    deadline."""
 
-    def __init__(self, engine: Engine, cost: CostModel, max_batch: int):
-        self.engine, self.cost, self.max_batch = engine, cost, max_batch
+    def __init__(self, pool, cost: CostModel, max_batch: int, metrics: FogMetrics | None):
+        self.pool, self.cost, self.max_batch, self.metrics = pool, cost, max_batch, metrics
         self.queue: list[Job] = []
-        self.busy_until: float | None = None   # predicted end of the running batch
+        self.running: dict[asyncio.Task, float] = {}  # batch -> predicted end
         self.wake = asyncio.Event()
-        self.pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-branches")
-        self.batches = self.computed = self.declined = self.dropped = 0
+        self.batches = self.computed = self.served = 0
+        self.declined = self.dropped = self.failed = 0
         self._asking: dict[Session, float] = {}  # session -> when it last sent a frame
 
     def submit(self, job: Job) -> None:
@@ -244,8 +271,17 @@ class Scheduler:
         """Drop the queued frames of a session that has closed."""
         before = len(self.queue)
         self.queue = [j for j in self.queue if j.session is not session]
-        self.dropped += before - len(self.queue)
+        self._count("dropped", before - len(self.queue))
         self._asking.pop(session, None)
+
+    def _count(self, outcome: str, n: int) -> None:
+        setattr(self, outcome, getattr(self, outcome) + n)
+        if self.metrics is not None and n:
+            self.metrics.frames.labels(outcome).inc(n)
+
+    def rate(self) -> float:
+        """Frames/s the pool computes with full batches in every slot."""
+        return self.pool.concurrency * self.max_batch / self.cost.predict(self.max_batch)
 
     def retry_after_ms(self, session: Session, now: float) -> int:
         """When a declined session's next frame would be served: sessions that asked in the
@@ -254,8 +290,7 @@ class Scheduler:
         for s, t in list(self._asking.items()):
             if now - t > FAIRNESS_WINDOW_S:
                 del self._asking[s]
-        rate = self.max_batch / self.cost.predict(self.max_batch)
-        wait = len(self._asking) / rate - (now - session.last_served)
+        wait = len(self._asking) / self.rate() - (now - session.last_served)
         return int(1000 * min(max(wait, 0.0), 2.0))
 
     def _fit(self, start: float, i: int) -> int:
@@ -265,15 +300,21 @@ class Scheduler:
             b -= 1
         return b
 
+    def _slots(self, now: float) -> list[float]:
+        """When each of the pool's slots is free (predicted)."""
+        ends = sorted(max(now, t) for t in self.running.values())
+        return ends[:self.pool.concurrency] + [now] * (self.pool.concurrency - len(ends))
+
     def _first_late(self, now: float) -> int | None:
         """Index of the first queued frame the batch plan answers after its deadline."""
-        t = max(now, self.busy_until or now)
+        slots = self._slots(now)
         i = 0
         while i < len(self.queue):
-            b = self._fit(t, i)
-            t += self.cost.predict(b)
+            k = min(range(len(slots)), key=slots.__getitem__)
+            b = self._fit(slots[k], i)
+            slots[k] += self.cost.predict(b)
             for j in range(i, i + b):
-                if t > self.queue[j].deadline:
+                if slots[k] > self.queue[j].deadline:
                     return j
             i += b
         return None
@@ -284,19 +325,38 @@ class Scheduler:
             # most recently; ties: the newest
             victim = max(range(late + 1), key=lambda j: (self.queue[j].session.credit(now), j))
             job = self.queue.pop(victim)
-            self.declined += 1
+            self._count("declined", 1)
             job.session.fill(job.slot, Decline(job.seq, Code.BUSY,
                                                self.retry_after_ms(job.session, now)))
 
-    def _compute(self, x: np.ndarray) -> tuple[np.ndarray, float]:
+    async def _compute(self, batch: list[Job]) -> None:
         t0 = time.perf_counter()
-        out = self.engine.branches(x)
-        return out, time.perf_counter() - t0
+        try:
+            out = await self.pool.compute(np.stack([j.tensor for j in batch]))
+        except Exception as exc:  # a pool or engine failure must not kill the server
+            log.warning("computing a batch of %d frames failed (%s: %s); declined", len(batch),
+                        type(exc).__name__, exc)
+            self._count("failed", len(batch))
+            for j in batch:
+                j.session.fill(j.slot, Decline(j.seq, Code.INTERNAL))
+            return
+        seconds = time.perf_counter() - t0
+        self.cost.observe(len(batch), seconds)
+        self.batches += 1
+        self.computed += len(batch)
+        if self.metrics is not None:
+            self.metrics.compute.observe(seconds)
+        us = int(1e6 * seconds)
+        gone = 0
+        for j, o in zip(batch, out, strict=True):
+            gone += j.session.closed
+            j.session.fill(j.slot, (o.tobytes(), us))
+        self._count("served", len(batch) - gone)
+        self._count("dropped", gone)
 
     async def run(self) -> None:
-        loop = asyncio.get_running_loop()
         while True:
-            while not self.queue:
+            while not self.queue or len(self.running) >= self.pool.concurrency:
                 self.wake.clear()
                 await self.wake.wait()
             now = time.monotonic()
@@ -305,38 +365,52 @@ class Scheduler:
                 continue
             b = self._fit(now, 0)
             batch, self.queue = self.queue[:b], self.queue[b:]
-            self.busy_until = now + self.cost.predict(b)
-            try:
-                out, seconds = await loop.run_in_executor(
-                    self.pool, self._compute, np.stack([j.tensor for j in batch]))
-            except Exception:  # an engine bug must not kill the server: decline the frames
-                log.exception("computing a batch of %d frames failed", b)
+            if self.metrics is not None:
+                self.metrics.batch.observe(b)
                 for j in batch:
-                    j.session.fill(j.slot, Decline(j.seq, Code.INTERNAL))
-                continue
-            finally:
-                self.busy_until = None
-            self.cost.observe(b, seconds)
-            self.batches, self.computed = self.batches + 1, self.computed + b
-            us = int(1e6 * seconds)
-            for j, o in zip(batch, out, strict=True):
-                j.session.fill(j.slot, (o.tobytes(), us))
+                    self.metrics.queue_wait.observe(now - j.arrival)
+            task = asyncio.create_task(self._compute(batch))
+            self.running[task] = now + self.cost.predict(b)
+            task.add_done_callback(self._done)
+
+    def _done(self, task: asyncio.Task) -> None:
+        self.running.pop(task, None)
+        self.wake.set()
+        if not task.cancelled() and task.exception() is not None:  # a bug: say so, serve on
+            log.error("batch bookkeeping failed", exc_info=task.exception())
+
+    async def stop(self) -> None:
+        for task in list(self.running):
+            task.cancel()
+        if self.running:
+            await asyncio.wait(list(self.running), timeout=2.0)
 
 
 class FogServer:
     def __init__(self, model: IntegerModel, cfg: FogConfig | None = None,
                  reply_hook: ReplyHook | None = None,
-                 on_event: Callable[[dict], None] | None = None):
+                 on_event: Callable[[dict], None] | None = None, pool=None,
+                 metrics: FogMetrics | None = None):
+        """``pool`` computes the branches (default: a LocalPool on this process's engine; the
+        fleet package has a Ray Serve pool); ``metrics``: Prometheus metrics to update."""
         model.check_split()
         self.model, self.cfg = model, cfg or FogConfig()
         if self.cfg.backend is None:
             self.cfg.backend = fastest_cpu_backend()
         self.reply_hook = reply_hook
         self._on_event = on_event
-        self.engine = Engine(model, self.cfg.backend, threads=self.cfg.threads)
-        self.engine.warm_up()
+        self.metrics = metrics
+        self.metrics_port: int | None = None  # set by whoever serves the metrics
+        if pool is None:
+            engine = Engine(model, self.cfg.backend, threads=self.cfg.threads)
+            engine.warm_up()
+            pool = LocalPool(engine)
+        self.pool = pool
         self.trunk_shape = tuple(model.trunk.out_shape)
-        self.cost = CostModel.measure(self.engine, self.trunk_shape, self.cfg.max_batch)
+        self.cost = CostModel.measure(pool.compute_blocking, self.trunk_shape,
+                                      self.cfg.max_batch)
+        if metrics is not None:
+            metrics.replicas.set(pool.replicas)
         self.offer = Offer.for_model(model, self.cfg.key is not None, self.cfg.max_payload)
         self.sessions: set[Session] = set()
         self.connections = self.refused_busy = 0
@@ -354,8 +428,10 @@ class FogServer:
         refuse = refusal(h, self.offer)
         if refuse is None and len(self.sessions) >= self.cfg.max_sessions:
             self.refused_busy += 1
-            return Refuse(Code.BUSY, f"server busy: {len(self.sessions)} sessions open, the "
-                                     f"most this fog serves (--max-sessions)")
+            refuse = Refuse(Code.BUSY, f"server busy: {len(self.sessions)} sessions open, the "
+                                       f"most this fog serves (--max-sessions)")
+        if refuse is not None and self.metrics is not None:
+            self.metrics.refusals.labels(str(int(refuse.code))).inc()
         return refuse
 
     async def handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
@@ -375,6 +451,8 @@ class FogServer:
         peer = f"{host}:{port}"
         conn = Connection(Role.FOG, self.cfg.max_payload, self.cfg.key)
         self.connections += 1
+        if self.metrics is not None:
+            self.metrics.connections.inc()
         session: Session | None = None
         budget = self.cfg.budget_ms / 1000
         high_water = 4 * (conn.max_payload + 64)
@@ -386,7 +464,8 @@ class FogServer:
                 while (ev := conn.next_event()) is not NEED_DATA:
                     if isinstance(ev, Trunk):
                         t = np.frombuffer(ev.data, np.int8).reshape(self.trunk_shape)
-                        self.scheduler.submit(Job(session, ev.seq, t, time.monotonic() + budget,
+                        now = time.monotonic()
+                        self.scheduler.submit(Job(session, ev.seq, t, now, now + budget,
                                                   session.open_slot(ev.seq)))
                     elif isinstance(ev, Hello):
                         if self._stopping:
@@ -402,12 +481,18 @@ class FogServer:
                                                       secrets.token_bytes(16))))
                         session = Session(self, conn, writer, peer, ev.name)
                         self.sessions.add(session)
+                        if self.metrics is not None:
+                            self.metrics.sessions.set(len(self.sessions))
                         log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
                                  "authenticated" if ev.auth else "plain")
                         self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
                     elif isinstance(ev, ProtocolViolation):
                         writer.write(conn.send(Error(ev.code, ev.reason)))
                         log.warning("edge %s protocol error: %s", peer, ev.reason)
+                        if self.metrics is not None:
+                            self.metrics.errors.labels(str(int(ev.code))).inc()
+                            if ev.code == Code.AUTH_FAILED:
+                                self.metrics.auth_failures.inc()
                         self.emit("protocol-error", peer=peer, code=int(ev.code),
                                   reason=ev.reason, frames=session.served if session else 0)
                         return
@@ -432,12 +517,18 @@ class FogServer:
                 session.close()
                 self.sessions.discard(session)
                 self.scheduler.forget(session)
+                if self.metrics is not None:
+                    self.metrics.sessions.set(len(self.sessions))
+
+    def close(self) -> None:
+        """Release the pool (its threads, or its Ray Serve app); after serve() has returned."""
+        self.pool.close()
 
     async def serve(self, sock: socket.socket, ready: Callable[[int], None] | None = None) -> None:
         """Serve on the listening ``sock`` until SIGINT/SIGTERM (or cancellation); ``ready``
         is called with the port once serving. Stopping closes the listener, sends CLOSE to
         every open session and ends without a traceback."""
-        self.scheduler = Scheduler(self.engine, self.cost, self.cfg.max_batch)
+        self.scheduler = Scheduler(self.pool, self.cost, self.cfg.max_batch, self.metrics)
         batch_task = asyncio.create_task(self.scheduler.run())
         server = await asyncio.start_server(self.handle, sock=sock)
         host, bound = sock.getsockname()[:2]
@@ -446,7 +537,10 @@ class FogServer:
                  self.model.fingerprint[:16], self.model.num_branches, self.cfg.backend,
                  self.cfg.budget_ms, 1000 * self.cost.predict(1), 1000 * self.cost.c)
         self.emit("listening", host=host, port=bound, backend=self.cfg.backend,
-                  fingerprint=self.model.fingerprint, budget_ms=self.cfg.budget_ms)
+                  fingerprint=self.model.fingerprint, budget_ms=self.cfg.budget_ms,
+                  pool=type(self.pool).__name__, replicas=self.pool.replicas,
+                  pool_shared=getattr(self.pool, "shared", False),
+                  metrics_port=self.metrics_port)
         if ready:
             ready(bound)
         stop = asyncio.Event()
@@ -478,7 +572,7 @@ class FogServer:
         batch_task.cancel()
         with contextlib.suppress(asyncio.CancelledError):
             await batch_task
-        self.scheduler.pool.shutdown(wait=False, cancel_futures=True)
+        await self.scheduler.stop()
         sc = self.scheduler
         log.info("fog stopped: %d connections (%d sessions closed with CLOSE, %d refused busy), "
                  "%d frames computed in %d batches, %d declined (busy), %d dropped (edge gone)",

@@ -1,0 +1,301 @@
+"""The fog for a fleet: throughput and reply latency against the number of edges, for the
+local pool and Ray Serve pools, and what killing a replica or a node costs.
+
+    python benchmarks/fleet.py --edges 1,2,4,8,16,32,64 --fps 10 --seconds 10 \\
+        --pools local,ray:1,ray:2 --json runs/bench/fleet.json --plot docs/img/fleet.png
+    python benchmarks/fleet.py --faults --json runs/bench/fleet-faults.json
+
+Edges are the simulated edges of benchmarks/edges.py (the real EdgeRuntime, recorded
+tensors, every branch of every reply checked bit for bit), at ``--fps`` frames/s each with
+the 250 ms deadline. One fog per pool (int8 backend, one compute thread per replica), the
+edge counts in turn. Reported per row: frames/s answered in time, p50/p95/p99 reply latency,
+late replies, declined or waiting frames, mismatches; and the CPU that Ray's own processes
+(raylet, GCS, Serve controller) and the replicas used, read from /proc.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import threading
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from edges import recorded_tensors, run_edges, summarize  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+TICK = os.sysconf("SC_CLK_TCK")
+
+
+def ray_cpu_seconds() -> dict:
+    """CPU seconds so far of Ray's processes on this machine: system and replicas."""
+    out = {"ray_system": 0.0, "replicas": 0.0}
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+            with open(f"/proc/{pid}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        cpu = (int(fields[11]) + int(fields[12])) / TICK  # utime + stime
+        if "ServeReplica" in cmd:
+            out["replicas"] += cpu
+        elif any(k in cmd for k in ("raylet", "gcs_server", "ServeController", "ray::",
+                                    "dashboard", "log_monitor", "monitor.py")):
+            out["ray_system"] += cpu
+    return out
+
+
+def engine_rate(model: str, batch: int = 16) -> float:
+    """Frames/s of all branches at ``batch`` on the int8 engine, one thread (the local pool's
+    ceiling)."""
+    from branchguard.engine import Engine, load_model
+
+    qm = load_model(model)
+    e = Engine(qm, "int8", threads=1)
+    x = np.zeros((batch, *qm.trunk.out_shape), np.int8)
+    for _ in range(3):
+        e.branches(x)
+    ts = []
+    for _ in range(15):
+        t0 = time.perf_counter()
+        e.branches(x)
+        ts.append(time.perf_counter() - t0)
+    return batch / float(np.median(ts))
+
+
+def pool_args(pool: str) -> list[str]:
+    if pool == "local":
+        return ["--pool", "local"]
+    _, replicas = pool.split(":")
+    return ["--pool", "ray", "--replicas", replicas]
+
+
+def load(args, recorded: str, tmp: str) -> list[dict]:
+    from branchguard.sim.launch import fog_process
+
+    rows = []
+    for pool in args.pools.split(","):
+        print(f"pool {pool}: starting the fog", flush=True)
+        with fog_process(args.model, tmp, "--backend", "int8", *pool_args(pool)) as fog:
+            for m in [int(e) for e in args.edges.split(",")]:
+                cpu0, t0 = ray_cpu_seconds(), time.monotonic()
+                res = run_edges(ROOT, args.model, recorded, fog.port, m, args.seconds,
+                                args.fps, args.deadline_ms, tmp)
+                wall = time.monotonic() - t0
+                cpu1 = ray_cpu_seconds()
+                row = {"pool": pool, **summarize(res, args.seconds),
+                       "ray_system_cores": (cpu1["ray_system"] - cpu0["ray_system"]) / wall,
+                       "replica_cores": (cpu1["replicas"] - cpu0["replicas"]) / wall}
+                rows.append(row)
+                print(f"| {pool} | {m} | {row['goodput']:.1f} | {row['p50_ms']:.1f} | "
+                      f"{row['p95_ms']:.1f} | {row['p99_ms']:.1f} | {row['late']} | "
+                      f"{row['declined']:.1f} | {row['mismatches']} | "
+                      f"{row['ray_system_cores']:.2f} | {row['replica_cores']:.2f} |", flush=True)
+                time.sleep(1.0)
+    return rows
+
+
+def plot(rows: list[dict], path: str, rate: float, deadline_ms: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    for pool in dict.fromkeys(r["pool"] for r in rows):
+        rs = [r for r in rows if r["pool"] == pool]
+        m = [r["edges"] for r in rs]
+        a.plot(m, [r["goodput"] for r in rs], "o-", label=pool)
+        b.plot(m, [r["p95_ms"] for r in rs], "o-", label=pool)
+    m_all = sorted({r["edges"] for r in rows})
+    fps = rows[0]["offered"] / rows[0]["edges"]
+    a.plot(m_all, [fps * x for x in m_all], "k:", lw=1, label=f"offered: {fps:.0f} frames/s "
+                                                            f"per edge")
+    a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows), rate))
+    a.axhline(rate, color="gray", ls="--", lw=1, label=f"int8 engine, batch 16: {rate:.0f}/s")
+    b.axhline(deadline_ms, color="tab:red", ls="--", lw=1, label="edge deadline")
+    for ax, title, ylabel in ((a, "frames answered in time", "frames/s"),
+                              (b, "p95 reply latency", "ms")):
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("edges (10 frames/s each)")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def faults(args, recorded: str, tmp: str) -> dict:
+    """8 edges at 10 frames/s for 36 s. With ``--replicas 2``: two Ray nodes of 1 CPU, a
+    replica on each; kill a replica at 8 s, remove the worker node at 18 s, add a node back
+    at 24 s. With ``--replicas 1``: one node, kill the only replica at 8 s. Frames lost and
+    time to recover, per event."""
+    import ray
+    from ray.cluster_utils import Cluster
+
+    from branchguard.fleet.ray_pool import RAY_SYSTEM_CONFIG
+    from branchguard.sim.launch import fog_process
+
+    two = args.replicas == 2
+    cluster = Cluster(initialize_head=True, head_node_args={
+        "num_cpus": 1 if two else 2, "include_dashboard": False,
+        "_system_config": RAY_SYSTEM_CONFIG})
+    worker = cluster.add_node(num_cpus=1) if two else None
+    ray.init(address=cluster.address, log_to_driver=False, configure_logging=False)
+    events: dict[str, float] = {}
+    try:
+        with fog_process(args.model, tmp, "--backend", "int8", "--pool", "ray", "--replicas",
+                         str(args.replicas), "--ray-address", cluster.address) as fog:
+            out: list = []
+            t_start = time.time() + 2.0 + 0.4  # when run_edges starts its edges
+
+            def drive():
+                out.extend(run_edges(ROOT, args.model, recorded, fog.port, 8, 36.0, 10.0,
+                                     args.deadline_ms, tmp, trace=True))
+            th = threading.Thread(target=drive)
+            th.start()
+
+            def at(t: float) -> None:
+                time.sleep(max(0.0, t_start + t - time.time()))
+            at(8.0)
+            replica = next(a for a in ray.util.list_named_actors(all_namespaces=True)
+                           if "SERVE_REPLICA" in a["name"])
+            events["replica killed"] = time.time()
+            ray.kill(ray.get_actor(replica["name"], namespace=replica["namespace"]),
+                     no_restart=True)
+            if two:
+                at(18.0)
+                events["worker node removed"] = time.time()
+                cluster.remove_node(worker)
+                at(24.0)
+                events["node added"] = time.time()
+                cluster.add_node(num_cpus=1)
+            th.join()
+    finally:
+        ray.shutdown()
+        cluster.shutdown()
+    trace = sorted(t for r in out for t in r["trace"])
+    times = np.array([t for t, _ in trace])
+    served = np.array([s for _, s in trace])
+    t0 = times[0]
+
+    def window(a: float, b: float) -> tuple[int, int]:
+        sel = (times >= a) & (times < b)
+        return int(sel.sum()), int(served[sel].sum())
+    base_n, base_s = window(t0 + 2, events["replica killed"])
+    base_rate = base_s / max(1e-9, events["replica killed"] - t0 - 2)
+    report = {"replicas": args.replicas, "edges": 8, "fps": 10.0,
+              "before_served_per_s": base_rate,
+              "mismatches": sum(r["mismatches"] for r in out), "events": {}}
+    for name, t in events.items():
+        # recovered: the first 1 s window from t on that serves >= 90 % of the rate before
+        recovered = None
+        for k in range(0, 200):
+            a = t + 0.25 * k
+            n, s = window(a, a + 1.0)
+            if s >= 0.9 * base_rate:
+                recovered = a - t
+                break
+        n, s = window(t, t + (recovered or 0.0) + 1.0)
+        report["events"][name] = {"at_s": t - t0, "recovered_after_s": recovered,
+                                  "frames_not_served_until_recovered": n - s}
+    return report
+
+
+def overhead(args) -> dict:
+    """What one Serve call costs here: a no-op deployment, then RayPool.compute against the
+    local engine at batch 1 and 8 (medians of 50 sequential calls)."""
+    import asyncio
+
+    import ray
+    from ray import serve
+
+    from branchguard.engine import Engine, load_model
+    from branchguard.fleet.ray_pool import RayPool
+
+    qm = load_model(args.model)
+    pool = RayPool(args.model, qm.fingerprint, 1, "int8")
+
+    @serve.deployment(ray_actor_options={"num_cpus": 0})
+    class Noop:
+        async def __call__(self, x):
+            return x
+    noop = serve.run(Noop.bind(), name="noop", route_prefix=None)
+    local = Engine(qm, "int8", threads=1)
+
+    async def median(call) -> float:
+        for _ in range(5):
+            await call()
+        ts = []
+        for _ in range(50):
+            t0 = time.perf_counter()
+            await call()
+            ts.append(time.perf_counter() - t0)
+        return 1000 * float(np.median(ts))
+
+    async def local_call(x):
+        local.branches(x)
+
+    async def run() -> dict:
+        out = {"noop_ms": await median(lambda: noop.remote(1))}
+        for b in (1, 8):
+            x = np.zeros((b, *qm.trunk.out_shape), np.int8)
+            out[f"ray_b{b}_ms"] = await median(lambda x=x: pool.compute(x))
+            out[f"local_b{b}_ms"] = await median(lambda x=x: local_call(x))
+        return out
+    try:
+        return asyncio.run(run())
+    finally:
+        serve.delete("noop")
+        pool.close()
+        ray.shutdown()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--model", default=os.path.join(ROOT, "models", "mbv2-8.bgm"))
+    ap.add_argument("--edges", default="1,2,4,8,16,32,64")
+    ap.add_argument("--fps", type=float, default=10.0)
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--deadline-ms", type=float, default=250.0)
+    ap.add_argument("--pools", default="local,ray:1,ray:2")
+    ap.add_argument("--faults", action="store_true", help="the fault run instead of the load")
+    ap.add_argument("--overhead", action="store_true", help="what one Serve call costs here")
+    ap.add_argument("--replicas", type=int, default=2, choices=(1, 2), help="--faults: replicas")
+    ap.add_argument("--json")
+    ap.add_argument("--plot")
+    args = ap.parse_args()
+    args.model = os.path.abspath(args.model)
+    with tempfile.TemporaryDirectory() as tmp:
+        recorded = recorded_tensors(args.model, os.path.join(ROOT, "runs", "bench"))
+        if args.faults or args.overhead:
+            result = faults(args, recorded, tmp) if args.faults else overhead(args)
+            print(json.dumps(result, indent=1))
+        else:
+            rate = engine_rate(args.model)
+            print(f"int8 engine, all branches, batch 16, 1 thread: {rate:.1f} frames/s; "
+                  f"load average {os.getloadavg()[0]:.2f}")
+            print("| pool | edges | frames/s in time | p50 ms | p95 ms | p99 ms | late | "
+                  "declined/s | mismatches | Ray system cores | replica cores |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|", flush=True)
+            rows = load(args, recorded, tmp)
+            result = {"engine_rate": rate, "fps": args.fps, "rows": rows}
+            if args.plot:
+                plot(rows, args.plot, rate, args.deadline_ms)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

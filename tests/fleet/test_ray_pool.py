@@ -1,0 +1,105 @@
+"""The fog on a Ray Serve pool: real edges, a replica killed mid-run, a wrong model refused.
+
+Ray runs on this machine only (a local cluster with ray.cluster_utils.Cluster); every wait
+is bounded. Skipped when the fleet extra (ray[serve]) is not installed.
+"""
+
+import time
+
+import numpy as np
+import pytest
+
+ray = pytest.importorskip("ray")
+pytest.importorskip("ray.serve")
+
+from branchguard.engine import load_model  # noqa: E402
+from branchguard.runtime.edge import EdgeConfig, EdgeRuntime  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from ray.cluster_utils import Cluster
+
+    c = Cluster(initialize_head=True, head_node_args={"num_cpus": 2,
+                                                      "include_dashboard": False})
+    ray.init(address=c.address, log_to_driver=False, configure_logging=False)
+    yield c
+    ray.shutdown()
+    c.shutdown()
+
+
+def frames(edge, n, sleep=0.0):
+    recs = []
+    for _ in range(n):
+        recs.append(edge.step(np.zeros((96, 160), np.uint8)))
+        time.sleep(sleep)
+    return recs
+
+
+@pytest.mark.slow
+def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model_file,
+                                                             start_fog):
+    model = load_model(str(tiny_model_file()))
+    fog = start_fog(tiny_model_file(), "--pool", "ray", "--replicas", "1", "--ray-address",
+                    cluster.address, "--backend", "fast")
+    assert fog.ready["pool"] == "RayPool" and fog.ready["replicas"] == 1
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000,
+                                         backoff_s=(0.05, 0.2)))
+    edge.connect()
+    before = frames(edge, 60)
+    assert all(r.source == "fog" and r.match for r in before)
+    # kill the replica: Serve starts a new one; meanwhile the edge flies on its fallback
+    from ray import serve
+
+    [replica] = [a for a in ray.util.list_named_actors(all_namespaces=True)
+                 if "SERVE_REPLICA" in a["name"]]
+    ray.kill(ray.get_actor(replica["name"], namespace=replica["namespace"]), no_restart=True)
+    t_kill = time.monotonic()
+    recs, t_back = [], None
+    for _ in range(600):  # bounded: at most ~60 s of frames
+        rec = frames(edge, 1, 0.1)[0]
+        recs.append(rec)
+        if rec.source == "fog":
+            t_back = time.monotonic() - t_kill
+            break
+    assert t_back is not None, "the pool never came back"
+    after = frames(edge, 30)
+    edge.close()
+    every = before + recs + after
+    assert not any(r.match is False for r in every)  # 0 mismatches, 0 false alarms
+    assert all(r.pose is not None for r in every)  # a pose on every frame
+    assert all(r.source == "fog" for r in after)
+    lost = sum(r.source != "fog" for r in recs)
+    assert lost <= len(recs)
+    print(f"replica killed: {lost} frames without the fog, served again after {t_back:.1f} s")
+    assert serve.status().applications  # the app is still there, with a new replica
+
+
+@pytest.mark.slow
+def test_a_replica_of_another_model_is_never_used(cluster, tiny_model_file):
+    from ray import serve
+
+    from branchguard.errors import BranchguardError
+    from branchguard.fleet.ray_pool import APP_PREFIX, RayPool
+
+    ours = load_model(str(tiny_model_file(seed=0)))
+    serve.delete(APP_PREFIX + ours.fingerprint[:16])  # no deployment of ours is running
+    # a node whose file differs from the gateway's: its replica refuses to start
+    with pytest.raises(BranchguardError, match="did not start|fingerprint"):
+        RayPool(str(tiny_model_file(seed=1)), ours.fingerprint, 1, "fast",
+                address=cluster.address)
+    serve.delete(APP_PREFIX + ours.fingerprint[:16])
+
+
+@pytest.mark.slow
+def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
+    model = load_model(str(tiny_model_file()))
+    args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "fast")
+    first, second = start_fog(tiny_model_file(), *args), start_fog(tiny_model_file(), *args)
+    assert [first.ready["pool_shared"], second.ready["pool_shared"]] in ([False, True],
+                                                                         [True, True])
+    for fog in (first, second):
+        edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000))
+        edge.connect()
+        assert all(r.source == "fog" and r.match for r in frames(edge, 20))
+        edge.close()
