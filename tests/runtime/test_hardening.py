@@ -207,16 +207,16 @@ def test_refusal_mid_run_keeps_the_edge_flying(tiny_model_file, start_fog, tmp_p
     port = fog.port
     out = tmp_path / "run.json"
     edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
-                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "120", "--fps", "40",
+                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "400", "--fps", "40",
                   "--json", str(out))
-    wait_for_frames(out, 30)  # flying on the right fog
+    wait_for_frames(out, 30)  # flying on the right fog (10 s in all: the new fog is up in 1-4)
     fog.stop(kill=True)
     start_fog(tiny_model_file(seed=1), port=port)
     stdout, stderr = edge.communicate(timeout=120)
     assert edge.returncode == 0, stderr
     report = json.loads(out.read_text())
     s = report["summary"]
-    assert s["frames"] == 120 and all(f["pose"] is not None for f in report["frames"])
+    assert s["frames"] == 400 and all(f["pose"] is not None for f in report["frames"])
     assert s["fog_frames"] > 0 and s["fallback_frames"] > 0
     [(reason, count)] = s["refusals"].items()
     assert "model fingerprint mismatch" in reason and count >= 1
@@ -230,14 +230,14 @@ def test_edge_started_first_meets_a_wrong_fog(tiny_model_file, start_fog, tmp_pa
         port = s.getsockname()[1]
     out = tmp_path / "run.json"
     edge = cli_bg("edge", "run", "--model", str(tiny_model_file(seed=0)), "--fog",
-                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "200", "--fps", "40",
+                  f"127.0.0.1:{port}", "--source", "synth", "--frames", "400", "--fps", "40",
                   "--json", str(out))
     wait_for_frames(out, 1)  # the edge flies first, on its fallback
-    start_fog(tiny_model_file(seed=1), port=port)  # up within ~2 s; the edge flies 5 s
+    start_fog(tiny_model_file(seed=1), port=port)  # up within 1-4 s; the edge flies 10 s
     _, stderr = edge.communicate(timeout=120)
     assert edge.returncode == 3, stderr  # every frame ran; the fog was never usable
     s = json.loads(out.read_text())["summary"]
-    assert s["frames"] == 200 and s["fallback_frames"] == 200 and s["refusals"]
+    assert s["frames"] == 400 and s["fallback_frames"] == 400 and s["refusals"]
     assert "never answered a frame in time" in stderr.splitlines()[-1]
 
 
