@@ -147,6 +147,10 @@ class MitmProxy:
         log.info("attack proxy %s on %s:%d -> %s:%d", self.cfg.mode.value, host, bound,
                  *self.upstream)
         self.emit("listening", host=host, port=bound, mode=self.cfg.mode.value)
+        if self.cfg.switch:
+            from branchguard.attacks.transforms import install_switch
+
+            install_switch(asyncio.get_running_loop(), self.cfg, self.emit)
         if ready:
             ready(bound)
         async with server:

@@ -59,6 +59,8 @@ class AttackConfig:
     drop_fraction: float = 1.0     # drop: share of replies dropped
     garbage: Garbage = Garbage.CORRUPT
     seed: int = 0
+    switch: bool = False           # the attack is on only between SIGUSR1 and SIGUSR2
+    switched_on: bool = False
     history: deque = field(default_factory=lambda: deque(maxlen=256))
 
     def __post_init__(self) -> None:
@@ -85,7 +87,10 @@ class AttackConfig:
         self.rng = random.Random(self.seed)
 
     def active(self, seq: int) -> bool:
-        """Whether reply ``seq`` (the TRUNK seq of its session) is attacked."""
+        """Whether reply ``seq`` (the TRUNK seq of its session) is attacked: inside the frame
+        window, or, with ``switch``, while switched on (the window is then ignored)."""
+        if self.switch:
+            return self.switched_on
         return seq >= self.from_frame and (self.to_frame is None or seq < self.to_frame)
 
     def remember(self, seq: int, data: bytes) -> None:
@@ -104,7 +109,7 @@ _SETTABLE = {"branch": int, "magnitude": str, "target_x": float, "replay_lag": i
 
 
 def attack_config(mode: str, from_frame: int, to_frame: int | None,
-                  settings: list[str]) -> AttackConfig:
+                  settings: list[str], switch: bool = False) -> AttackConfig:
     """AttackConfig from CLI options; ``settings`` are KEY=VALUE strings (docs/security.md)."""
     kwargs = {}
     for item in settings:
@@ -118,7 +123,21 @@ def attack_config(mode: str, from_frame: int, to_frame: int | None,
         except ValueError:
             raise BranchguardError(f"--set {item!r}: {value!r} is not a valid "
                                    f"{_SETTABLE[key].__name__}") from None
-    return AttackConfig(mode, from_frame, to_frame, **kwargs)
+    return AttackConfig(mode, from_frame, to_frame, switch=switch, **kwargs)
+
+
+def install_switch(loop, cfg: AttackConfig, emit) -> None:
+    """``--attack-switch``: SIGUSR1 turns the attack on, SIGUSR2 off; each change is an
+    ``attack`` event (``--events``), so a program that flips the switch can wait until the
+    attacker has seen it (the closed-loop flight does, docs/flight.md)."""
+    import signal
+
+    def flip(on: bool) -> None:
+        cfg.switched_on = on
+        emit("attack", active=on, mode=cfg.mode.value)
+
+    loop.add_signal_handler(signal.SIGUSR1, flip, True)
+    loop.add_signal_handler(signal.SIGUSR2, flip, False)
 
 
 def alter_branches(data: bytes, n: int, which: list[int], magnitude: Magnitude,

@@ -30,9 +30,11 @@ def proxy(
                                                      "branch, magnitude, target_x, replay_lag, "
                                                      "delay_ms, jitter_ms, drop_fraction, "
                                                      "garbage, seed."),
+    attack_switch: bool = typer.Option(False, help="Attack only between SIGUSR1 and SIGUSR2 "
+                                                   "(the frame window is ignored)."),
     port_file: str | None = typer.Option(None, help="Write the bound port here."),
     events: str | None = typer.Option(None, help="Append one JSON line per event here "
-                                                 "(listening, touched)."),
+                                                 "(listening, touched, attack)."),
 ) -> None:
     """A man in the middle between edge and fog (for your own test rigs on loopback)."""
     import asyncio
@@ -42,7 +44,7 @@ def proxy(
     from branchguard.cli.runtime import _check_folder, event_writer, on_ready
     from branchguard.runtime.fog import listen as listen_on
 
-    cfg = attack_config(mode, from_frame, to_frame, set_)
+    cfg = attack_config(mode, from_frame, to_frame, set_, attack_switch)
     host, port = _parse_hostport(listen, "--listen", any_port=True)
     _check_folder(port_file, "--port-file")
     _check_folder(events, "--events")

@@ -12,6 +12,7 @@ from branchguard import __version__
 from branchguard.cli import attack as attack_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
+from branchguard.cli import fly as fly_cli
 from branchguard.cli import models as models_cli
 from branchguard.cli import plan as plan_cli
 from branchguard.cli import quantize as quantize_cli
@@ -31,8 +32,12 @@ app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; insp
 app.command("train")(train_cli.train_command)
 app.command("evaluate")(train_cli.evaluate_command)
 app.command("demo")(demo_cli.demo_command)
+app.command("fly")(fly_cli.fly_command)
 app.add_typer(attack_cli.attack_app, name="attack", help="Attack tools: a MITM proxy.")
-app.add_typer(attack_cli.experiment_app, name="experiment", help="Security experiments.")
+app.add_typer(attack_cli.experiment_app, name="experiment",
+             help="Security and flight experiments.")
+attack_cli.experiment_app.command("control")(fly_cli.control_command)
+attack_cli.experiment_app.command("flight-attack")(fly_cli.flight_attack_command)
 app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cut points, N, K.")
 app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")

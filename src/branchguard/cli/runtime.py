@@ -82,12 +82,14 @@ def _check_payload(max_payload: int) -> None:
         raise BranchguardError(f"--max-payload must be 1024..4294967295 bytes, got {max_payload}")
 
 
-def _fog_hook(qm, malicious, from_frame, to_frame, set_):
+def _fog_hook(qm, malicious, from_frame, to_frame, set_, switch=False):
     if not malicious:
+        if switch:
+            raise BranchguardError("--attack-switch needs --malicious MODE")
         return None
     from branchguard.attacks.transforms import MaliciousFog, attack_config
 
-    return MaliciousFog(attack_config(malicious, from_frame, to_frame, set_), qm)
+    return MaliciousFog(attack_config(malicious, from_frame, to_frame, set_, switch), qm)
 
 
 @fog_app.command("serve")
@@ -128,6 +130,9 @@ def fog_serve(
                                                    "(default: never stops)."),
     set_: list[str] = typer.Option([], "--set", help="--malicious: attack parameter KEY=VALUE "
                                                      "(repeatable), e.g. magnitude=flip."),
+    attack_switch: bool = typer.Option(False, help="--malicious: attack only between SIGUSR1 "
+                                                   "and SIGUSR2 (the frame window is "
+                                                   "ignored; an 'attack' event each time)."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -154,7 +159,7 @@ def fog_serve(
     qm = load_model(model)
     qm.check_split()
     key = load_key(key_file) if key_file else None
-    hook = _fog_hook(qm, malicious, from_frame, to_frame, set_)
+    hook = _fog_hook(qm, malicious, from_frame, to_frame, set_, attack_switch)
     if pool not in ("local", "ray"):
         raise BranchguardError(f"--pool must be local or ray, got {pool!r}")
     if replicas < 1:

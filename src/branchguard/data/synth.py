@@ -55,6 +55,15 @@ def _contrast(rng: np.random.Generator, base: float, min_gap: float) -> float:
             return g
 
 
+def sample_shades(rng: np.random.Generator) -> dict:
+    """Gray levels of floor, walls and the subject's clothes (markers kept visible)."""
+    shirt = float(rng.uniform(0.05, 0.95))
+    return {"floor": float(rng.uniform(0.2, 0.9)), "walls": float(rng.uniform(0.3, 0.95)),
+            "shirt": shirt, "pants": float(rng.uniform(0.05, 0.7)),
+            "skin": float(rng.uniform(0.4, 0.9)), "shoes": float(rng.uniform(0.0, 0.4)),
+            "badge": _contrast(rng, shirt, 0.4), "backpack": _contrast(rng, shirt, 0.3)}
+
+
 def sample_scene(seed: int, index: int, r: SynthRanges) -> dict:
     """All random choices of sample ``index``: subject, drone, shades, clutter, light, camera."""
     rng = np.random.default_rng([seed, index])
@@ -71,11 +80,7 @@ def sample_scene(seed: int, index: int, r: SynthRanges) -> dict:
                            drone_yaw + math.pi + phi, float(rng.uniform(0.0, 1.0)),
                            bool(rng.random() < r.standing_fraction),
                            int(rng.integers(len(SUBJECT_HEIGHTS_M))))
-    shirt = float(rng.uniform(0.05, 0.95))
-    shades = {"floor": float(rng.uniform(0.2, 0.9)), "walls": float(rng.uniform(0.3, 0.95)),
-              "shirt": shirt, "pants": float(rng.uniform(0.05, 0.7)),
-              "skin": float(rng.uniform(0.4, 0.9)), "shoes": float(rng.uniform(0.0, 0.4)),
-              "badge": _contrast(rng, shirt, 0.4), "backpack": _contrast(rng, shirt, 0.3)}
+    shades = sample_shades(rng)
     clutter = []
     for _ in range(int(rng.integers(0, N_CLUTTER + 1))):
         for _attempt in range(10):

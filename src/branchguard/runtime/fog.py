@@ -548,6 +548,11 @@ class FogServer:
         for sig in (signal.SIGINT, signal.SIGTERM):
             with contextlib.suppress(NotImplementedError, RuntimeError):  # not the main thread
                 loop.add_signal_handler(sig, stop.set)
+        attack = getattr(self.reply_hook, "cfg", None)
+        if getattr(attack, "switch", False):
+            from branchguard.attacks.transforms import install_switch
+
+            install_switch(loop, attack, self.emit)
         try:
             await stop.wait()
         finally:

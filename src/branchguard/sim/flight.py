@@ -1,0 +1,352 @@
+"""The closed-loop follow-me flight (docs/flight.md).
+
+Simulated time is the drone's: physics at 500 Hz, follow-me setpoints at 100 Hz, and a
+predictor pipeline that captures an image when it is free, takes its latency (the planner's
+model of the target hardware, or this host's wall clock) and delivers the pose at capture time
++ latency, when the next image is captured. Between frames the world waits for the host, so
+results do not depend on how fast this machine is (with ``timing="model"``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from branchguard.errors import BranchguardError
+from branchguard.sim import followme, path
+from branchguard.sim.crazyflie import PHYSICS_HZ, Quadrotor, VelocityController
+from branchguard.sim.predictors import PREDICTORS, SplitOptions, make_predictor
+
+FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a training seed
+CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
+LOG_HZ = 20                  # rows of flight.json per simulated second
+
+
+@dataclass
+class FlightConfig:
+    predictor: str = "mbv2"
+    model: str = "models/mbv2-8.bgm"
+    seed: int = 0
+    duration_s: float | None = None          # default: the whole path
+    timing: str = "model"                    # model (planner, target hardware) or host
+    split: SplitOptions = field(default_factory=SplitOptions)
+    attack_from_s: float | None = None
+    attack_to_s: float | None = None
+    out: str = "runs/flight"
+    video: bool = True
+    progress: bool = True
+    path: str = "follow"                     # sim/path.py: follow (the path) or stand
+
+    def check(self) -> None:
+        """Everything a user can get wrong, before any work."""
+        from branchguard.sim.timing import TIMINGS
+
+        if self.predictor not in PREDICTORS:
+            raise BranchguardError(f"--predictor must be one of {', '.join(PREDICTORS)}, got "
+                                   f"{self.predictor!r}")
+        path.get(self.path)
+        if self.timing not in TIMINGS:
+            raise BranchguardError(f"--timing must be model or host, got {self.timing!r}")
+        if self.duration_s is not None and not (math.isfinite(self.duration_s) and
+                                                0 < self.duration_s <= 600):
+            raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
+                                   f"{self.duration_s}")
+        if self.predictor != "mocap" and not os.path.exists(self.model):
+            raise BranchguardError(f"{self.model}: model file not found (the shipped models "
+                                   f"live in models/; see docs/models.md)")
+        s = self.split
+        if self.split.attack:
+            from branchguard.attacks.transforms import MODES, attack_config
+
+            if self.predictor != "mbv2":
+                raise BranchguardError("--attack acts on the split system: use --predictor "
+                                       "mbv2")
+            if s.attack not in MODES:
+                raise BranchguardError(f"--attack must be one of {', '.join(MODES)}, got "
+                                       f"{s.attack!r}")
+            attack_config(s.attack, 1, None, list(s.attack_settings))  # checks --set
+            if s.attack_via not in ("fog", "proxy"):
+                raise BranchguardError(f"--attack-via must be fog or proxy, got "
+                                       f"{s.attack_via!r}")
+            a, b = self.attack_from_s, self.attack_to_s
+            if a is None or b is None or not 0 <= a < b:
+                raise BranchguardError("--attack needs 0 <= --attack-from < --attack-to "
+                                       "(seconds of flight)")
+        if s.on_alarm not in ("fallback", "hover"):
+            raise BranchguardError(f"--on-alarm must be fallback or hover, got {s.on_alarm!r}")
+        if not 0 <= s.verify <= 64:
+            raise BranchguardError(f"--verify must be 0 (off) or a branch count, got {s.verify}")
+        if s.key_file and not os.path.exists(s.key_file):
+            raise BranchguardError(f"{s.key_file}: key file not found")
+        from branchguard.planner.profiles import load_device, load_link
+
+        load_device(s.device)
+        load_link(s.link)
+        if self.predictor == "mbv2":
+            from branchguard.engine import load_model
+            from branchguard.runtime.edge import EdgeConfig
+
+            EdgeConfig(verify=s.verify, on_alarm=s.on_alarm,
+                       deadline_ms=s.deadline_ms,
+                       recovery_frames=s.recovery_frames).check(load_model(self.model))
+
+
+def appearance(seed: int) -> dict:
+    """The flight's scene from its seed (SeedSequence [FLIGHT_SEED_TAG, seed]: the training
+    sets use [seed, index] with seeds 0..2, so a flight never shows a training subject):
+    shades, subject height, clutter near the walls, light, camera effects within the
+    training ranges."""
+    from branchguard.data.synth import SynthRanges, sample_shades
+    from branchguard.data.world import ROOM_HALF_SIZE_M, SUBJECT_HEIGHTS_M
+
+    rng = np.random.default_rng([FLIGHT_SEED_TAG, seed])
+    r = SynthRanges()
+    shades = sample_shades(rng)
+    clutter = []
+    h = ROOM_HALF_SIZE_M - 0.6
+    for _ in range(int(rng.integers(2, 7))):           # along the walls, off the path
+        side, along = int(rng.integers(4)), float(rng.uniform(-h, h))
+        x, y = [(h, along), (-h, along), (along, h), (along, -h)][side]
+        clutter.append((x, y, float(rng.uniform(0, math.pi)), float(rng.uniform(0.05, 0.95))))
+    az, el = rng.uniform(-math.pi, math.pi), rng.uniform(math.radians(30), math.radians(80))
+    light = {"lightDirection": (math.cos(az) * math.cos(el), math.sin(az) * math.cos(el),
+                                math.sin(el)),
+             "lightAmbientCoeff": float(rng.uniform(0.4, 0.8)),
+             "lightDiffuseCoeff": float(rng.uniform(0.2, 0.6)), "lightSpecularCoeff": 0.05}
+    camera = {"gain": float(rng.uniform(0.8, 1.25)), "gamma": float(rng.uniform(0.9, 1.1)),
+              "noise_sd": float(rng.uniform(*r.noise_sd)), "blur": False,
+              "noise_seed": int(rng.integers(2**31))}
+    return {"shades": shades, "height_index": int(rng.integers(len(SUBJECT_HEIGHTS_M))),
+            "clutter": clutter, "light": light, "camera": camera}
+
+
+def _crash(s, roll: float, pitch: float) -> str:
+    """Why the drone has crashed, or "": it touched a wall or the floor, or flipped over."""
+    from branchguard.data.world import ROOM_HALF_SIZE_M
+
+    limit = ROOM_HALF_SIZE_M - 0.05 - CRASH_RADIUS_M
+    if abs(s.pos[0]) > limit or abs(s.pos[1]) > limit:
+        return "hit a wall"
+    if s.pos[2] < CRASH_RADIUS_M:
+        return "hit the floor"
+    if abs(roll) > math.pi / 2 or abs(pitch) > 1.4:
+        return "flipped over"
+    return ""
+
+
+def _r(v, nd=4):
+    return None if v is None else [round(float(x), nd) for x in v]
+
+
+def run_flight(cfg: FlightConfig) -> dict:
+    """Fly; write flight.json, summary.json, the plots and the video into cfg.out."""
+    from branchguard.data.synth import camera_effects
+    from branchguard.data.world import DroneState, SubjectState, World
+
+    cfg.check()
+    os.makedirs(cfg.out, exist_ok=True)
+    route = path.get(cfg.path)
+    seconds = cfg.duration_s or (60.0 if cfg.path == "stand" else path.duration(route))
+    track = path.track(seconds, path=route)
+    look = appearance(cfg.seed)
+    world = World()
+    world.set_shades(look["shades"])
+    world.set_clutter(look["clutter"])
+    world.light = look["light"]
+    s0 = track.at(0.0)
+    start = followme.target_of((s0["x"], s0["y"]), s0["yaw"], (s0["x"] + 2.0, s0["y"]))
+    drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M), s0["yaw"] + math.pi)
+    ctl = VelocityController(drone.state)
+    fm = followme.FollowMe()
+    pred = make_predictor(cfg.predictor, cfg.model, cfg.seed, cfg.timing, cfg.split)
+    attack = cfg.split.attack is not None
+    rows, frames, video = [], [], []
+    pending = None            # (deliver at, Prediction, drone pos, drone yaw at capture)
+    next_capture = 0.0
+    attack_on = False
+    state_source, state_trust = "none", ""
+    per_control = PHYSICS_HZ // followme.CONTROL_HZ
+    per_log = PHYSICS_HZ // LOG_HZ
+    n_steps = int(round(seconds * PHYSICS_HZ))
+    video_every = 0.2 if cfg.video else None
+    next_video = 0.0
+    last_image = None
+    sp = followme.Setpoint(np.zeros(3), 0.0, True, None)
+    crashed = None            # (time, why): the drone hit a wall or the floor, or flipped
+    wall0 = time.perf_counter()
+    bar = None
+    if cfg.progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=int(seconds), unit="sim s", desc=f"fly {cfg.predictor}", leave=False)
+    try:
+        pred.start(_Ctx(cfg.out))
+        for k in range(n_steps + 1):
+            t = k / PHYSICS_HZ
+            s = drone.state
+            roll, pitch, yaw = s.rpy
+            subj = track.at(t)
+            if crashed is None:
+                why = _crash(s, roll, pitch)
+                if why:
+                    crashed = (t, why)
+                    pending = None
+            if pending is not None and t >= pending[0] - 1e-9:
+                _, p, cap_pos, cap_yaw = pending
+                if p.pose is not None:
+                    fm.measure(t, p.pose, cap_pos, cap_yaw)
+                elif p.source == "hover":
+                    fm.last_measurement = None   # the edge says hover: hover now
+                state_source, state_trust = p.source, p.trust
+                frames[-1]["t_deliver"] = round(t, 4)
+                pending = None
+            # the attacker's switch flips between frames, so the window is exact in sim time
+            free = crashed is None and attack and pending is None
+            if free and not attack_on and cfg.attack_from_s <= t < cfg.attack_to_s:
+                pred.set_attack(True)
+                attack_on = True
+            if free and attack_on and t >= cfg.attack_to_s:
+                pred.set_attack(False)
+                attack_on = False
+            if crashed is None and pending is None and t >= next_capture - 1e-9:
+                standing = subj["speed"] < 0.05
+                world.set_subject(SubjectState(subj["x"], subj["y"], subj["yaw"],
+                                               (subj["walked"] / path.STRIDE_M) % 1.0,
+                                               standing, look["height_index"]))
+                cam = DroneState(float(s.pos[0]), float(s.pos[1]), float(s.pos[2]), yaw,
+                                 -pitch, roll)
+                truth = world.label(cam)
+                image = None
+                if pred.needs_image or (video_every and t >= next_video):
+                    camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
+                    image = camera_effects(world.render(cam), camera)
+                    last_image = image
+                p = pred.predict(image, truth, t)
+                pending = (t + p.latency_s, p, s.pos.copy(), yaw)
+                next_capture = t + p.latency_s
+                frames.append({"t_capture": round(t, 4), "t_deliver": None, "source": p.source,
+                               "trust": p.trust, "pose": _r(p.pose), "truth": _r(truth),
+                               "verified": p.verified, "latency_ms": round(1000 * p.latency_s, 3),
+                               "error": p.error})
+            if k % per_control == 0:
+                sp = fm.control(t, s.pos, yaw)
+                if sp.hover:
+                    ctl.set_velocity(np.zeros(3), 0.0)
+                else:
+                    ctl.set_velocity(sp.velocity, sp.yaw_rate)
+            if k % per_log == 0:
+                desired = followme.target_of((subj["x"], subj["y"]), subj["yaw"], s.pos[:2])
+                e_xy = math.hypot(desired[0] - s.pos[0], desired[1] - s.pos[1])
+                e_th = abs(followme.wrap(desired[3] - yaw))
+                est = fm.estimate()
+                rows.append({"t": round(t, 3),
+                             "drone": _r([*s.pos, yaw, pitch, roll]),
+                             "subject": _r([subj["x"], subj["y"], subj["yaw"]]),
+                             "target": _r(desired), "setpoint": _r([*sp.velocity, sp.yaw_rate]),
+                             "estimate": _r(None if est is None else est[:4]),
+                             "source": state_source, "trust": state_trust, "hover": sp.hover,
+                             "attack": attack_on, "crashed": crashed is not None,
+                             "e_xy": round(e_xy, 4),
+                             "e_theta": round(e_th, 4)})
+                if video_every and t >= next_video and last_image is not None:
+                    video.append((t, last_image, rows[-1], frames[-1]))
+                    next_video += video_every
+            if bar is not None and k % PHYSICS_HZ == 0 and k:
+                bar.update(1)
+            if k < n_steps and crashed is None:
+                drone.step(ctl(drone.state))
+    finally:
+        if bar is not None:
+            bar.close()
+        pred.close()
+        world.close()
+        drone.close()
+    wall = time.perf_counter() - wall0
+    summary = summarize(cfg, rows, frames, wall, pred, None if crashed is None else crashed[0])
+    summary["crashed"] = None if crashed is None else {"t": round(crashed[0], 3),
+                                                       "why": crashed[1]}
+    with open(os.path.join(cfg.out, "flight.json"), "w") as f:
+        json.dump({"config": _config_dict(cfg), "timing": summary["timing"], "rows": rows,
+                   "frames": frames}, f, separators=(",", ":"))
+    with open(os.path.join(cfg.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    from branchguard.sim.flightplots import error_plot, flight_video, topview_plot
+
+    topview_plot(rows, os.path.join(cfg.out, "trajectory.png"), summary)
+    error_plot(rows, os.path.join(cfg.out, "errors.png"), summary)
+    if cfg.video and video:
+        summary["video"] = flight_video(video, rows, os.path.join(cfg.out, "flight"))
+        with open(os.path.join(cfg.out, "summary.json"), "w") as f:
+            json.dump(summary, f, indent=2)
+    return summary
+
+
+@dataclass
+class _Ctx:
+    out: str
+
+
+def _config_dict(cfg: FlightConfig) -> dict:
+    d = asdict(cfg)
+    d.pop("progress")
+    d.pop("out")
+    return d
+
+
+def summarize(cfg: FlightConfig, rows: list[dict], frames: list[dict], wall: float,
+              pred, crashed_at: float | None = None) -> dict:
+    e_xy = np.array([r["e_xy"] for r in rows])
+    e_th = np.array([r["e_theta"] for r in rows])
+    t = np.array([r["t"] for r in rows])
+    seconds = float(t[-1]) if len(t) else 0.0
+    sources: dict[str, int] = {}
+    for fr in frames:
+        sources[fr["source"]] = sources.get(fr["source"], 0) + 1
+    lat = np.array([fr["latency_ms"] for fr in frames]) if frames else np.zeros(1)
+    flown = seconds if crashed_at is None else crashed_at
+    timing = {"mode": cfg.timing, **pred.describe_timing(),
+              "frames": len(frames), "fps": round(len(frames) / max(flown, 1e-9), 3),
+              "latency_ms_p50": round(float(np.median(lat)), 3)}
+    out = {"predictor": cfg.predictor, "seed": cfg.seed, "path": cfg.path,
+           "duration_s": round(seconds, 3),
+           "verify": cfg.split.verify if cfg.predictor == "mbv2" else None,
+           "on_alarm": cfg.split.on_alarm if cfg.predictor == "mbv2" else None,
+           "e_xy": round(float(e_xy.mean()), 4), "e_theta": round(float(e_th.mean()), 4),
+           "attack": None, "timing": timing, "sources": sources,
+           "hover_s": round(float(np.sum([r["hover"] and not r["crashed"] for r in rows]))
+                            / LOG_HZ, 3),
+           "wall_s": round(wall, 2), "sim_per_wall": round(seconds / max(wall, 1e-9), 3)}
+    if cfg.predictor == "mbv2":
+        out["edge"] = pred.report()
+        out["authenticated"] = bool(cfg.split.key_file)
+    if cfg.split.attack:
+        a, b = cfg.attack_from_s, cfg.attack_to_s
+        detected = next((fr["t_deliver"] for fr in frames
+                         if fr["t_capture"] >= a - 1e-9 and fr["trust"] == "ALARM"
+                         and fr["t_deliver"] is not None), None)
+        restored = next((fr["t_deliver"] for fr in frames
+                         if fr["t_capture"] >= b and fr["trust"] == "TRUSTED"
+                         and fr["t_deliver"] is not None), None)
+        inside = (t >= a) & (t < b)
+        hover_after = [r["hover"] for r in rows if r["t"] >= a and not r["crashed"]]
+        before = t < a
+        out["attack"] = {
+            "mode": cfg.split.attack, "via": cfg.split.attack_via, "from_s": a, "to_s": b,
+            "detected_s": detected,
+            "detection_delay_s": None if detected is None else round(detected - a, 4),
+            "hover_s": round(float(np.sum(hover_after)) / LOG_HZ, 3),
+            "trust_restored_s": restored,
+            "max_e_xy_before_attack": round(float(e_xy[before].max()), 4) if before.any()
+            else None,
+            "max_e_xy_during_attack": round(float(e_xy[inside].max()), 4) if inside.any()
+            else None,
+            "mean_e_xy_during_attack": round(float(e_xy[inside].mean()), 4) if inside.any()
+            else None,
+            "mean_e_xy_after_attack": round(float(e_xy[t >= b + 5].mean()), 4)
+            if (t >= b + 5).any() else None}
+    return out

@@ -1,0 +1,165 @@
+"""The follow-me controller of the authors' nanocockpit (idsia-robotics/nanocockpit).
+
+A predicted pose (x, y, z, phi) of the subject's head, in the drone's horizontal frame at the
+time the image was captured, becomes a world-frame measurement with the drone's state *at
+that time*; a constant-velocity Kalman filter per axis (x, y, z, subject yaw) smooths it; the
+target is 1.5 m in front of the subject along its facing, at a fixed altitude, looking at the
+subject; a velocity and yaw-rate setpoint goes to the drone's controller at 100 Hz; with no
+estimate for 750 ms the drone hovers. Pure NumPy, no simulator: tested against hand-worked
+cases (tests/sim/test_followme.py).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# nanocockpit's values (x, y, z, phi): measurement noise r, process noise q
+MEASUREMENT_NOISE = (0.012, 0.012, 0.024, 0.080)
+PROCESS_NOISE = (16.0, 16.0, 6.0, 16.0)
+TARGET_DISTANCE_M = 1.5
+TARGET_ALTITUDE_M = 1.4
+TAU_S = 1.0                    # position error -> velocity
+K_FEEDFORWARD = 1.0            # subject velocity feed-forward
+MAX_SPEED_XY = 4.8
+MAX_SPEED_Z = 0.8
+YAW_TAU_S = 0.5
+MAX_YAW_RATE = 2.0
+HOVER_AFTER_S = 0.75
+CONTROL_HZ = 100
+
+
+def wrap(a: float) -> float:
+    """Wrap an angle to [-pi, pi)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def to_world(pose, drone_pos, drone_yaw: float) -> np.ndarray:
+    """Pose (x, y, z, phi) in the drone's horizontal frame -> world (x, y, z, subject yaw):
+    rotate (x, y) by the drone's yaw, add the drone's position; subject yaw = drone yaw + phi
+    + pi (phi = 0: the subject faces the drone)."""
+    x, y, z, phi = (float(v) for v in pose)
+    c, s = math.cos(drone_yaw), math.sin(drone_yaw)
+    return np.array([drone_pos[0] + c * x - s * y, drone_pos[1] + s * x + c * y,
+                     drone_pos[2] + z, wrap(drone_yaw + phi + math.pi)])
+
+
+class AxisKalman:
+    """Constant-velocity Kalman filter of one axis: state (p, v), measurement p.
+
+    Process noise: white acceleration of spectral density q, Q = q [[dt^3/3, dt^2/2],
+    [dt^2/2, dt]]; measurement variance r. ``angular``: innovations and the state wrap to
+    [-pi, pi)."""
+
+    def __init__(self, r: float, q: float, angular: bool = False):
+        self.r, self.q, self.angular = r, q, angular
+        self.x: np.ndarray | None = None       # (p, v)
+        self.P = np.zeros((2, 2))
+
+    def reset(self, p: float) -> None:
+        self.x = np.array([p, 0.0])
+        self.P = np.diag([self.r, 1.0])
+
+    def predict(self, dt: float) -> None:
+        if self.x is None or dt <= 0:
+            return
+        F = np.array([[1.0, dt], [0.0, 1.0]])
+        Q = self.q * np.array([[dt ** 3 / 3, dt ** 2 / 2], [dt ** 2 / 2, dt]])
+        self.x = F @ self.x
+        self.P = F @ self.P @ F.T + Q
+        if self.angular:
+            self.x[0] = wrap(self.x[0])
+
+    def update(self, z: float) -> None:
+        if self.x is None:
+            self.reset(z)
+            return
+        innovation = z - self.x[0]
+        if self.angular:
+            innovation = wrap(innovation)
+        S = self.P[0, 0] + self.r
+        K = self.P[:, 0] / S
+        self.x = self.x + K * innovation
+        self.P = self.P - np.outer(K, self.P[0, :])
+        if self.angular:
+            self.x[0] = wrap(self.x[0])
+
+
+@dataclass
+class Setpoint:
+    velocity: np.ndarray            # world frame, m/s
+    yaw_rate: float                 # rad/s
+    hover: bool
+    target: np.ndarray | None       # (x, y, z, yaw) the drone is sent to, None when hovering
+
+
+class FollowMe:
+    """Estimates -> setpoints. Call ``measure`` when a pose arrives and ``control`` at 100 Hz."""
+
+    def __init__(self):
+        self.filters = [AxisKalman(r, q, angular=(i == 3)) for i, (r, q) in
+                        enumerate(zip(MEASUREMENT_NOISE, PROCESS_NOISE, strict=True))]
+        self.t = None                    # time the filters are at
+        self.last_measurement: float | None = None
+
+    def _advance(self, t: float) -> None:
+        if self.t is not None:
+            for f in self.filters:
+                f.predict(t - self.t)
+        self.t = t
+
+    def measure(self, t: float, pose, drone_pos, drone_yaw: float) -> np.ndarray:
+        """A pose that arrived at time ``t``, predicted from an image taken when the drone was
+        at ``drone_pos`` with ``drone_yaw``. After a hover timeout the filters restart from
+        it. Returns the world-frame measurement."""
+        z = to_world(pose, drone_pos, drone_yaw)
+        stale = self.last_measurement is None or t - self.last_measurement > HOVER_AFTER_S
+        self._advance(t)
+        for f, v in zip(self.filters, z, strict=True):
+            if stale:
+                f.reset(float(v))
+            else:
+                f.update(float(v))
+        self.last_measurement = t
+        return z
+
+    def estimate(self) -> np.ndarray | None:
+        """(x, y, z, yaw, vx, vy) of the subject, or None before the first measurement."""
+        if self.filters[0].x is None:
+            return None
+        f = self.filters
+        return np.array([f[0].x[0], f[1].x[0], f[2].x[0], f[3].x[0], f[0].x[1], f[1].x[1]])
+
+    def control(self, t: float, drone_pos, drone_yaw: float) -> Setpoint:
+        self._advance(t)
+        est = self.estimate()
+        if est is None or self.last_measurement is None or \
+                t - self.last_measurement > HOVER_AFTER_S:
+            return Setpoint(np.zeros(3), 0.0, True, None)
+        return setpoint(est, drone_pos, drone_yaw)
+
+
+def target_of(subject_xy, subject_yaw: float, drone_xy) -> np.ndarray:
+    """(x, y, z, yaw): 1.5 m in front of the subject along its facing, at the fixed altitude,
+    yaw pointing from the drone at the subject."""
+    tx = subject_xy[0] + TARGET_DISTANCE_M * math.cos(subject_yaw)
+    ty = subject_xy[1] + TARGET_DISTANCE_M * math.sin(subject_yaw)
+    yaw = math.atan2(subject_xy[1] - drone_xy[1], subject_xy[0] - drone_xy[0])
+    return np.array([tx, ty, TARGET_ALTITUDE_M, yaw])
+
+
+def setpoint(est: np.ndarray, drone_pos, drone_yaw: float) -> Setpoint:
+    """Velocity = (target - position) / tau + k * subject velocity, capped (4.8 m/s
+    horizontal, 0.8 m/s vertical, by norm); yaw rate = wrap(yaw error) / 0.5 s, capped 2 rad/s."""
+    target = target_of(est[:2], est[3], drone_pos[:2])
+    v = (target[:3] - np.asarray(drone_pos, dtype=np.float64)) / TAU_S
+    v[:2] += K_FEEDFORWARD * est[4:6]
+    speed = math.hypot(v[0], v[1])
+    if speed > MAX_SPEED_XY:
+        v[:2] *= MAX_SPEED_XY / speed
+    v[2] = max(-MAX_SPEED_Z, min(MAX_SPEED_Z, v[2]))
+    rate = wrap(target[3] - drone_yaw) / YAW_TAU_S
+    rate = max(-MAX_YAW_RATE, min(MAX_YAW_RATE, rate))
+    return Setpoint(v, rate, False, target)

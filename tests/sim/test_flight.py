@@ -1,0 +1,150 @@
+"""The quadrotor, the timing model and short closed-loop flights on each predictor
+(docs/flight.md). The mbv2 flights run the real edge runtime against a real fog process."""
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+from threadpoolctl import threadpool_limits
+
+from branchguard.sim import crazyflie as cf
+
+SHIPPED = "models/mbv2-8.bgm"
+
+
+@pytest.fixture(autouse=True)
+def _one_thread():
+    with threadpool_limits(1):
+        yield
+
+
+def test_hover_holds_position_and_the_step_response_stays_in_its_band():
+    drone = cf.Quadrotor((0.0, 0.0, 1.4), 0.3)
+    ctl = cf.VelocityController(drone.state)
+    for _ in range(2 * cf.PHYSICS_HZ):
+        drone.step(ctl(drone.state))
+    s = drone.state
+    drone.close()
+    assert np.linalg.norm(s.pos[:2]) < 0.01 and abs(s.pos[2] - 1.4) < 0.05
+    assert abs(s.rpy[2] - 0.3) < 0.01
+    # the band documented in docs/flight.md (measured: rise 0.33 s, overshoot 22 %)
+    r = cf.step_response()
+    assert 0.2 <= r["rise_time_s"] <= 0.45
+    assert 0.1 <= r["overshoot"] <= 0.35
+    assert abs(r["final_speed"] - 1.0) < 0.02
+    assert r["max_altitude_error_m"] < 0.05
+
+
+def test_a_hard_reversal_stays_within_the_tilt_limit():
+    drone = cf.Quadrotor()
+    ctl = cf.VelocityController(drone.state)
+    tilt = 0.0
+    for k in range(3 * cf.PHYSICS_HZ):
+        ctl.set_velocity(np.array([4.0 if (k // 250) % 2 == 0 else -4.0, 0.0, 0.0]), 1.5)
+        s = drone.step(ctl(drone.state))
+        tilt = max(tilt, abs(s.rpy[0]), abs(s.rpy[1]))
+    drone.close()
+    assert tilt < cf.TILT_LIMIT_RAD * 1.2
+
+
+def test_timing_model_costs_the_bgm_like_the_planner():
+    from branchguard.engine import load_model
+    from branchguard.planner.costmodel import evaluate, stage_costs
+    from branchguard.planner.profiles import load_device, load_link
+    from branchguard.sim.timing import layer_work, split_timing
+
+    m = load_model(SHIPPED)
+    c = stage_costs(8, 3, 8)
+    assert layer_work(m.trunk) == list(c.trunk)
+    assert layer_work(m.branches[0]) == list(c.branch)
+    assert layer_work(m.head) == list(c.head)
+    t = split_timing(m, 1)
+    row = evaluate(c, 1, load_device("gap8"), load_link("aideck-wifi"))
+    # the planner counts the branch bytes without BRANCHES' 4-byte seq; everything else equal
+    assert 1000 * t.latency("fog", True, True, 0.25) == pytest.approx(row.e2e_ms, abs=0.01)
+    assert t.latency("hover", False, True, 0.25) == pytest.approx(t.trunk + 0.25)
+    assert t.latency("fallback", False, False, 0.25) == pytest.approx(t.trunk + t.fallback)
+
+
+def _fly(tmp_path, name, **kw):
+    from branchguard.sim.flight import FlightConfig, run_flight
+    from branchguard.sim.predictors import SplitOptions
+
+    split = kw.pop("split", SplitOptions())
+    cfg = FlightConfig(name, SHIPPED, out=str(tmp_path / name), video=False, progress=False,
+                       split=split, **kw)
+    return run_flight(cfg), cfg.out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["mocap", "frontnet", "mbv2"])
+def test_a_short_flight_per_predictor(tmp_path, name):
+    s, out = _fly(tmp_path, name, duration_s=4.0)
+    assert s["crashed"] is None
+    with open(os.path.join(out, "flight.json")) as f:
+        flight = json.load(f)
+    rows, frames = flight["rows"], flight["frames"]
+    assert len(rows) == 81 and rows[-1]["t"] == pytest.approx(4.0)
+    # the subject stands for the first 5 s: the perfect predictor holds the drone at the
+    # target (the learned ones are measured in docs/flight.md, whatever they do)
+    if name == "mocap":
+        assert s["e_xy"] < 0.05 and s["e_theta"] < 0.05
+    assert math.isfinite(s["e_xy"]) and math.isfinite(s["e_theta"])
+    # the next image is taken when the pipeline is free, on the 2 ms physics step after it
+    latency_ms = {"mocap": 10.0, "frontnet": 18.289, "mbv2": 158.169}[name]
+    period = math.ceil(latency_ms / 2 - 1e-6) * 2 / 1000
+    assert len(frames) == math.floor(4.0 / period + 1e-6) + 1
+    src = {"mocap": "mocap", "frontnet": "fallback", "mbv2": "fog"}[name]
+    assert s["sources"] == {src: len(frames)}
+    assert all(fr["t_deliver"] is None or fr["t_deliver"] >= fr["t_capture"] for fr in frames)
+    for f in ("summary.json", "trajectory.png", "errors.png"):
+        assert os.path.getsize(os.path.join(out, f)) > 0
+    if name == "mbv2":
+        assert s["edge"]["timely"] == len(frames) and all(len(fr["verified"]) == 1
+                                                           for fr in frames)
+
+
+@pytest.mark.slow
+def test_same_seed_same_flight_bytes(tmp_path):
+    _, a = _fly(tmp_path / "a", "frontnet", duration_s=2.0)
+    _, b = _fly(tmp_path / "b", "frontnet", duration_s=2.0)
+    with open(os.path.join(a, "flight.json"), "rb") as fa, \
+            open(os.path.join(b, "flight.json"), "rb") as fb:
+        assert fa.read() == fb.read()
+    _, c = _fly(tmp_path / "c", "frontnet", duration_s=2.0, seed=1)
+    with open(os.path.join(c, "flight.json"), "rb") as fc, \
+            open(os.path.join(a, "flight.json"), "rb") as fa:
+        assert fc.read() != fa.read()
+
+
+@pytest.mark.slow
+def test_an_attacked_flight_is_detected_hovers_and_resumes(tmp_path):
+    from branchguard.sim.predictors import SplitOptions
+
+    split = SplitOptions(verify=1, on_alarm="hover", recovery_frames=5, attack="tamper-all",
+                         attack_settings=("magnitude=flip",))
+    s, out = _fly(tmp_path, "mbv2", duration_s=7.0, split=split, attack_from_s=2.0,
+                  attack_to_s=3.5)
+    a = s["attack"]
+    period = 0.158169
+    # every branch is altered, so the first attacked frame's check fails: detected when that
+    # frame's result is due, within two frame periods of the attack's start
+    assert a["detected_s"] is not None and 0 < a["detection_delay_s"] <= 2 * period + 0.01
+    assert a["hover_s"] > 1.0
+    assert a["trust_restored_s"] is not None
+    assert 3.5 + 5 * period - 0.01 <= a["trust_restored_s"] <= 3.5 + 8 * period
+    with open(os.path.join(out, "flight.json")) as f:
+        flight = json.load(f)
+    frames = flight["frames"]
+    attacked = [fr for fr in frames if 2.0 <= fr["t_capture"] < 3.5]
+    assert attacked and all(fr["trust"] == "ALARM" and fr["source"] == "hover"
+                            for fr in attacked)
+    assert all(fr["trust"] == "TRUSTED" and fr["source"] == "fog" for fr in frames
+               if fr["t_capture"] < 2.0 or fr["t_deliver"] and fr["t_deliver"] >
+               a["trust_restored_s"])
+    rows = flight["rows"]
+    assert any(r["hover"] for r in rows if 2.0 <= r["t"] < 3.6)
+    assert not any(r["hover"] for r in rows if r["t"] > a["trust_restored_s"] + 0.05)
+    assert s["crashed"] is None and math.isfinite(s["e_xy"])

@@ -1,0 +1,91 @@
+"""The follow-me controller's pieces against hand-worked cases (no simulator)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from branchguard.sim import followme as fm
+
+
+def test_to_world_rotates_by_the_drone_yaw_and_turns_phi_into_the_subject_yaw():
+    # drone at (1, 2, 1.4) looking along +y (yaw pi/2); the subject 2 m ahead, 0.5 m left,
+    # 0.2 m up, facing the drone (phi = 0)
+    w = fm.to_world((2.0, 0.5, 0.2, 0.0), (1.0, 2.0, 1.4), math.pi / 2)
+    assert w[:3] == pytest.approx([1.0 - 0.5, 2.0 + 2.0, 1.6])
+    assert w[3] == pytest.approx(-math.pi / 2)  # faces -y: back at the drone
+    # phi = pi/2: the subject has turned to its left of facing the drone
+    w = fm.to_world((2.0, 0.0, 0.0, math.pi / 2), (0, 0, 0), 0.0)
+    assert w[3] == pytest.approx(-math.pi / 2)
+
+
+def test_target_is_1_5_m_along_the_subject_facing_at_fixed_altitude_looking_at_it():
+    t = fm.target_of((3.0, 1.0), math.pi, (0.0, 1.0))
+    assert t[:3] == pytest.approx([1.5, 1.0, 1.4])
+    assert t[3] == pytest.approx(0.0)                  # from (0, 1) towards (3, 1)
+    t = fm.target_of((0.0, 0.0), math.pi / 2, (1.0, 1.0))
+    assert t[:2] == pytest.approx([0.0, 1.5])
+    assert t[3] == pytest.approx(-3 * math.pi / 4)
+
+
+def test_setpoint_gains_feedforward_and_caps():
+    # subject at the origin facing +x, moving at 0.5 m/s along +y; drone at the target
+    est = np.array([0.0, 0.0, 1.7, 0.0, 0.0, 0.5])
+    sp = fm.setpoint(est, (1.5, 0.0, 1.4), math.pi)
+    assert sp.velocity == pytest.approx([0.0, 0.5, 0.0])      # only the feed-forward
+    assert sp.yaw_rate == pytest.approx(0.0)
+    # 1 m behind the target in x and 0.2 m low: (target - pos) / tau
+    sp = fm.setpoint(np.zeros(6), (2.5, 0.0, 1.2), math.pi)
+    assert sp.velocity == pytest.approx([-1.0, 0.0, 0.2])
+    # far away: capped at 4.8 m/s by norm, vertical at 0.8 m/s
+    sp = fm.setpoint(np.zeros(6), (21.5, 20.0, -5.0), 0.0)   # (target - pos) = (-20, -20)
+    assert math.hypot(*sp.velocity[:2]) == pytest.approx(4.8)
+    assert sp.velocity[0] == pytest.approx(sp.velocity[1])
+    assert sp.velocity[2] == pytest.approx(0.8)
+    # yaw error 0.5 rad -> 1 rad/s; 2 rad -> capped at 2 rad/s; wraps the short way round
+    assert fm.setpoint(np.zeros(6), (1.5, 0.0, 1.4), math.pi - 0.5).yaw_rate == \
+        pytest.approx(1.0)
+    assert fm.setpoint(np.zeros(6), (1.5, 0.0, 1.4), math.pi - 2.0).yaw_rate == \
+        pytest.approx(2.0)
+    assert fm.setpoint(np.zeros(6), (1.5, 0.0, 1.4), -math.pi + 0.25).yaw_rate == \
+        pytest.approx(-0.5)
+
+
+def test_kalman_predict_and_update_by_hand():
+    kf = fm.AxisKalman(r=0.5, q=2.0)
+    kf.update(1.0)                                     # the first measurement initialises
+    assert kf.x == pytest.approx([1.0, 0.0])
+    np.testing.assert_allclose(kf.P, np.diag([0.5, 1.0]))
+    kf.predict(0.5)
+    # F P F^T + Q: P00 = 0.5 + 0.25 * 1 + 2 * 0.125/3, P01 = 0.5 * 1 + 2 * 0.125,
+    # P11 = 1 + 2 * 0.5
+    np.testing.assert_allclose(kf.P, [[0.75 + 1 / 12, 0.75], [0.75, 2.0]])
+    kf.update(2.0)
+    s = 0.75 + 1 / 12 + 0.5
+    k = np.array([0.75 + 1 / 12, 0.75]) / s
+    assert kf.x == pytest.approx(np.array([1.0, 0.0]) + k * 1.0)
+
+
+def test_kalman_tracks_a_constant_velocity_and_wraps_angles():
+    kf = fm.AxisKalman(*fm.MEASUREMENT_NOISE[:1], fm.PROCESS_NOISE[0])
+    for i in range(200):
+        kf.predict(0.01)
+        kf.update(0.3 * i * 0.01)
+    assert kf.x[1] == pytest.approx(0.3, abs=1e-3)
+    ang = fm.AxisKalman(0.08, 16.0, angular=True)
+    ang.update(math.pi - 0.05)
+    ang.update(-math.pi + 0.05)                        # 0.1 rad across the wrap, not 2 pi
+    assert abs(fm.wrap(ang.x[0] - math.pi)) < 0.1
+
+
+def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
+    c = fm.FollowMe()
+    assert c.control(0.0, (0, 0, 1.4), 0.0).hover       # nothing seen yet
+    c.measure(0.0, (1.5, 0.0, 0.2, 0.0), (0, 0, 1.4), 0.0)
+    assert not c.control(0.74, (0, 0, 1.4), 0.0).hover
+    assert c.control(0.76, (0, 0, 1.4), 0.0).hover
+    # after the timeout the filters restart from the next pose: no stale velocity
+    c.measure(2.0, (1.5, 1.0, 0.2, 0.0), (0, 0, 1.4), 0.0)
+    est = c.estimate()
+    assert est[:2] == pytest.approx([1.5, 1.0])
+    assert est[4:] == pytest.approx([0.0, 0.0])
