@@ -340,7 +340,7 @@ def summarize(cfg: FlightConfig, rows: list[dict], frames: list[dict], wall: flo
             "detected_s": detected,
             "detection_delay_s": None if detected is None else round(detected - a, 4),
             "hover_s": round(float(np.sum(hover_after)) / LOG_HZ, 3),
-            "trust_restored_s": restored,
+            "trust_restored_s": restored if detected is not None else None,
             "max_e_xy_before_attack": round(float(e_xy[before].max()), 4) if before.any()
             else None,
             "max_e_xy_during_attack": round(float(e_xy[inside].max()), 4) if inside.any()
