@@ -1,11 +1,15 @@
 """Shared fixtures: a quantized random-weight split model with a fallback, as object and file;
 a tiny random training file."""
 
-import numpy as np
-import pytest
-import torch
+import os
 
-from branchguard.engine import save_model
+os.environ.setdefault("SCIPY_ARRAY_API", "1")  # before SciPy: drone-controllers needs it
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import torch  # noqa: E402
+
+from branchguard.engine import save_model  # noqa: E402
 
 
 @pytest.fixture(scope="session")

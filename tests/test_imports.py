@@ -29,7 +29,7 @@ ALLOWED = {
     "train": {"models", "data", "engine", "errors"},
     "quant": {"models", "engine", "data", "errors"},
     "planner": {"models", "engine", "kinds", "detection", "errors"},
-    "sim": {"runtime", "engine", "protocol", "data", "errors"},
+    "sim": {"runtime", "engine", "protocol", "data", "planner", "errors"},
     "fleet": {"runtime", "engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
 }

@@ -4,4 +4,10 @@ The float world (models, data, train) needs torch; the verified path (engine, pr
 runtime) needs only numpy and the standard library.
 """
 
+import os as _os
+
+# The flight's controller (drone-controllers, sim/crazyflie.py) needs SciPy's array API mode,
+# which can only be chosen before SciPy is first imported: choose it here, unless the user has.
+_os.environ.setdefault("SCIPY_ARRAY_API", "1")
+
 __version__ = "0.1.0"

@@ -126,19 +126,6 @@ def attack_config(mode: str, from_frame: int, to_frame: int | None,
     return AttackConfig(mode, from_frame, to_frame, switch=switch, **kwargs)
 
 
-def install_switch(loop, cfg: AttackConfig, emit) -> None:
-    """``--attack-switch``: SIGUSR1 turns the attack on, SIGUSR2 off; each change is an
-    ``attack`` event (``--events``), so a program that flips the switch can wait until the
-    attacker has seen it (the closed-loop flight does, docs/flight.md)."""
-    import signal
-
-    def flip(on: bool) -> None:
-        cfg.switched_on = on
-        emit("attack", active=on, mode=cfg.mode.value)
-
-    loop.add_signal_handler(signal.SIGUSR1, flip, True)
-    loop.add_signal_handler(signal.SIGUSR2, flip, False)
-
 
 def alter_branches(data: bytes, n: int, which: list[int], magnitude: Magnitude,
                    rng: random.Random) -> bytes:

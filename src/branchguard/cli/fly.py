@@ -59,6 +59,13 @@ def fly_command(
                        _split(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
                               attack_via, set_, device, link), attack_from, attack_to, out, video,
                        path=path)
+    if attack is not None:
+        from branchguard.attacks.transforms import MODES, attack_config
+
+        if attack not in MODES:
+            raise BranchguardError(f"--attack must be one of {', '.join(MODES)}, got "
+                                   f"{attack!r}")
+        attack_config(attack, 1, None, list(set_))  # checks every --set
     cfg.check()
     s = run_flight(cfg)
     _print_flight(s)

@@ -48,7 +48,7 @@ _FAR_AWAY = (0.0, 0.0, -50.0)
 
 
 @contextlib.contextmanager
-def _quiet_native_output():
+def quiet_native_output():
     """pybullet's C code prints URDF warnings and a banner on fds 1 and 2: silence them."""
     sys.stdout.flush()
     sys.stderr.flush()
@@ -149,7 +149,7 @@ class World:
     """One pybullet DIRECT client holding the room, clutter and subjects of three heights."""
 
     def __init__(self) -> None:
-        with _quiet_native_output():
+        with quiet_native_output():
             self._build()
 
     def _build(self) -> None:

@@ -550,8 +550,6 @@ class FogServer:
                 loop.add_signal_handler(sig, stop.set)
         attack = getattr(self.reply_hook, "cfg", None)
         if getattr(attack, "switch", False):
-            from branchguard.attacks.transforms import install_switch
-
             install_switch(loop, attack, self.emit)
         try:
             await stop.wait()
@@ -586,3 +584,17 @@ class FogServer:
         self.emit("stopped", connections=self.connections, closed_sessions=closed,
                   refused_busy=self.refused_busy, computed=sc.computed, batches=sc.batches,
                   declined=sc.declined, dropped=sc.dropped)
+
+
+def install_switch(loop, cfg, emit) -> None:
+    """``--attack-switch`` (fault injection, docs/security.md): SIGUSR1 turns the attack of
+    ``cfg`` (an AttackConfig) on, SIGUSR2 off; each change is an ``attack`` event
+    (``--events``), so a program that flips the switch can wait until the attacker has seen
+    it (the closed-loop flight does, docs/flight.md). Used by the fog and the attack proxy."""
+
+    def flip(on: bool) -> None:
+        cfg.switched_on = on
+        emit("attack", active=on, mode=cfg.mode.value)
+
+    loop.add_signal_handler(signal.SIGUSR1, flip, True)
+    loop.add_signal_handler(signal.SIGUSR2, flip, False)

@@ -99,10 +99,10 @@ class Quadrotor:
     def __init__(self, pos=(0.0, 0.0, 1.4), yaw: float = 0.0):
         import pybullet as p
 
-        from branchguard.data.world import _quiet_native_output
+        from branchguard.data.world import quiet_native_output
 
         self.p = p
-        with _quiet_native_output():
+        with quiet_native_output():
             self.client = p.connect(p.DIRECT)
         p.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
         p.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=self.client)

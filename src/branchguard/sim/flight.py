@@ -61,15 +61,11 @@ class FlightConfig:
                                    f"live in models/; see docs/models.md)")
         s = self.split
         if self.split.attack:
-            from branchguard.attacks.transforms import MODES, attack_config
-
+            # (the mode and its --set values are checked by the CLI with attacks/, which
+            # sim/ does not import; the fog or proxy refuses them too)
             if self.predictor != "mbv2":
                 raise BranchguardError("--attack acts on the split system: use --predictor "
                                        "mbv2")
-            if s.attack not in MODES:
-                raise BranchguardError(f"--attack must be one of {', '.join(MODES)}, got "
-                                       f"{s.attack!r}")
-            attack_config(s.attack, 1, None, list(s.attack_settings))  # checks --set
             if s.attack_via not in ("fog", "proxy"):
                 raise BranchguardError(f"--attack-via must be fog or proxy, got "
                                        f"{s.attack_via!r}")
