@@ -148,3 +148,74 @@ def test_an_attacked_flight_is_detected_hovers_and_resumes(tmp_path):
     assert any(r["hover"] for r in rows if 2.0 <= r["t"] < 3.6)
     assert not any(r["hover"] for r in rows if r["t"] > a["trust_restored_s"] + 0.05)
     assert s["crashed"] is None and math.isfinite(s["e_xy"])
+
+
+@pytest.mark.slow
+def test_authenticated_flight_through_a_tampering_proxy_loses_the_link_not_the_drone(tmp_path):
+    """In authenticated mode a man in the middle cannot forge replies: every tampered reply
+    fails its tag, the edge counts it, hovers, reconnects and flies on."""
+    import secrets
+
+    from branchguard.sim.predictors import SplitOptions
+
+    key = tmp_path / "key.hex"
+    key.write_text(secrets.token_hex(32) + "\n")
+    split = SplitOptions(verify=1, on_alarm="hover", key_file=str(key), attack="tamper-all",
+                         attack_via="proxy", attack_settings=("magnitude=flip",))
+    s, out = _fly(tmp_path, "mbv2", duration_s=4.0, split=split, attack_from_s=1.0,
+                  attack_to_s=2.0)
+    assert s["authenticated"] and s["edge"]["auth_failures"] >= 1
+    assert s["attack"]["detected_s"] is None            # never an alarm: a lost link
+    with open(os.path.join(out, "flight.json")) as f:
+        frames = json.load(f)["frames"]
+    inside = [fr for fr in frames if 1.0 <= fr["t_capture"] < 2.0]
+    assert inside and all(fr["source"] == "hover" for fr in inside)
+    assert frames[-1]["trust"] == "TRUSTED" and frames[-1]["source"] == "fog"
+    assert s["crashed"] is None
+
+
+@pytest.mark.slow
+def test_dropped_replies_cost_the_deadline_in_simulated_time(tmp_path):
+    from branchguard.sim.predictors import SplitOptions
+
+    split = SplitOptions(verify=1, on_alarm="fallback", deadline_ms=300.0, attack="drop")
+    s, out = _fly(tmp_path, "mbv2", duration_s=3.0, split=split, attack_from_s=1.0,
+                  attack_to_s=2.0)
+    with open(os.path.join(out, "flight.json")) as f:
+        frames = json.load(f)["frames"]
+    lost = [fr for fr in frames if 1.0 <= fr["t_capture"] < 2.0]
+    t = s["timing"]
+    assert lost and all(fr["trust"] == "LINK_LOST" and fr["source"] == "fallback"
+                        for fr in lost)
+    # a late reply costs trunk + the deadline + Frontnet (model milliseconds); the edge then
+    # drops the session and, until it has reconnected, a frame costs trunk + Frontnet
+    late = [fr for fr in lost if fr["error"].startswith("late")]
+    assert late and all(fr["latency_ms"] == pytest.approx(t["trunk"] + 300 + t["fallback"],
+                                                          abs=0.01) for fr in late)
+    assert all(fr["latency_ms"] == pytest.approx(t["trunk"] + t["fallback"], abs=0.01)
+               for fr in lost if fr["error"].startswith("no connection"))
+    assert frames[-1]["source"] == "fog"
+
+
+@pytest.mark.slow
+def test_host_timing_uses_the_wall_clock(tmp_path):
+    s, out = _fly(tmp_path, "frontnet", duration_s=1.0, timing="host")
+    with open(os.path.join(out, "flight.json")) as f:
+        frames = json.load(f)["frames"]
+    lat = [fr["latency_ms"] for fr in frames]
+    assert s["timing"]["mode"] == "host" and len(set(lat)) > 1 and min(lat) > 0
+    assert all(x != pytest.approx(18.289, abs=1e-3) for x in lat)
+
+
+@pytest.mark.slow
+def test_split_flights_repeat_except_the_verified_branch_indices(tmp_path):
+    def strip(out):
+        with open(os.path.join(out, "flight.json")) as f:
+            flight = json.load(f)
+        for fr in flight["frames"]:
+            assert len(fr.pop("verified")) == 1      # drawn by the CSPRNG: allowed to differ
+        return flight
+
+    _, a = _fly(tmp_path / "a", "mbv2", duration_s=2.0)
+    _, b = _fly(tmp_path / "b", "mbv2", duration_s=2.0)
+    assert strip(a) == strip(b)
