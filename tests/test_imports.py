@@ -16,7 +16,8 @@ WITHOUT_OPTIONAL = ["branchguard.engine", "branchguard.protocol", "branchguard.p
                     "branchguard.planner.costmodel", "branchguard.planner.profiles",
                     "branchguard.planner.calibrate", "branchguard.sim.launch",
                     "branchguard.sim.figures", "branchguard.sim.demo", "branchguard.sim.sources",
-                    "branchguard.detection", "branchguard.kinds", "branchguard.cli.main"]
+                    "branchguard.detection", "branchguard.kinds", "branchguard.cli.main",
+                    "branchguard.firmware.export"]
 
 # package -> the packages it may import (README "Layout"); cli may import everything
 ALLOWED = {
@@ -31,6 +32,7 @@ ALLOWED = {
     "planner": {"models", "engine", "kinds", "detection", "errors"},
     "sim": {"runtime", "engine", "protocol", "data", "planner", "errors"},
     "fleet": {"runtime", "engine", "errors"},
+    "firmware": {"engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
 }
 

@@ -12,6 +12,7 @@ from branchguard import __version__
 from branchguard.cli import attack as attack_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
+from branchguard.cli import export as export_cli
 from branchguard.cli import fly as fly_cli
 from branchguard.cli import models as models_cli
 from branchguard.cli import plan as plan_cli
@@ -42,6 +43,7 @@ app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cu
 app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")
 app.command("quantize")(quantize_cli.quantize_command)
+app.add_typer(export_cli.app, name="export", help="Export a model for the drone (C99).")
 models_cli.app.command("inspect")(quantize_cli.inspect_command)
 
 # soft_wrap: an error is one line whatever the terminal (or pipe) width

@@ -1,0 +1,38 @@
+"""`branchguard export c`: the model as C99 for the drone's MCU (docs/firmware.md)."""
+
+from __future__ import annotations
+
+import typer
+
+from branchguard.errors import BranchguardError
+
+app = typer.Typer(no_args_is_help=True)
+
+
+@app.command("c")
+def export_c_command(
+    model: str = typer.Argument(..., help="Integer model file (.bgm)."),
+    out: str = typer.Option(..., help="Folder for the C sources (created if missing)."),
+) -> None:
+    """Weights, stage tables, a static arena and the edge API as C99, with a memory report."""
+    import os
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from branchguard.engine import load_model
+    from branchguard.firmware.export import export_c
+
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise BranchguardError(f"--out {out}: exists and is not a folder")
+    report = export_c(load_model(model), out)
+    table = Table(title=f"memory plan (arena {report['arena_bytes']:,} B, shared by the "
+                        f"stages; GAP8: L1 64 kB, L2 512 kB, HyperRAM 8 MB)")
+    for col in ("stage", "weights B", "weights in", "peak activations B", "activations in"):
+        table.add_column(col, justify="right" if "B" in col else "left")
+    for r in report["stages"]:
+        table.add_row(r["stage"], f"{r['weight_bytes']:,}", r["weights_in"],
+                      f"{r['peak_activation_bytes']:,}", r["activations_in"])
+    Console().print(table)
+    typer.echo(f"wrote {out}/bg_model_data.[ch], bg_model.[ch], bg_kernels.[ch], "
+               f"bg_run_frames.c (model {report['fingerprint'][:16]}...)")

@@ -1,0 +1,82 @@
+/* branchguard integer kernels (bg_kernels.h): straightforward loops, the spec's order of
+ * terms; integer sums are exact in any order, so nothing here depends on the compiler. */
+#include "bg_kernels.h"
+
+#include <string.h>
+
+void bg_input(const uint8_t *image, size_t n, int8_t *out) {
+    for (size_t i = 0; i < n; i++) out[i] = (int8_t)((int)image[i] - 128);
+}
+
+void bg_conv2d(const bg_conv *op, const int8_t *x, int8_t *y) {
+    const int cg = op->cin / op->groups, og = op->cout / op->groups;
+    for (int o = 0; o < op->cout; o++) {
+        const int c0 = (o / og) * cg;
+        const int8_t *wo = op->weight + (size_t)o * cg * op->kh * op->kw;
+        for (int oy = 0; oy < op->ho; oy++) {
+            for (int ox = 0; ox < op->wo; ox++) {
+                int32_t acc = op->bias[o];
+                for (int c = 0; c < cg; c++) {
+                    const int8_t *xc = x + (size_t)(c0 + c) * op->h * op->w;
+                    const int8_t *wc = wo + (size_t)c * op->kh * op->kw;
+                    for (int i = 0; i < op->kh; i++) {
+                        const int iy = oy * op->stride + i - op->pad;
+                        if (iy < 0 || iy >= op->h) continue;   /* zero padding */
+                        for (int j = 0; j < op->kw; j++) {
+                            const int ix = ox * op->stride + j - op->pad;
+                            if (ix < 0 || ix >= op->w) continue;
+                            acc += (int32_t)wc[i * op->kw + j] * xc[iy * op->w + ix];
+                        }
+                    }
+                }
+                y[((size_t)o * op->ho + oy) * op->wo + ox] =
+                    bg_requant(acc, op->mult[o], op->shift[o], op->lo, op->hi);
+            }
+        }
+    }
+}
+
+void bg_residual_add(const bg_residual *op, const int8_t *x, const int8_t *f, int8_t *y) {
+    for (int c = 0; c < op->c; c++) {
+        const int s = op->shift[c];
+        const int64_t mx = op->mult_x[c], mb = op->mult_body[c], r = (int64_t)1 << (s - 1);
+        for (int i = 0; i < op->hw; i++) {
+            const size_t k = (size_t)c * op->hw + i;
+            y[k] = bg_clamp8(bg_asr(x[k] * mx + f[k] * mb + r, s), -128, 127);
+        }
+    }
+}
+
+void bg_maxpool(int c, int h, int w, int k, int stride, const int8_t *x, int8_t *y) {
+    const int ho = (h - k) / stride + 1, wo = (w - k) / stride + 1;
+    for (int ch = 0; ch < c; ch++)
+        for (int oy = 0; oy < ho; oy++)
+            for (int ox = 0; ox < wo; ox++) {
+                int m = -128;
+                for (int i = 0; i < k; i++)
+                    for (int j = 0; j < k; j++) {
+                        const int v = x[((size_t)ch * h + oy * stride + i) * w + ox * stride + j];
+                        if (v > m) m = v;
+                    }
+                y[((size_t)ch * ho + oy) * wo + ox] = (int8_t)m;
+            }
+}
+
+void bg_gap(int c, int hw, const int32_t *mult, const int8_t *shift, const int8_t *x,
+            int8_t *y) {
+    for (int ch = 0; ch < c; ch++) {
+        int32_t acc = 0;
+        for (int i = 0; i < hw; i++) acc += x[(size_t)ch * hw + i];
+        y[ch] = bg_requant(acc, mult[ch], shift[ch], -128, 127);
+    }
+}
+
+void bg_linear_fwd(const bg_linear *op, const int8_t *x, int8_t *y) {
+    for (int o = 0; o < op->out; o++) {
+        int32_t acc = op->bias[o];
+        const int8_t *wo = op->weight + (size_t)o * op->in;
+        for (int i = 0; i < op->in; i++) acc += (int32_t)wo[i] * x[i];
+        if (op->requant) y[o] = bg_requant(acc, op->mult[o], op->shift[o], op->lo, op->hi);
+        else memcpy(y + 4 * (size_t)o, &acc, 4);
+    }
+}

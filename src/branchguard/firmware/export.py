@@ -1,0 +1,298 @@
+"""`branchguard export c`: a .bgm as C99 (docs/firmware.md).
+
+Writes DIR/bg_kernels.[ch] and DIR/bg_model.[ch] (the hand-written kernels and stage
+interpreter, copied from the package) and DIR/bg_model_data.[ch]: every weight and constant
+as a ``static const`` array, each stage as a table of steps over one static arena whose
+offsets come from a liveness-based memory plan, the model fingerprint, and the edge API:
+
+    void bg_trunk_run(const uint8_t *image, int8_t *t);          image (H*W) -> T
+    void bg_branch_run(int k, const int8_t *t, int8_t *b);       T -> B_k
+    void bg_head_run(const int8_t *b_all, int32_t *acc);         B_1..B_N -> int32 (pose)
+    void bg_fallback_run(const uint8_t *image, int32_t *acc);    image -> int32 (pose)
+
+pose = acc * bg_head_scale (or bg_fallback_scale), the only float step, off the verified path.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from branchguard.engine.prepare import (
+    ConvPlan,
+    FlattenPlan,
+    GapPlan,
+    LinearPlan,
+    MaxPoolPlan,
+    ResidualPlan,
+)
+from branchguard.errors import BranchguardError
+
+C_DIR = os.path.join(os.path.dirname(__file__), "c")
+HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_run_frames.c")
+ALIGN = 4
+GAP8 = (("L1", 64 * 1024), ("L2", 512 * 1024), ("HyperRAM", 8 * 1024 * 1024))
+
+
+def _array(ctype: str, name: str, values) -> str:
+    vals = [str(int(v)) for v in np.asarray(values).reshape(-1)]
+    lines = [", ".join(vals[i:i + 24]) for i in range(0, len(vals), 24)]
+    return f"static const {ctype} {name}[{len(vals)}] = {{\n  " + ",\n  ".join(lines) + "\n};\n"
+
+
+@dataclass
+class _Tensor:
+    size: int
+    birth: int
+    death: int = -1
+    offset: int = 0
+
+
+@dataclass
+class _Stage:
+    name: str
+    code: list[str] = field(default_factory=list)
+    steps: list[str] = field(default_factory=list)
+    tensors: list[_Tensor] = field(default_factory=list)
+    weight_bytes: int = 0
+    n: int = 0
+
+    def tensor(self, shape, dtype_bytes: int = 1) -> int:
+        self.tensors.append(_Tensor(math.prod(shape) * dtype_bytes, len(self.steps)))
+        return len(self.tensors) - 1
+
+    def use(self, t: int) -> None:
+        self.tensors[t].death = max(self.tensors[t].death, len(self.steps))
+
+    def const(self, ctype: str, values) -> str:
+        self.n += 1
+        name = f"bg_{self.name}_c{self.n}"
+        arr = np.asarray(values)
+        self.code.append(_array(ctype, name, arr))
+        self.weight_bytes += arr.size * {"int8_t": 1, "int32_t": 4}[ctype]
+        return name
+
+
+def _mult(values) -> np.ndarray:
+    m = np.asarray(values, dtype=np.int64)
+    if (m < 0).any() or (m >= 2**31).any():
+        raise BranchguardError("a multiplier outside [0, 2^31)")
+    return m
+
+
+def _emit(st: _Stage, plans, cur: int) -> int:
+    for p in plans:
+        if isinstance(p, ConvPlan):
+            op = p.op
+            cout, _, kh, kw = op.weight.shape
+            cin, h, w = p.in_shape
+            _, ho, wo = p.out_shape
+            name = f"bg_{st.name}_op{len(st.steps)}"
+            st.code.append(
+                f"static const bg_conv {name} = {{{cin}, {h}, {w}, {cout}, {kh}, {kw}, "
+                f"{op.stride}, {op.padding}, {op.groups}, {ho}, {wo}, "
+                f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, "
+                f"{st.const('int32_t', _mult(op.mult))}, {st.const('int8_t', op.shift)}, "
+                f"{op.lo}, {op.hi}}};\n")
+            out = st.tensor(p.out_shape)
+            st.use(cur)
+            st.steps.append(("BG_CONV", cur, out, None, f"&{name}", ""))
+            cur = out
+        elif isinstance(p, ResidualPlan):
+            x = cur
+            body = _emit(st, p.body, cur)
+            op = p.op
+            c = p.out_shape[0]
+            name = f"bg_{st.name}_op{len(st.steps)}"
+            st.code.append(
+                f"static const bg_residual {name} = {{{c}, {math.prod(p.out_shape[1:])}, "
+                f"{st.const('int32_t', _mult(op.mult_x))}, "
+                f"{st.const('int32_t', _mult(op.mult_body))}, "
+                f"{st.const('int8_t', op.shift)}}};\n")
+            out = st.tensor(p.out_shape)
+            st.use(x)
+            st.use(body)
+            st.steps.append(("BG_RESIDUAL", body, out, x, f"&{name}", ""))
+            cur = out
+        elif isinstance(p, MaxPoolPlan):
+            c, h, w = p.in_shape
+            out = st.tensor(p.out_shape)
+            st.use(cur)
+            st.steps.append(("BG_MAXPOOL", cur, out, None, "0",
+                             f".c = {c}, .h = {h}, .w = {w}, .k = {p.op.kernel}, "
+                             f".stride = {p.op.stride}"))
+            cur = out
+        elif isinstance(p, GapPlan):
+            c, h, w = p.in_shape
+            mult = st.const("int32_t", _mult(p.op.mult))
+            shift = st.const("int8_t", p.op.shift)
+            out = st.tensor(p.out_shape)
+            st.use(cur)
+            st.steps.append(("BG_GAP", cur, out, None, "0",
+                             f".c = {c}, .h = {h}, .w = {w}, .mult = {mult}, "
+                             f".shift = {shift}"))
+            cur = out
+        elif isinstance(p, FlattenPlan):
+            pass                                 # C-order memory is already flat
+        elif isinstance(p, LinearPlan):
+            op = p.op
+            n_out, n_in = op.weight.shape
+            if op.requant:
+                mult, shift = st.const("int32_t", _mult(op.mult)), st.const("int8_t", op.shift)
+            else:
+                mult = shift = "0"
+            name = f"bg_{st.name}_op{len(st.steps)}"
+            st.code.append(
+                f"static const bg_linear {name} = {{{n_in}, {n_out}, {int(op.requant)}, "
+                f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, {mult}, "
+                f"{shift}, {op.lo}, {op.hi}}};\n")
+            out = st.tensor(p.out_shape, 1 if op.requant else 4)
+            st.use(cur)
+            st.steps.append(("BG_LINEAR", cur, out, None, f"&{name}", ""))
+            cur = out
+        else:
+            raise BranchguardError(f"export c: no C kernel for {type(p).__name__}")
+    return cur
+
+
+def _plan_memory(st: _Stage, output: int) -> int:
+    """Offsets by first fit, largest tensors first, among tensors whose lifetimes overlap;
+    the stage's output lives to the end. Returns the arena bytes the stage needs."""
+    st.tensors[output].death = len(st.steps)
+    placed: list[_Tensor] = []
+    for t in sorted(st.tensors, key=lambda t: -t.size):
+        live = sorted((o for o in placed if not (o.death < t.birth or t.death < o.birth)),
+                      key=lambda o: o.offset)
+        offset = 0
+        for o in live:
+            if offset + t.size <= o.offset:
+                break
+            offset = max(offset, -(-(o.offset + o.size) // ALIGN) * ALIGN)
+        t.offset = offset
+        placed.append(t)
+    return max((t.offset + t.size for t in st.tensors), default=0)
+
+
+def _stage_c(st: _Stage, inp: int, out: int) -> str:
+    rows = []
+    for kind, i, o, skip, op, extra in st.steps:
+        t_in, t_out = st.tensors[i], st.tensors[o]
+        fields = [f".kind = {kind}", f".in = {t_in.offset}", f".out = {t_out.offset}",
+                  f".op = {op}"]
+        if skip is not None:
+            fields.append(f".skip = {st.tensors[skip].offset}")
+        if extra:
+            fields.append(extra)
+        rows.append("  {" + ", ".join(fields) + "}")
+    ti, to = st.tensors[inp], st.tensors[out]
+    return (f"static const bg_step bg_{st.name}_steps[{len(rows)}] = {{\n" + ",\n".join(rows)
+            + "\n};\n"
+            + f"static const bg_stage bg_{st.name} = {{bg_{st.name}_steps, {len(rows)}, "
+            f"{ti.offset}, {to.offset}, {ti.size}, {to.size}}};\n")
+
+
+def _where(nbytes: int) -> str:
+    return next(name for name, cap in GAP8 if nbytes <= cap) if nbytes <= GAP8[-1][1] \
+        else "does not fit"
+
+
+def export_c(model, out_dir: str) -> dict:
+    """Write the C files; return the memory report (per stage: weight bytes, peak activation
+    bytes, the GAP8 memory each would have to live in)."""
+    model.check_split()
+    names = ["trunk", *(f"branch{i}" for i in range(model.num_branches)), "head"]
+    if model.fallback is not None:
+        names.append("fallback")
+    parts, report, arena = [], [], 0
+    for name in names:
+        st = _Stage(name)
+        plan = model.plans[name]
+        inp = st.tensor(plan.in_shape)
+        out = _emit(st, plan.ops, inp)
+        need = _plan_memory(st, out)
+        arena = max(arena, need)
+        parts.append("".join(st.code) + _stage_c(st, inp, out))
+        report.append({"stage": name, "weight_bytes": st.weight_bytes,
+                       "peak_activation_bytes": need, "weights_in": _where(st.weight_bytes),
+                       "activations_in": _where(need), "steps": len(st.steps)})
+    os.makedirs(out_dir, exist_ok=True)
+    for f in HAND_WRITTEN:
+        shutil.copyfile(os.path.join(C_DIR, f), os.path.join(out_dir, f))
+    n = model.num_branches
+    t_bytes = math.prod(model.trunk.out_shape)
+    b_bytes = math.prod(model.branches[0].out_shape)
+    _, h, w = model.trunk.in_shape
+    header = f"""/* generated by branchguard export c: model {model.fingerprint} */
+#ifndef BG_MODEL_DATA_H
+#define BG_MODEL_DATA_H
+#include "bg_model.h"
+
+#define BG_FINGERPRINT "{model.fingerprint}"
+#define BG_N_BRANCHES {n}
+#define BG_IMAGE_H {h}
+#define BG_IMAGE_W {w}
+#define BG_T_BYTES {t_bytes}
+#define BG_B_BYTES {b_bytes}
+#define BG_POSE_N {len(model.head.out_shape) and model.head.out_shape[0]}
+#define BG_HAS_FALLBACK {int(model.fallback is not None)}
+#define BG_ARENA_BYTES {arena}
+
+extern const double bg_head_scale[BG_POSE_N];      /* pose = acc * scale: not verified */
+extern const double bg_fallback_scale[BG_POSE_N];
+void bg_trunk_run(const uint8_t *image, int8_t *t);
+void bg_branch_run(int k, const int8_t *t, int8_t *b);
+void bg_head_run(const int8_t *b_all, int32_t *acc);
+void bg_fallback_run(const uint8_t *image, int32_t *acc);
+
+#endif
+"""
+    fb_scale = model.fallback_scale if model.fallback_scale is not None else \
+        np.zeros(len(model.head_scale))
+    api = f"""
+static int8_t bg_arena[BG_ARENA_BYTES] __attribute__((aligned({ALIGN})));
+const double bg_head_scale[BG_POSE_N] = {{{", ".join(repr(float(v)) for v in model.head_scale)}}};
+const double bg_fallback_scale[BG_POSE_N] = {{{", ".join(repr(float(v)) for v in fb_scale)}}};
+static const bg_stage *const bg_branches[BG_N_BRANCHES] = {{
+  {", ".join(f"&bg_branch{i}" for i in range(n))}}};
+
+static void bg_copy(void *dst, const int8_t *src, uint32_t n) {{
+    memcpy(dst, src, n);
+}}
+
+void bg_trunk_run(const uint8_t *image, int8_t *t) {{
+    bg_input(image, BG_IMAGE_H * BG_IMAGE_W, bg_arena + bg_trunk.in);
+    bg_run_stage(&bg_trunk, bg_arena);
+    bg_copy(t, bg_arena + bg_trunk.out, bg_trunk.out_bytes);
+}}
+
+void bg_branch_run(int k, const int8_t *t, int8_t *b) {{
+    const bg_stage *s = bg_branches[k];
+    bg_copy(bg_arena + s->in, t, s->in_bytes);
+    bg_run_stage(s, bg_arena);
+    bg_copy(b, bg_arena + s->out, s->out_bytes);
+}}
+
+void bg_head_run(const int8_t *b_all, int32_t *acc) {{
+    bg_copy(bg_arena + bg_head.in, b_all, bg_head.in_bytes);
+    bg_run_stage(&bg_head, bg_arena);
+    bg_copy(acc, bg_arena + bg_head.out, bg_head.out_bytes);
+}}
+"""
+    if model.fallback is not None:
+        api += """
+void bg_fallback_run(const uint8_t *image, int32_t *acc) {
+    bg_input(image, BG_IMAGE_H * BG_IMAGE_W, bg_arena + bg_fallback.in);
+    bg_run_stage(&bg_fallback, bg_arena);
+    bg_copy(acc, bg_arena + bg_fallback.out, bg_fallback.out_bytes);
+}
+"""
+    with open(os.path.join(out_dir, "bg_model_data.h"), "w") as f:
+        f.write(header)
+    with open(os.path.join(out_dir, "bg_model_data.c"), "w") as f:
+        f.write(f"/* generated by branchguard export c: model {model.fingerprint} */\n"
+                '#include "bg_model_data.h"\n\n#include <string.h>\n\n' + "\n".join(parts) + api)
+    return {"fingerprint": model.fingerprint, "arena_bytes": arena, "stages": report}
