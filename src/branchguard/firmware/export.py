@@ -33,7 +33,8 @@ from branchguard.engine.prepare import (
 from branchguard.errors import BranchguardError
 
 C_DIR = os.path.join(os.path.dirname(__file__), "c")
-HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_run_frames.c")
+HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_protocol.h",
+                "bg_protocol.c", "bg_edge.c", "bg_run_frames.c", "bg_vectors.c", "Makefile")
 ALIGN = 4
 GAP8 = (("L1", 64 * 1024), ("L2", 512 * 1024), ("HyperRAM", 8 * 1024 * 1024))
 
@@ -236,6 +237,8 @@ def export_c(model, out_dir: str) -> dict:
 #define BG_IMAGE_H {h}
 #define BG_IMAGE_W {w}
 #define BG_T_BYTES {t_bytes}
+#define BG_T_SHAPE {{{", ".join(map(str, model.trunk.out_shape))}}}
+#define BG_B_SHAPE {{{", ".join(map(str, model.branches[0].out_shape))}}}
 #define BG_B_BYTES {b_bytes}
 #define BG_POSE_N {len(model.head.out_shape) and model.head.out_shape[0]}
 #define BG_HAS_FALLBACK {int(model.fallback is not None)}

@@ -1,0 +1,93 @@
+"""The C edge (protocol codec + edge loop) against the conformance vectors and a real
+Python fog process (docs/firmware.md)."""
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from branchguard.engine import Engine, load_model
+from branchguard.firmware.export import export_c
+from branchguard.sim.launch import fog_process
+
+SHIPPED = "models/mbv2-8.bgm"
+pytestmark = [pytest.mark.slow,
+              pytest.mark.skipif(shutil.which("gcc") is None or shutil.which("make") is None,
+                                 reason="needs gcc and make")]
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("c-edge")
+    export_c(load_model(SHIPPED), str(out))
+    subprocess.run(["make", "-s", "-C", str(out),
+                    "CFLAGS=-std=c99 -O2 -Wall -Wextra -pedantic -Werror"], check=True)
+    return out
+
+
+def test_c_codec_passes_every_plain_edge_vector_whole_and_byte_by_byte(built):
+    with open("docs/conformance/protocol-v1.json") as f:
+        doc = json.load(f)
+    h = doc["edge_hello"]
+    vectors = [v for v in doc["vectors"] if v["receiver"] == "edge" and not v["auth"]]
+    assert len(vectors) >= 15
+    for v in vectors:
+        for bytewise in ("0", "1"):
+            args = [str(built / "bg_vectors"), h["fingerprint"], str(h["branches"]),
+                    *map(str, h["trunk_shape"]), *map(str, h["branch_shape"]),
+                    str(h["max_payload"]), str(v["edge_sent_trunks"]), bytewise]
+            r = subprocess.run(args, input=bytes.fromhex(v["input"]), capture_output=True,
+                               timeout=10)
+            assert r.returncode == 0 and r.stdout.decode().split("\n")[:-1] == v["expect"], \
+                v["name"]
+
+
+def _frames(path, n=12):
+    rng = np.random.default_rng(5)
+    images = rng.integers(0, 256, (n, 96, 160), dtype=np.uint8)
+    images.tofile(path)
+    return images
+
+
+def _run_edge(built, port, frames, *args):
+    report = built / "report.json"
+    r = subprocess.run([str(built / "bg_edge"), "--fog", f"127.0.0.1:{port}", "--frames",
+                        str(frames), "--json", str(report), *args], capture_output=True,
+                       text=True, timeout=60)
+    return r, (json.loads(report.read_text()) if report.exists() else None)
+
+
+def test_c_edge_against_the_python_fog_bit_for_bit_and_catches_tampering(built, tmp_path):
+    model = load_model(SHIPPED)
+    engine = Engine(model, "reference")
+    images = _frames(tmp_path / "frames.u8")
+    with fog_process(SHIPPED, str(tmp_path)) as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--verify", "2")
+    assert r.returncode == 0, r.stderr
+    assert rep["frames"] == 12 and rep["fog_frames"] == 12 and rep["mismatches"] == 0
+    assert rep["fingerprint"] == model.fingerprint
+    for im, rec in zip(images, rep["records"], strict=True):
+        acc = engine.head(engine.branches(engine.trunk(im[None])))[0]
+        assert rec["acc"] == [int(v) for v in acc]
+        assert rec["pose"] == [float(v) for v in model.pose(acc[None])[0]]
+        assert rec["match"] is True and len(set(rec["verified"])) == 2
+    with fog_process(SHIPPED, str(tmp_path), "--malicious", "tamper-all", "--set",
+                     "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--recovery-frames", "2")
+    assert r.returncode == 0, r.stderr
+    states = [rec["state"] for rec in rep["records"]]
+    assert states[3:6] == ["ALARM"] * 3 and states[6] == "RECOVERING"
+    assert states[:3] == ["TRUSTED"] * 3 and states[7:] == ["TRUSTED"] * 5
+    for im, rec in zip(images[3:7], rep["records"][3:7], strict=True):
+        assert rec["source"] == "fallback"
+        assert rec["acc"] == [int(v) for v in engine.fallback(im[None])[0]]
+
+
+def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
+    _frames(tmp_path / "frames.u8", 3)
+    with fog_process(str(model_file), str(tmp_path)) as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8")
+    assert r.returncode == 3 and "model fingerprint mismatch" in r.stderr
+    assert rep["refusals"] >= 1 and rep["fallback_frames"] == 3     # it flew on its fallback
