@@ -8,25 +8,45 @@ void bg_input(const uint8_t *image, size_t n, int8_t *out) {
     for (size_t i = 0; i < n; i++) out[i] = (int8_t)((int)image[i] - 128);
 }
 
+/* pointwise (1x1, stride 1, no padding), grouped or not: one dot product per pixel */
+static void conv_pointwise(const bg_conv *op, const int8_t *x, int8_t *y) {
+    const int cg = op->cin / op->groups, og = op->cout / op->groups, hw = op->h * op->w;
+    for (int o = 0; o < op->cout; o++) {
+        const int8_t *w = op->weight + (size_t)o * cg;
+        const int8_t *xg = x + (size_t)(o / og) * cg * hw;
+        int8_t *yo = y + (size_t)o * hw;
+        for (int p = 0; p < hw; p++) {
+            int32_t acc = op->bias[o];
+            const int8_t *xp = xg + p;
+            for (int c = 0; c < cg; c++, xp += hw) acc += (int32_t)w[c] * *xp;
+            yo[p] = bg_requant(acc, op->mult[o], op->shift[o], op->lo, op->hi);
+        }
+    }
+}
+
 void bg_conv2d(const bg_conv *op, const int8_t *x, int8_t *y) {
+    if (op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0) {
+        conv_pointwise(op, x, y);
+        return;
+    }
     const int cg = op->cin / op->groups, og = op->cout / op->groups;
     for (int o = 0; o < op->cout; o++) {
         const int c0 = (o / og) * cg;
         const int8_t *wo = op->weight + (size_t)o * cg * op->kh * op->kw;
         for (int oy = 0; oy < op->ho; oy++) {
+            const int y0 = oy * op->stride - op->pad;     /* rows outside are zero padding */
+            const int i0 = y0 < 0 ? -y0 : 0, i1 = op->h - y0 < op->kh ? op->h - y0 : op->kh;
             for (int ox = 0; ox < op->wo; ox++) {
+                const int x0 = ox * op->stride - op->pad;
+                const int j0 = x0 < 0 ? -x0 : 0, j1 = op->w - x0 < op->kw ? op->w - x0 : op->kw;
                 int32_t acc = op->bias[o];
                 for (int c = 0; c < cg; c++) {
                     const int8_t *xc = x + (size_t)(c0 + c) * op->h * op->w;
                     const int8_t *wc = wo + (size_t)c * op->kh * op->kw;
-                    for (int i = 0; i < op->kh; i++) {
-                        const int iy = oy * op->stride + i - op->pad;
-                        if (iy < 0 || iy >= op->h) continue;   /* zero padding */
-                        for (int j = 0; j < op->kw; j++) {
-                            const int ix = ox * op->stride + j - op->pad;
-                            if (ix < 0 || ix >= op->w) continue;
-                            acc += (int32_t)wc[i * op->kw + j] * xc[iy * op->w + ix];
-                        }
+                    for (int i = i0; i < i1; i++) {
+                        const int8_t *xr = xc + (size_t)(y0 + i) * op->w + x0;
+                        const int8_t *wr = wc + i * op->kw;
+                        for (int j = j0; j < j1; j++) acc += (int32_t)wr[j] * xr[j];
                     }
                 }
                 y[((size_t)o * op->ho + oy) * op->wo + ox] =
