@@ -91,3 +91,14 @@ def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8")
     assert r.returncode == 3 and "model fingerprint mismatch" in r.stderr
     assert rep["refusals"] >= 1 and rep["fallback_frames"] == 3     # it flew on its fallback
+
+
+def test_c_edge_over_cpx(built, tmp_path):
+    _frames(tmp_path / "frames.u8", 4)
+    with fog_process(SHIPPED, str(tmp_path), "--transport", "cpx") as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx")
+        assert r.returncode == 0, r.stderr
+        # a C edge speaking plain TCP to a CPX fog is told so and flies on its fallback
+        r2, rep2 = _run_edge(built, fog.port, tmp_path / "frames.u8")
+    assert rep["fog_frames"] == 4 and rep["mismatches"] == 0
+    assert r2.returncode == 3 and rep2["fallback_frames"] == 4

@@ -133,6 +133,9 @@ def fog_serve(
     attack_switch: bool = typer.Option(False, help="--malicious: attack only between SIGUSR1 "
                                                    "and SIGUSR2 (the frame window is "
                                                    "ignored; an 'attack' event each time)."),
+    transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
+                                              "AI-deck's Wi-Fi carries them (docs/protocol.md "
+                                              "s. 11)."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -160,6 +163,8 @@ def fog_serve(
     qm.check_split()
     key = load_key(key_file) if key_file else None
     hook = _fog_hook(qm, malicious, from_frame, to_frame, set_, attack_switch)
+    if transport not in ("tcp", "cpx"):
+        raise BranchguardError(f"--transport must be tcp or cpx, got {transport!r}")
     if pool not in ("local", "ray"):
         raise BranchguardError(f"--pool must be local or ray, got {pool!r}")
     if replicas < 1:
@@ -179,7 +184,8 @@ def fog_serve(
                                    f"{exc.strerror or exc}") from None
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
-    cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads)
+    cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
+                    transport)
     compute_pool = None
     if pool == "ray":
         from branchguard.engine import fastest_cpu_backend
@@ -226,6 +232,8 @@ def edge_run(
     backend: str = typer.Option("fast", help=BACKEND_HELP),
     threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
+    transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
+                                              "AI-deck sends them (docs/protocol.md s. 11)."),
 ) -> None:
     """Run the edge: verify the fog on random branches, fall back on mismatch or link loss.
 
@@ -254,7 +262,7 @@ def edge_run(
     qm = load_model(model)
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
                      load_key(key_file) if key_file else None, backend, max_payload=max_payload,
-                     threads=threads)
+                     threads=threads, transport=transport)
     cfg.check(qm)
     report = RunReport(json_out)  # opens the file now: a bad path fails before any frame
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,

@@ -34,8 +34,8 @@ from branchguard.errors import BranchguardError
 
 C_DIR = os.path.join(os.path.dirname(__file__), "c")
 HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_protocol.h",
-                "bg_protocol.c", "bg_edge.c", "bg_run_frames.c", "bg_vectors.c", "Makefile",
-                "bg_rv32_main.c", "bg_insn_plugin.c")
+                "bg_protocol.c", "bg_cpx.h", "bg_cpx.c", "bg_edge.c", "bg_run_frames.c",
+                "bg_vectors.c", "Makefile", "bg_rv32_main.c", "bg_insn_plugin.c")
 ALIGN = 4
 GAP8 = (("L1", 64 * 1024), ("L2", 512 * 1024), ("HyperRAM", 8 * 1024 * 1024))
 

@@ -41,6 +41,7 @@ from branchguard.protocol import (
     Role,
     State,
     Trunk,
+    cpx,
 )
 from branchguard.runtime.trust import TrustMonitor, TrustState
 
@@ -83,6 +84,7 @@ class EdgeConfig:
     backoff_s: tuple[float, float] = (0.1, 2.0)  # reconnect backoff: first, max
     max_payload: int = DEFAULT_MAX_PAYLOAD
     threads: int = 1                # compute threads of the engine
+    transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
 
     def check(self, model: IntegerModel) -> None:
         """Every option a user can get wrong, checked before any work starts."""
@@ -103,6 +105,8 @@ class EdgeConfig:
         if self.recovery_frames < 1:
             raise BranchguardError(f"--recovery-frames must be at least 1, got "
                                    f"{self.recovery_frames}")
+        if self.transport not in ("tcp", "cpx"):
+            raise BranchguardError(f"--transport must be tcp or cpx, got {self.transport!r}")
         need = max(int(np.prod(model.trunk.out_shape)),
                    4 + model.num_branches * int(np.prod(model.branches[0].out_shape)))
         if need > self.max_payload:
@@ -178,6 +182,8 @@ class EdgeRuntime:
         self.close()
         sock = socket.create_connection((self.cfg.host, self.cfg.port), timeout=timeout)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        if self.cfg.transport == "cpx":
+            sock = CpxSocket(sock)
         conn = Connection(Role.EDGE, self.cfg.max_payload, key=self.cfg.key)
         hello = Hello(bytes.fromhex(self.model.fingerprint), self.model.num_branches,
                       self.trunk_shape, self.branch_shape, int(self.cfg.key is not None),
@@ -344,6 +350,38 @@ class EdgeRuntime:
             self.stats.auth_failures += 1
             self._announce("auth", "authentication fails: the fog's replies do not open with "
                                    "this edge's key (do edge and fog use the same --key-file?)")
+
+
+class CpxSocket:
+    """A blocking socket whose sendall sends one protocol message as CPX packets (from GAP8
+    to the Wi-Fi host) and whose recv returns the protocol bytes of the CPX packets received;
+    bad CPX input raises OSError (the edge drops the session, as for any broken link)."""
+
+    def __init__(self, sock: socket.socket):
+        self.sock, self.deframer = sock, cpx.Deframer(cpx.GAP8)
+
+    def sendall(self, data: bytes) -> None:
+        self.sock.sendall(cpx.pack(data, cpx.WIFI_HOST, cpx.GAP8))
+
+    def recv(self, n: int) -> bytes:
+        while True:
+            data = self.sock.recv(n)
+            if not data:
+                if self.deframer.partial:
+                    raise OSError("the stream ended inside a CPX packet")
+                return b""
+            try:
+                out = self.deframer.feed(data)
+            except cpx.CpxViolation as exc:
+                raise OSError(f"CPX: {exc}") from None
+            if out:
+                return out
+
+    def settimeout(self, t) -> None:
+        self.sock.settimeout(t)
+
+    def close(self) -> None:
+        self.sock.close()
 
 
 def _ms(t0: float) -> float:

@@ -49,6 +49,7 @@ from branchguard.protocol import (
     Role,
     State,
     Trunk,
+    cpx,
     refusal,
 )
 from branchguard.runtime.metrics import FogMetrics
@@ -83,6 +84,38 @@ class FogConfig:
     budget_ms: float = 200.0        # a frame not answerable within this of arrival: DECLINE
     max_sessions: int = 512         # further HELLOs are refused with code 5 (server busy)
     threads: int = 1                # compute threads of the engine
+    transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
+
+
+class _CpxReader:
+    """The protocol byte stream out of the CPX packets an edge sends (to the Wi-Fi host)."""
+
+    def __init__(self, reader: asyncio.StreamReader):
+        self.reader, self.deframer = reader, cpx.Deframer(cpx.WIFI_HOST)
+
+    async def read(self, n: int) -> bytes:
+        while True:
+            data = await self.reader.read(n)
+            if not data:
+                if self.deframer.partial:
+                    raise cpx.CpxViolation("the stream ended inside a CPX packet")
+                return b""
+            out = self.deframer.feed(data)
+            if out:
+                return out
+
+
+class _CpxWriter:
+    """Each write is one protocol message: sent as CPX packets to the edge's GAP8."""
+
+    def __init__(self, writer: asyncio.StreamWriter):
+        self._writer = writer
+
+    def write(self, data: bytes) -> None:
+        self._writer.write(cpx.pack(data, cpx.GAP8, cpx.WIFI_HOST))
+
+    def __getattr__(self, name: str):
+        return getattr(self._writer, name)
 
 
 def listen(host: str, port: int) -> socket.socket:
@@ -449,6 +482,8 @@ class FogServer:
     async def _handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         host, port = writer.get_extra_info("peername")[:2]
         peer = f"{host}:{port}"
+        if self.cfg.transport == "cpx":
+            reader, writer = _CpxReader(reader), _CpxWriter(writer)
         conn = Connection(Role.FOG, self.cfg.max_payload, self.cfg.key)
         self.connections += 1
         if self.metrics is not None:
@@ -507,6 +542,14 @@ class FogServer:
                     return
                 if writer.transport.get_write_buffer_size() > high_water:
                     await writer.drain()  # an edge that does not read its replies: wait
+        except cpx.CpxViolation as exc:     # bad transport input: as bad protocol input
+            with contextlib.suppress(Exception):
+                writer.write(conn.send(Error(Code.MALFORMED, f"CPX: {exc}")))
+            log.warning("edge %s CPX error: %s", peer, exc)
+            if self.metrics is not None:
+                self.metrics.errors.labels(str(int(Code.MALFORMED))).inc()
+            self.emit("protocol-error", peer=peer, code=int(Code.MALFORMED),
+                      reason=f"CPX: {exc}", frames=session.served if session else 0)
         except (ConnectionError, OSError) as exc:
             log.info("edge %s dropped after %d frames (%s)", peer,
                      session.served if session else 0, type(exc).__name__)

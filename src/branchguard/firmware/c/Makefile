@@ -5,7 +5,7 @@ KERNELS = bg_kernels.c bg_model.c bg_model_data.c
 
 all: bg_edge bg_run_frames bg_vectors
 
-bg_edge: bg_edge.c bg_protocol.c $(KERNELS)
+bg_edge: bg_edge.c bg_protocol.c bg_cpx.c $(KERNELS)
 	$(CC) $(CFLAGS) -o $@ $^
 
 bg_run_frames: bg_run_frames.c $(KERNELS)

@@ -5,6 +5,7 @@
  *
  *   bg_edge --fog HOST:PORT --frames FILE [--count N] [--verify K] [--deadline-ms D]
  *           [--recovery-frames R] [--on-alarm fallback|hover] [--json OUT]
+ *           [--transport tcp|cpx]
  */
 #define _POSIX_C_SOURCE 200809L
 #include <arpa/inet.h>
@@ -21,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bg_cpx.h"
 #include "bg_model_data.h"
 #include "bg_protocol.h"
 
@@ -66,7 +68,11 @@ static int trust_update(trust *t, int link_ok, int match /* -1: nothing checked 
 static uint8_t rx[BGP_HEADER + BGP_DEFAULT_MAX_PAYLOAD], tx[BGP_HEADER + BG_T_BYTES + 64];
 static uint8_t fingerprint[32];
 
-static int send_all(int fd, const uint8_t *p, size_t n) {
+static int cpx;                              /* --transport cpx */
+static bg_cpx_rx cpx_rx = {BG_CPX_GAP8, {0}, 0};
+static uint8_t cpx_tx[BGP_HEADER + BG_T_BYTES + 64 + 4 * (BG_T_BYTES / BG_CPX_MAX_DATA + 2)];
+
+static int send_raw(int fd, const uint8_t *p, size_t n) {
     while (n) {
         ssize_t w = send(fd, p, n, MSG_NOSIGNAL);
         if (w < 0) { if (errno == EINTR) continue; return -1; }
@@ -74,6 +80,13 @@ static int send_all(int fd, const uint8_t *p, size_t n) {
         n -= (size_t)w;
     }
     return 0;
+}
+
+/* one protocol message: as is, or as CPX packets from GAP8 to the Wi-Fi host */
+static int send_all(int fd, const uint8_t *p, size_t n) {
+    if (!cpx) return send_raw(fd, p, n);
+    size_t w = bg_cpx_pack(cpx_tx, sizeof cpx_tx, p, n, BG_CPX_WIFI_HOST, BG_CPX_GAP8);
+    return w ? send_raw(fd, cpx_tx, w) : -1;
 }
 
 /* bytes read from the socket and not yet taken by the decoder (it takes one message at a
@@ -96,10 +109,37 @@ static int next_event(int fd, bgp_edge *e, bgp_event *ev, double deadline) {
         if (ms <= 0) return BGP_NEED_DATA;
         struct pollfd p = {fd, POLLIN, 0};
         if (poll(&p, 1, ms) <= 0) return BGP_NEED_DATA;
-        ssize_t r = recv(fd, pend, sizeof pend, 0);
         pend_at = 0;
-        pend_n = r > 0 ? (size_t)r : 0;
-        if (r <= 0) bgp_end_of_stream(e);
+        pend_n = 0;
+        if (!cpx) {
+            ssize_t r = recv(fd, pend, sizeof pend, 0);
+            pend_n = r > 0 ? (size_t)r : 0;
+            if (r <= 0) bgp_end_of_stream(e);
+            continue;
+        }
+        static uint8_t raw[4096];
+        ssize_t r = recv(fd, raw, sizeof raw, 0);
+        if (r <= 0) { bgp_end_of_stream(e); continue; }
+        for (size_t at = 0; at < (size_t)r;) {     /* pend has room for 4 packets' data */
+            long took = bg_cpx_feed(&cpx_rx, raw + at, (size_t)r - at, pend, sizeof pend,
+                                    &pend_n);
+            if (took < 0) {
+                ev->kind = BGP_VIOLATION;
+                ev->code = 6;
+                ev->reason = "bad CPX packet";
+                return BGP_VIOLATION;
+            }
+            at += (size_t)took;
+            if (at < (size_t)r) {                   /* pend is full: let the decoder drain */
+                while (pend_at < pend_n) {
+                    size_t t = bgp_receive(e, pend + pend_at, pend_n - pend_at);
+                    pend_at += t;
+                    if (!t) break;
+                }
+                if (pend_at < pend_n) break;         /* (not reached: a packet is < pend) */
+                pend_at = pend_n = 0;
+            }
+        }
     }
 }
 
@@ -119,6 +159,7 @@ static int connect_fog(const char *host, const char *port, bgp_edge *e, double t
     int one = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     pend_n = pend_at = 0;
+    cpx_rx.len = 0;
     uint16_t ts[3], bs[3];
     const int tshape[3] = BG_T_SHAPE, bshape[3] = BG_B_SHAPE;
     for (int i = 0; i < 3; i++) { ts[i] = (uint16_t)tshape[i]; bs[i] = (uint16_t)bshape[i]; }
@@ -157,6 +198,10 @@ int main(int argc, char **argv) {
         else if (!strcmp(k, "--recovery-frames")) recovery = atoi(v);
         else if (!strcmp(k, "--on-alarm")) hover = !strcmp(v, "hover");
         else if (!strcmp(k, "--json")) json_path = v;
+        else if (!strcmp(k, "--transport")) {
+            if (strcmp(v, "tcp") && strcmp(v, "cpx")) { fprintf(stderr, "error: --transport tcp or cpx\n"); return 2; }
+            cpx = !strcmp(v, "cpx");
+        }
         else { fprintf(stderr, "error: unknown option %s\n", k); return 2; }
     }
     if (!frames_path || verify < 0 || verify > BG_N_BRANCHES || recovery < 1 ||
