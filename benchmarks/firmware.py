@@ -1,10 +1,13 @@
-"""Retired RV32IMC instructions per stage of the exported C, beside the planner's GAP8 model.
+"""The exported C: bit-exactness on many frames, host speed per stage against the Python
+backends, and retired RV32IMC instructions per stage beside the planner's GAP8 model.
 
-    python benchmarks/firmware.py [--frames 3] [--json out.json]
+    python benchmarks/firmware.py [--frames 3] [--exact-frames 1000] [--json out.json]
 
-Builds the shipped model's C for rv32imc/ilp32 (-O2), runs it under qemu-riscv32 with the
-instruction-counting plugin on rendered follow-me frames, checks every output byte against
-the engine, and prints instructions per stage, per MAC, and the planner's GAP8 cycles.
+1. The shared library (cc -O3, through ctypes) against the int8 engine on every stage of
+   --exact-frames frames (random, saturated, rendered): mismatches must be 0.
+2. Host time per stage (medians of 20 calls, one thread): C, the fast and int8 backends.
+3. The shipped model's C for rv32imc/ilp32 (-O2) under qemu-riscv32 with the instruction-
+   counting plugin on rendered frames, every output byte checked against the engine.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import numpy as np
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=3)
+    ap.add_argument("--exact-frames", type=int, default=1000)
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     from branchguard.engine import Engine, load_model
@@ -29,6 +33,7 @@ def main() -> None:
     from branchguard.sim.timing import layer_work, stage_seconds
 
     model = load_model("models/mbv2-8.bgm")
+    exact, host = exactness_and_speed(model, args.exact_frames)
     images = np.stack([im for im, _ in synth_sequence(args.frames, seed=11)])
     gap8 = load_device("gap8")
     with tempfile.TemporaryDirectory() as d:
@@ -64,7 +69,66 @@ def main() -> None:
               f"{r['gap8_model_cycles']:,} | {r['ratio']}x |")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"frames": args.frames, "rows": table, "total": total}, f, indent=2)
+            json.dump({"frames": args.frames, "rows": table, "total": total, "exact": exact,
+                       "host_ms": host}, f, indent=2)
+
+
+def exactness_and_speed(model, n: int) -> tuple[dict, dict]:
+    import time
+
+    from threadpoolctl import threadpool_limits
+
+    from branchguard.engine import Engine
+    from branchguard.firmware.ctypes_lib import CModel
+    from branchguard.sim.sources import synth_sequence
+
+    rng = np.random.default_rng(2026)
+    images = rng.integers(0, 256, (n, 96, 160), dtype=np.uint8)
+    images[0], images[1] = 0, 255
+    k = min(100, n - 2)
+    images[2:2 + k] = np.stack([im for im, _ in synth_sequence(k, seed=12)])
+    with tempfile.TemporaryDirectory() as d, threadpool_limits(1):
+        c = CModel(model, d)
+        engines = {"fast": Engine(model, "fast", threads=1),
+                   "int8": Engine(model, "int8", threads=1)}
+        e = engines["int8"]
+        bad = 0
+        for im in images:
+            t = e.trunk(im[None])[0]
+            ct = c.trunk(im)
+            b = e.branches(t[None])[0]
+            cb = np.concatenate([c.branch(j, ct) for j in range(8)])
+            bad += not (np.array_equal(ct, t) and np.array_equal(cb, b)
+                        and np.array_equal(c.head(cb), e.head(b[None])[0])
+                        and np.array_equal(c.fallback(im), e.fallback(im[None])[0]))
+        print(f"C library vs the int8 engine: {n} frames, every stage, {bad} mismatches")
+        im = images[2]
+        t = e.trunk(im[None])
+        b = e.branches(t)
+        calls = {"C": {"trunk": lambda: c.trunk(im), "branch": lambda: c.branch(0, t[0]),
+                       "head": lambda: c.head(b[0]), "fallback": lambda: c.fallback(im)}}
+        for name, eng in engines.items():
+            calls[name] = {"trunk": lambda eng=eng: eng.trunk(im[None]),
+                           "branch": lambda eng=eng: eng.branch(t, 0),
+                           "head": lambda eng=eng: eng.head(b),
+                           "fallback": lambda eng=eng: eng.fallback(im[None])}
+        host: dict = {}
+        for who, fns in calls.items():
+            host[who] = {}
+            for stage, fn in fns.items():
+                fn()
+                ts = []
+                for _ in range(20):
+                    t0 = time.perf_counter()
+                    fn()
+                    ts.append(1000 * (time.perf_counter() - t0))
+                host[who][stage] = round(float(np.median(ts)), 3)
+    print("| host, 1 thread, ms per frame | trunk | one branch | head | fallback |")
+    print("|---|---|---|---|---|")
+    for who, row in host.items():
+        print(f"| {who} | {row['trunk']} | {row['branch']} | {row['head']} | "
+              f"{row['fallback']} |")
+    return {"frames": n, "mismatches": bad}, host
 
 
 if __name__ == "__main__":

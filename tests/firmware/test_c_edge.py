@@ -23,7 +23,7 @@ def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("c-edge")
     export_c(load_model(SHIPPED), str(out))
     subprocess.run(["make", "-s", "-C", str(out),
-                    "CFLAGS=-std=c99 -O2 -Wall -Wextra -pedantic -Werror"], check=True)
+                    "CFLAGS=-std=c99 -O3 -Wall -Wextra -pedantic -Werror"], check=True)
     return out
 
 
@@ -102,3 +102,51 @@ def test_c_edge_over_cpx(built, tmp_path):
         r2, rep2 = _run_edge(built, fog.port, tmp_path / "frames.u8")
     assert rep["fog_frames"] == 4 and rep["mismatches"] == 0
     assert r2.returncode == 3 and rep2["fallback_frames"] == 4
+
+
+def _mixed_frames(path, n=300):
+    from branchguard.sim.sources import synth_sequence
+
+    images = np.random.default_rng(9).integers(0, 256, (n, 96, 160), dtype=np.uint8)
+    images[:60] = np.stack([im for im, _ in synth_sequence(60, seed=6)])
+    images.tofile(path)
+    return images
+
+
+def test_c_edge_300_frames_over_tcp_equal_to_the_python_edge(built, tmp_path):
+    """300 rendered and random frames: no mismatch, no false alarm, every head accumulator
+    what the Python edge computes from the same fog's branches."""
+    from threadpoolctl import threadpool_limits
+
+    from branchguard.engine import fastest_cpu_backend
+
+    model = load_model(SHIPPED)
+    images = _mixed_frames(tmp_path / "frames.u8")
+    with fog_process(SHIPPED, str(tmp_path)) as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--deadline-ms", "2000")
+    assert r.returncode == 0, r.stderr
+    assert rep["frames"] == 300 and rep["verified_frames"] == 300
+    assert rep["mismatches"] == 0 and rep["fog_frames"] == 300       # no false alarm
+    with threadpool_limits(1):
+        e = Engine(model, fastest_cpu_backend())
+        for im, rec in zip(images, rep["records"], strict=True):
+            acc = e.head(e.branches(e.trunk(im[None])))[0]
+            assert rec["acc"] == [int(v) for v in acc]
+
+
+def test_c_edge_300_frames_over_cpx_against_a_tamper_one_fog(built, tmp_path):
+    """A fog that alters one branch per reply from frame 100 to 199: caught (never outside
+    the window), flown on the fallback, trusted again after it stops; over CPX."""
+    _mixed_frames(tmp_path / "frames.u8")
+    with fog_process(SHIPPED, str(tmp_path), "--transport", "cpx", "--malicious",
+                     "tamper-one", "--set", "magnitude=lsb", "--from-frame", "100",
+                     "--to-frame", "200") as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx",
+                           "--deadline-ms", "2000", "--recovery-frames", "30")
+    assert r.returncode == 0, r.stderr
+    recs = rep["records"]
+    assert rep["frames"] == 300 and all(x["state"] == "TRUSTED" and x["match"] for x in recs[:99])
+    alarms = [x["seq"] for x in recs if x["state"] == "ALARM"]
+    assert alarms and all(100 <= s < 200 for s in alarms)      # caught, never falsely
+    assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
+    assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"

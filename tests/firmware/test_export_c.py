@@ -71,3 +71,54 @@ def test_memory_plan_reuses_dead_tensors(int_model, tmp_path):
     every = sum(int(np.prod(p.out_shape)) for p in m.ops) + int(np.prod(m.in_shape))
     assert trunk["peak_activation_bytes"] < every      # not one buffer per tensor
     assert trunk["activations_in"] in ("L1", "L2", "HyperRAM")
+
+
+@pytest.mark.slow
+def test_c_library_through_ctypes_matches_the_engine_on_200_frames(tmp_path):
+    """Every stage of the shipped model, 200 frames (random, saturated and rendered)."""
+    from threadpoolctl import threadpool_limits
+
+    from branchguard.firmware.ctypes_lib import CModel
+    from branchguard.sim.sources import synth_sequence
+
+    model = load_model("models/mbv2-8.bgm")
+    c = CModel(model, str(tmp_path))
+    rng = np.random.default_rng(7)
+    images = rng.integers(0, 256, (200, 96, 160), dtype=np.uint8)
+    images[0], images[1] = 0, 255
+    images[2:22] = np.stack([im for im, _ in synth_sequence(20, seed=4)])
+    mismatches = 0
+    from branchguard.engine import fastest_cpu_backend
+
+    with threadpool_limits(1):
+        e = Engine(model, fastest_cpu_backend())     # exact: tests/engine checks it
+        for im in images:
+            t = e.trunk(im[None])[0]
+            ct = c.trunk(im)
+            b = e.branches(t[None])[0]
+            cb = np.concatenate([c.branch(k, ct) for k in range(8)])
+            mismatches += not (np.array_equal(ct, t) and np.array_equal(cb, b)
+                               and np.array_equal(c.head(cb), e.head(b[None])[0])
+                               and np.array_equal(c.fallback(im), e.fallback(im[None])[0]))
+    assert mismatches == 0
+
+
+@pytest.mark.skipif(shutil.which("clang") is None, reason="clang not installed")
+def test_every_c_file_is_clean_with_clang(int_model, tmp_path):
+    export_c(int_model, str(tmp_path))
+    for f in ("bg_kernels.c", "bg_model.c", "bg_model_data.c", "bg_protocol.c", "bg_cpx.c",
+              "bg_edge.c", "bg_run_frames.c", "bg_vectors.c"):
+        subprocess.run(["clang", *FLAGS, "-O2", "-c", "-o", str(tmp_path / (f + ".o")),
+                        str(tmp_path / f)], check=True)
+
+
+def test_export_refuses_a_corrupt_model_file_in_one_line(tmp_path):
+    import sys
+
+    good = open("models/mbv2-8.bgm", "rb").read()
+    bad = tmp_path / "bad.bgm"
+    bad.write_bytes(good[:len(good) // 2])                  # truncated tensor data
+    r = subprocess.run([sys.executable, "-m", "branchguard", "export", "c", str(bad), "--out",
+                        str(tmp_path / "c")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "bad.bgm" in r.stderr
+    assert not (tmp_path / "c").exists()                     # nothing written

@@ -1,6 +1,6 @@
 # The host edge and its check programs (docs/firmware.md). `make` builds bg_edge.
 CC ?= cc
-CFLAGS ?= -std=c99 -O2 -Wall -Wextra -pedantic
+CFLAGS ?= -std=c99 -O3 -Wall -Wextra -pedantic
 KERNELS = bg_kernels.c bg_model.c bg_model_data.c
 
 all: bg_edge bg_run_frames bg_vectors

@@ -215,7 +215,7 @@ int main(int argc, char **argv) {
     if (!colon || (size_t)(colon - fog) >= sizeof host) { fprintf(stderr, "error: --fog HOST:PORT\n"); return 2; }
     memcpy(host, fog, (size_t)(colon - fog));
     host[colon - fog] = 0;
-    for (int i = 0; i < 32; i++) { unsigned v; sscanf(BG_FINGERPRINT + 2 * i, "%2x", &v); fingerprint[i] = (uint8_t)v; }
+    for (int i = 0; i < 32; i++) { unsigned v; sscanf(&BG_FINGERPRINT[2 * i], "%2x", &v); fingerprint[i] = (uint8_t)v; }
     FILE *f = fopen(frames_path, "rb");
     if (!f) { fprintf(stderr, "error: %s: cannot open\n", frames_path); return 2; }
     FILE *out = json_path ? fopen(json_path, "w") : stdout;

@@ -8,18 +8,27 @@ void bg_input(const uint8_t *image, size_t n, int8_t *out) {
     for (size_t i = 0; i < n; i++) out[i] = (int8_t)((int)image[i] - 128);
 }
 
-/* pointwise (1x1, stride 1, no padding), grouped or not: one dot product per pixel */
+/* pointwise (1x1, stride 1, no padding), grouped or not: for a tile of pixels, the products
+ * of one input channel at a time are added to int32 accumulators (contiguous: the compiler
+ * vectorises it); integer sums are exact in any order */
 static void conv_pointwise(const bg_conv *op, const int8_t *x, int8_t *y) {
+    enum { TILE = 256 };
+    int32_t acc[TILE];
     const int cg = op->cin / op->groups, og = op->cout / op->groups, hw = op->h * op->w;
     for (int o = 0; o < op->cout; o++) {
         const int8_t *w = op->weight + (size_t)o * cg;
         const int8_t *xg = x + (size_t)(o / og) * cg * hw;
         int8_t *yo = y + (size_t)o * hw;
-        for (int p = 0; p < hw; p++) {
-            int32_t acc = op->bias[o];
-            const int8_t *xp = xg + p;
-            for (int c = 0; c < cg; c++, xp += hw) acc += (int32_t)w[c] * *xp;
-            yo[p] = bg_requant(acc, op->mult[o], op->shift[o], op->lo, op->hi);
+        for (int p0 = 0; p0 < hw; p0 += TILE) {
+            const int n = hw - p0 < TILE ? hw - p0 : TILE;
+            for (int p = 0; p < n; p++) acc[p] = op->bias[o];
+            for (int c = 0; c < cg; c++) {
+                const int32_t wc = w[c];
+                const int8_t *xc = xg + (size_t)c * hw + p0;
+                for (int p = 0; p < n; p++) acc[p] += wc * xc[p];
+            }
+            for (int p = 0; p < n; p++)
+                yo[p0 + p] = bg_requant(acc[p], op->mult[o], op->shift[o], op->lo, op->hi);
         }
     }
 }
