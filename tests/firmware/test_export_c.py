@@ -113,9 +113,10 @@ def test_every_c_file_is_clean_with_clang(int_model, tmp_path):
 
 
 def test_export_refuses_a_corrupt_model_file_in_one_line(tmp_path):
+    import pathlib
     import sys
 
-    good = open("models/mbv2-8.bgm", "rb").read()
+    good = pathlib.Path("models/mbv2-8.bgm").read_bytes()
     bad = tmp_path / "bad.bgm"
     bad.write_bytes(good[:len(good) // 2])                  # truncated tensor data
     r = subprocess.run([sys.executable, "-m", "branchguard", "export", "c", str(bad), "--out",
