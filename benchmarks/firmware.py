@@ -23,6 +23,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=3)
     ap.add_argument("--exact-frames", type=int, default=1000)
+    ap.add_argument("--interop", type=int, default=300, help="frames of the C edge against "
+                    "the Python fog, over TCP and over CPX with a tamper-one fog (0: skip)")
+    ap.add_argument("--skip-rv32", action="store_true")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     from branchguard.engine import Engine, load_model
@@ -33,7 +36,11 @@ def main() -> None:
     from branchguard.sim.timing import layer_work, stage_seconds
 
     model = load_model("models/mbv2-8.bgm")
-    exact, host = exactness_and_speed(model, args.exact_frames)
+    interop_result = interop(model, args.interop) if args.interop else None
+    exact, host = exactness_and_speed(model, args.exact_frames) if args.exact_frames \
+        else (None, None)
+    if args.skip_rv32:
+        return
     images = np.stack([im for im, _ in synth_sequence(args.frames, seed=11)])
     gap8 = load_device("gap8")
     with tempfile.TemporaryDirectory() as d:
@@ -70,7 +77,58 @@ def main() -> None:
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"frames": args.frames, "rows": table, "total": total, "exact": exact,
-                       "host_ms": host}, f, indent=2)
+                       "host_ms": host, "interop": interop_result}, f, indent=2)
+
+
+def interop(model, n: int) -> dict:
+    """The C edge (make) against `fog serve`: n frames over TCP (accumulators compared with
+    the engine's), then over CPX against a fog that alters one branch per reply in the
+    middle third of the run."""
+    import subprocess
+
+    from threadpoolctl import threadpool_limits
+
+    from branchguard.engine import Engine, fastest_cpu_backend
+    from branchguard.firmware.export import export_c
+    from branchguard.sim.launch import fog_process
+    from branchguard.sim.sources import synth_sequence
+
+    rng = np.random.default_rng(9)
+    images = rng.integers(0, 256, (n, 96, 160), dtype=np.uint8)
+    k = min(60, n)
+    images[:k] = np.stack([im for im, _ in synth_sequence(k, seed=6)])
+    out = {}
+    with tempfile.TemporaryDirectory() as d:
+        export_c(model, d)
+        subprocess.run(["make", "-s", "-C", d, "bg_edge"], check=True)
+        images.tofile(f"{d}/frames.u8")
+        a, b = n // 3, 2 * n // 3
+        for name, transport, extra in (("tcp", "tcp", ()), ("cpx-tamper-one", "cpx", (
+                "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame",
+                str(a), "--to-frame", str(b)))):
+            with fog_process("models/mbv2-8.bgm", d, "--transport", transport, *extra) as fog:
+                subprocess.run([f"{d}/bg_edge", "--fog", f"127.0.0.1:{fog.port}", "--frames",
+                                f"{d}/frames.u8", "--transport", transport, "--deadline-ms",
+                                "2000", "--json", f"{d}/{name}.json"], check=True)
+            with open(f"{d}/{name}.json") as f:
+                rep = json.load(f)
+            recs = rep.pop("records")
+            alarms = [r["seq"] for r in recs if r["state"] == "ALARM"]
+            row = {**rep, "alarms": len(alarms),
+                   "alarms_outside_attack": sum(not a <= s < b for s in alarms) if extra
+                   else len(alarms), "last_state": recs[-1]["state"]}
+            if not extra:
+                with threadpool_limits(1):
+                    e = Engine(model, fastest_cpu_backend())
+                    row["acc_equal"] = sum(
+                        r["acc"] == [int(v) for v in e.head(e.branches(e.trunk(im[None])))[0]]
+                        for im, r in zip(images, recs, strict=True))
+            else:
+                row["first_alarm"] = alarms[0] if alarms else None
+                row["attack_frames"] = [a, b]
+            out[name] = row
+            print(name, row)
+    return out
 
 
 def exactness_and_speed(model, n: int) -> tuple[dict, dict]:

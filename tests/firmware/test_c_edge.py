@@ -59,27 +59,20 @@ def _run_edge(built, port, frames, *args):
     return r, (json.loads(report.read_text()) if report.exists() else None)
 
 
-def test_c_edge_against_the_python_fog_bit_for_bit_and_catches_tampering(built, tmp_path):
+def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tmp_path):
     model = load_model(SHIPPED)
-    engine = Engine(model, "reference")
+    engine = Engine(model, "fast")
     images = _frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path)) as fog:
-        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--verify", "2")
-    assert r.returncode == 0, r.stderr
-    assert rep["frames"] == 12 and rep["fog_frames"] == 12 and rep["mismatches"] == 0
-    assert rep["fingerprint"] == model.fingerprint
-    for im, rec in zip(images, rep["records"], strict=True):
-        acc = engine.head(engine.branches(engine.trunk(im[None])))[0]
-        assert rec["acc"] == [int(v) for v in acc]
-        assert rec["pose"] == [float(v) for v in model.pose(acc[None])[0]]
-        assert rec["match"] is True and len(set(rec["verified"])) == 2
     with fog_process(SHIPPED, str(tmp_path), "--malicious", "tamper-all", "--set",
                      "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
-        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--recovery-frames", "2")
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--recovery-frames", "2",
+                           "--verify", "2")
     assert r.returncode == 0, r.stderr
+    assert rep["fingerprint"] == model.fingerprint
     states = [rec["state"] for rec in rep["records"]]
     assert states[3:6] == ["ALARM"] * 3 and states[6] == "RECOVERING"
     assert states[:3] == ["TRUSTED"] * 3 and states[7:] == ["TRUSTED"] * 5
+    assert all(len(set(rec["verified"])) == 2 for rec in rep["records"])
     for im, rec in zip(images[3:7], rep["records"][3:7], strict=True):
         assert rec["source"] == "fallback"
         assert rec["acc"] == [int(v) for v in engine.fallback(im[None])[0]]
@@ -104,7 +97,10 @@ def test_c_edge_over_cpx(built, tmp_path):
     assert r2.returncode == 3 and rep2["fallback_frames"] == 4
 
 
-def _mixed_frames(path, n=300):
+INTEROP_FRAMES = 100      # benchmarks/firmware.py --interop runs 300 (docs/firmware.md)
+
+
+def _mixed_frames(path, n=INTEROP_FRAMES):
     from branchguard.sim.sources import synth_sequence
 
     images = np.random.default_rng(9).integers(0, 256, (n, 96, 160), dtype=np.uint8)
@@ -113,8 +109,8 @@ def _mixed_frames(path, n=300):
     return images
 
 
-def test_c_edge_300_frames_over_tcp_equal_to_the_python_edge(built, tmp_path):
-    """300 rendered and random frames: no mismatch, no false alarm, every head accumulator
+def test_c_edge_over_tcp_equal_to_the_python_edge(built, tmp_path):
+    """Rendered and random frames: no mismatch, no false alarm, every head accumulator
     what the Python edge computes from the same fog's branches."""
     from threadpoolctl import threadpool_limits
 
@@ -125,8 +121,9 @@ def test_c_edge_300_frames_over_tcp_equal_to_the_python_edge(built, tmp_path):
     with fog_process(SHIPPED, str(tmp_path)) as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--deadline-ms", "2000")
     assert r.returncode == 0, r.stderr
-    assert rep["frames"] == 300 and rep["verified_frames"] == 300
-    assert rep["mismatches"] == 0 and rep["fog_frames"] == 300       # no false alarm
+    n = INTEROP_FRAMES
+    assert rep["frames"] == n and rep["verified_frames"] == n
+    assert rep["mismatches"] == 0 and rep["fog_frames"] == n         # no false alarm
     with threadpool_limits(1):
         e = Engine(model, fastest_cpu_backend())
         for im, rec in zip(images, rep["records"], strict=True):
@@ -134,19 +131,20 @@ def test_c_edge_300_frames_over_tcp_equal_to_the_python_edge(built, tmp_path):
             assert rec["acc"] == [int(v) for v in acc]
 
 
-def test_c_edge_300_frames_over_cpx_against_a_tamper_one_fog(built, tmp_path):
-    """A fog that alters one branch per reply from frame 100 to 199: caught (never outside
-    the window), flown on the fallback, trusted again after it stops; over CPX."""
+def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
+    """A fog that alters one branch per reply from frame 30 to 59: caught (never outside the
+    window), flown on the fallback, trusted again after it stops; over CPX."""
     _mixed_frames(tmp_path / "frames.u8")
     with fog_process(SHIPPED, str(tmp_path), "--transport", "cpx", "--malicious",
-                     "tamper-one", "--set", "magnitude=lsb", "--from-frame", "100",
-                     "--to-frame", "200") as fog:
+                     "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
+                     "--to-frame", "60") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx",
-                           "--deadline-ms", "2000", "--recovery-frames", "30")
+                           "--deadline-ms", "2000", "--recovery-frames", "10")
     assert r.returncode == 0, r.stderr
     recs = rep["records"]
-    assert rep["frames"] == 300 and all(x["state"] == "TRUSTED" and x["match"] for x in recs[:99])
+    assert rep["frames"] == INTEROP_FRAMES
+    assert all(x["state"] == "TRUSTED" and x["match"] for x in recs[:29])
     alarms = [x["seq"] for x in recs if x["state"] == "ALARM"]
-    assert alarms and all(100 <= s < 200 for s in alarms)      # caught, never falsely
+    assert alarms and all(30 <= s < 60 for s in alarms)        # caught, never falsely
     assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
     assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"

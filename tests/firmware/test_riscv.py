@@ -19,7 +19,7 @@ def test_rv32imc_build_matches_the_engine_and_counts_instructions(tmp_path):
     exe, plugin, mark = riscv.build(str(tmp_path))
     image = np.random.default_rng(2).integers(0, 256, (1, 96, 160), dtype=np.uint8)
     out, marks, total = riscv.run(exe, plugin, mark, image)
-    e = Engine(model, "reference")
+    e = Engine(model, "fast")
     t = e.trunk(image)
     expect = t.tobytes() + b"".join(e.branch(t, k).tobytes() for k in range(8))
     expect += e.head(e.branches(t)).astype("<i4").tobytes()

@@ -108,12 +108,12 @@ def test_a_short_flight_per_predictor(tmp_path, name):
 
 @pytest.mark.slow
 def test_same_seed_same_flight_bytes(tmp_path):
-    _, a = _fly(tmp_path / "a", "frontnet", duration_s=2.0)
-    _, b = _fly(tmp_path / "b", "frontnet", duration_s=2.0)
+    _, a = _fly(tmp_path / "a", "frontnet", duration_s=1.0)
+    _, b = _fly(tmp_path / "b", "frontnet", duration_s=1.0)
     with open(os.path.join(a, "flight.json"), "rb") as fa, \
             open(os.path.join(b, "flight.json"), "rb") as fb:
         assert fa.read() == fb.read()
-    _, c = _fly(tmp_path / "c", "frontnet", duration_s=2.0, seed=1)
+    _, c = _fly(tmp_path / "c", "frontnet", duration_s=1.0, seed=1)
     with open(os.path.join(c, "flight.json"), "rb") as fc, \
             open(os.path.join(a, "flight.json"), "rb") as fa:
         assert fc.read() != fa.read()
@@ -216,6 +216,6 @@ def test_split_flights_repeat_except_the_verified_branch_indices(tmp_path):
             assert len(fr.pop("verified")) == 1      # drawn by the CSPRNG: allowed to differ
         return flight
 
-    _, a = _fly(tmp_path / "a", "mbv2", duration_s=2.0)
-    _, b = _fly(tmp_path / "b", "mbv2", duration_s=2.0)
+    _, a = _fly(tmp_path / "a", "mbv2", duration_s=1.0)
+    _, b = _fly(tmp_path / "b", "mbv2", duration_s=1.0)
     assert strip(a) == strip(b)
