@@ -63,8 +63,8 @@ def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tm
     model = load_model(SHIPPED)
     engine = Engine(model, "fast")
     images = _frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path), "--malicious", "tamper-all", "--set",
-                     "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--malicious", "tamper-all",
+                     "--set", "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--recovery-frames", "2",
                            "--verify", "2")
     assert r.returncode == 0, r.stderr
@@ -80,7 +80,7 @@ def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tm
 
 def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
     _frames(tmp_path / "frames.u8", 3)
-    with fog_process(str(model_file), str(tmp_path)) as fog:
+    with fog_process(str(model_file), str(tmp_path), "--backend", "fast") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8")
     assert r.returncode == 3 and "model fingerprint mismatch" in r.stderr
     assert rep["refusals"] >= 1 and rep["fallback_frames"] == 3     # it flew on its fallback
@@ -88,7 +88,7 @@ def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
 
 def test_c_edge_over_cpx(built, tmp_path):
     _frames(tmp_path / "frames.u8", 4)
-    with fog_process(SHIPPED, str(tmp_path), "--transport", "cpx") as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--transport", "cpx") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx")
         assert r.returncode == 0, r.stderr
         # a C edge speaking plain TCP to a CPX fog is told so and flies on its fallback
@@ -118,7 +118,7 @@ def test_c_edge_over_tcp_equal_to_the_python_edge(built, tmp_path):
 
     model = load_model(SHIPPED)
     images = _mixed_frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path)) as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--deadline-ms", "2000")
     assert r.returncode == 0, r.stderr
     n = INTEROP_FRAMES
@@ -135,8 +135,8 @@ def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
     """A fog that alters one branch per reply from frame 30 to 59: caught (never outside the
     window), flown on the fallback, trusted again after it stops; over CPX."""
     _mixed_frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path), "--transport", "cpx", "--malicious",
-                     "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--transport", "cpx",
+                     "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
                      "--to-frame", "60") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx",
                            "--deadline-ms", "2000", "--recovery-frames", "10")

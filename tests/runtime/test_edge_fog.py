@@ -31,8 +31,10 @@ def test_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_ba
     alarms in 300 frames, 2 of 8 branches each (1,000 frames: benchmarks/runtime.py)."""
     if fog_backend == "int8":
         pytest.importorskip("numba")
-    fog = start_fog(model_file, "--backend", fog_backend)
-    edge = edge_for(int_model, fog.port, verify=2, deadline_ms=2000)
+    # a generous budget: on a loaded machine a NumPy batch can exceed the default 200 ms,
+    # and this test is about the bytes, not the time (overload: tests/runtime/test_hardening)
+    fog = start_fog(model_file, "--backend", fog_backend, "--budget-ms", "5000")
+    edge = edge_for(int_model, fog.port, verify=2, deadline_ms=6000)
     recs = [edge.step(im) for im in images(300)]
     edge.close()
     assert sum(r.match is True for r in recs) == 300

@@ -201,15 +201,17 @@ def security_timeline_figure(result: dict, path: str) -> None:
 
 
 def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | None,
-                  modes: list[str], where: str, progress=None, verify: int = 1) -> list[dict]:
+                  modes: list[str], where: str, progress=None, verify: int = 1,
+                  fog_args: tuple = ()) -> list[dict]:
     """Each attack mode for ``frames`` frames, through a MITM proxy or from a malicious fog;
-    per mode, what the edge saw: verification alarms, protocol/auth rejections, link loss."""
+    per mode, what the edge saw: verification alarms, protocol/auth rejections, link loss.
+    ``fog_args`` go to every fog (e.g. ``("--backend", "fast")``: it starts faster)."""
     from branchguard.engine import load_model
     from branchguard.protocol.crypto import load_key
 
     qm = load_model(model_path)
     key = load_key(key_file) if key_file else None
-    auth = ["--key-file", key_file] if key_file else []
+    auth = ["--key-file", key_file, *fog_args] if key_file else [*fog_args]
     images = _images()
     out = []
     for mode in modes:

@@ -116,6 +116,7 @@ class SplitOptions:
     attack_settings: tuple = ()
     device: str = "gap8"
     link: str = "aideck-wifi"
+    fog_backend: str | None = None   # the fog's --backend (None: its default, the fastest)
 
 
 class SplitMbv2:
@@ -146,6 +147,8 @@ class SplitMbv2:
         work = flight.out
         key_args = ["--key-file", o.key_file] if o.key_file else []
         fog_args = [*key_args, "--threads", "1"]
+        if o.fog_backend:
+            fog_args += ["--backend", o.fog_backend]
         if o.attack and o.attack_via == "fog":
             fog_args += ["--malicious", o.attack, "--attack-switch"]
             for s in o.attack_settings:
