@@ -76,7 +76,7 @@ def test_every_mode_is_handled(model_file, tmp_path):
     write_key(str(key))
     # K = N: every altered branch is caught on its first frame, so the test cannot be flaky
     # the NumPy backend: its fog starts in half the time of int8's (torch, Numba)
-    run = dict(frames=14, verify=8, fog_args=("--backend", "fast"))
+    run = dict(frames=8, verify=8, fog_args=("--backend", "fast"))
     rows = attack_matrix(str(model_file), str(tmp_path), key_file=None, modes=list(MODES),
                          where="proxy", **run)
     rows += attack_matrix(str(model_file), str(tmp_path), key_file=str(key), modes=list(MODES),

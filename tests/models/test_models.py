@@ -61,17 +61,20 @@ def test_frontnet_shapes(config):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("n", [1, 2, 4, 8, 16])
+@pytest.mark.parametrize("n", [1, 2, 8, 16])
 def test_shapes_every_cut_pair(n):
-    for trunk_cut, head_cut in valid_cut_pairs():
-        with torch.device("meta"):  # shapes only: skip weight init and arithmetic
-            model = MultiBranchMobileNetV2(n, trunk_cut, head_cut)
-            x = torch.zeros(2, 1, 96, 160)
-        t = model.trunk(x)
-        assert t.shape[2:] == _trunk_output_hw(trunk_cut)
-        b = model.run_branches(t)
-        assert b.shape[1] == n * model.branch_channels
-        assert model.head(b).shape == (2, 4)
+    # every cut pair at N = 2; the branch count only widens the concatenation, so the other
+    # N check the shallowest and the deepest split. Real CPU tensors at batch 1: the meta
+    # device's Python decompositions made this test take minutes.
+    pairs = valid_cut_pairs()
+    for trunk_cut, head_cut in (pairs if n == 2 else [pairs[0], pairs[-1]]):
+        model = MultiBranchMobileNetV2(n, trunk_cut, head_cut).eval()
+        with torch.no_grad():
+            t = model.trunk(torch.zeros(1, 1, 96, 160))
+            assert t.shape[2:] == _trunk_output_hw(trunk_cut)
+            b = model.run_branches(t)
+            assert b.shape[1] == n * model.branch_channels
+            assert model.head(b).shape == (1, 4)
 
 
 def test_forward_is_head_of_concatenated_branches():

@@ -214,46 +214,60 @@ def attack_matrix(model_path: str, workdir: str, frames: int, key_file: str | No
     auth = ["--key-file", key_file, *fog_args] if key_file else [*fog_args]
     images = _images()
     out = []
-    for mode in modes:
-        extra = ["--set", "delay_ms=400"] if mode == "delay" else []
-        if where == "fog":
-            servers = [fog(model_path, workdir, *auth, "--malicious", mode, "--from-frame", "1",
-                           *extra)]
-            port = servers[0].port
-        else:
-            real = fog(model_path, workdir, *auth)
-            proxy = ServerProcess(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
-                                   f"127.0.0.1:{real.port}", "--mode", mode, "--model",
-                                   model_path, *extra], workdir,
-                                  f"proxy-{mode}-{'auth' if key else 'plain'}")
-            servers, port = [real, proxy], proxy.port
-        try:
-            edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=verify, deadline_ms=250,
-                                              key=key, backoff_s=(0.001, 0.01)))
-            recs = []
-            for k in range(frames):
-                recs.append(edge.step(images[k % len(images)]))
-                if progress:
-                    progress()
-            edge.close()
-        finally:
-            for s in servers:
-                s.stop()
-        # a malicious fog attacks every frame from the first; the proxy reports each it touches
-        touched = frames if where == "fog" else len(servers[1].events("touched"))
-        first = next((r for r in recs if r.match is False or not r.link), None)
-        out.append({
-            "mode": mode, "where": where, "auth": key is not None, "frames": frames,
-            "touched": touched,
-            "detected": sum(r.match is False for r in recs),
-            "rejected": sum(not r.link and r.error.startswith(("protocol", "fog error"))
-                            for r in recs),
-            "late": sum(r.error.startswith("late") for r in recs),
-            "link_lost": sum(not r.link for r in recs),
-            "fog_output": sum(r.source == "fog" for r in recs),
-            "first_reaction_frame": first.seq if first else None,
-            "first_reaction_s": first.t - recs[0].t + recs[0].ms["e2e"] / 1000 if first else None,
-            "errors": sorted({r.error.split(":")[0] + ": " + r.error.split(":", 1)[-1][:60]
-                              for r in recs if r.error})[:3],
-        })
+    # through a proxy, one honest fog serves every mode's session (one process start, not
+    # one per mode); a malicious fog is its own process per mode
+    real = fog(model_path, workdir, *auth) if where != "fog" else None
+    try:
+        for mode in modes:
+            out.append(_attack_one(model_path, workdir, qm, key, auth, images, mode, where,
+                                   real, frames, verify, progress))
+    finally:
+        if real is not None:
+            real.stop()
     return out
+
+
+def _attack_one(model_path, workdir, qm, key, auth, images, mode, where, real, frames,
+                verify, progress) -> dict:
+    extra = ["--set", "delay_ms=400"] if mode == "delay" else []
+    if mode == "replay" and frames <= 10:  # the default lag (10) would replay nothing
+        extra = ["--set", f"replay_lag={max(1, frames // 2)}"]
+    if where == "fog":
+        servers = [fog(model_path, workdir, *auth, "--malicious", mode, "--from-frame", "1",
+                       *extra)]
+        port = servers[0].port
+    else:
+        proxy = ServerProcess(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
+                               f"127.0.0.1:{real.port}", "--mode", mode, "--model",
+                               model_path, *extra], workdir,
+                              f"proxy-{mode}-{'auth' if key else 'plain'}")
+        servers, port = [real, proxy], proxy.port
+    try:
+        edge = EdgeRuntime(qm, EdgeConfig("127.0.0.1", port, verify=verify, deadline_ms=250,
+                                          key=key, backoff_s=(0.001, 0.01)))
+        recs = []
+        for k in range(frames):
+            recs.append(edge.step(images[k % len(images)]))
+            if progress:
+                progress()
+        edge.close()
+    finally:
+        for s in servers[-1:]:  # the proxy, or the malicious fog; the honest one serves on
+            s.stop()
+    # a malicious fog attacks every frame from the first; the proxy reports each it touches
+    touched = frames if where == "fog" else len(servers[1].events("touched"))
+    first = next((r for r in recs if r.match is False or not r.link), None)
+    return {
+        "mode": mode, "where": where, "auth": key is not None, "frames": frames,
+        "touched": touched,
+        "detected": sum(r.match is False for r in recs),
+        "rejected": sum(not r.link and r.error.startswith(("protocol", "fog error"))
+                        for r in recs),
+        "late": sum(r.error.startswith("late") for r in recs),
+        "link_lost": sum(not r.link for r in recs),
+        "fog_output": sum(r.source == "fog" for r in recs),
+        "first_reaction_frame": first.seq if first else None,
+        "first_reaction_s": first.t - recs[0].t + recs[0].ms["e2e"] / 1000 if first else None,
+        "errors": sorted({r.error.split(":")[0] + ": " + r.error.split(":", 1)[-1][:60]
+                          for r in recs if r.error})[:3],
+    }
