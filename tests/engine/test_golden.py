@@ -22,6 +22,10 @@ def backends():
         yield "torch"
         if importlib.util.find_spec("numba"):
             yield "int8"
+    from branchguard.engine import native
+
+    if native.available():
+        yield "native"
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -30,10 +30,29 @@ try:
     BACKENDS.append("int8")
 except ImportError:  # torch and numba are optional
     pass
+try:
+    from branchguard.engine import native
+
+    if native.available():  # needs a C compiler
+        # the AVX512-VNNI path (where the CPU has it), the portable C path, and two threads
+        # (a batch split between them, or one op shared by both)
+        BACKENDS += ["native", "native-portable", "native-2threads"]
+except ImportError:
+    pass
 
 
 def run_backend(backend: str, ops, x):
-    return stage_runner(prepare(Stage(tuple(ops), x.shape[1:], ())), backend)(x)
+    plan = prepare(Stage(tuple(ops), x.shape[1:], ()))
+    if not backend.startswith("native-"):
+        return stage_runner(plan, backend)(x)
+    from branchguard.engine.native import set_simd
+
+    portable = backend == "native-portable"
+    set_simd(not portable)
+    try:
+        return stage_runner(plan, "native", threads=1 if portable else 2)(x)
+    finally:
+        set_simd(True)
 
 
 def rand_requant(rng, c, lo=None, hi=2**31):

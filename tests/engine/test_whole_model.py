@@ -41,21 +41,76 @@ def test_fast_equals_reference(int_model, batch):
             assert np.array_equal(a, b)
 
 
+def _native_or_skip():
+    from branchguard.engine import native
+
+    if not native.available():
+        pytest.skip("no C compiler for the native backend")
+    return native
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("backend", ["torch", "int8"])
+@pytest.mark.parametrize("backend", ["torch", "int8", "native"])
 @pytest.mark.parametrize("batch", [1, 8])
 def test_backend_equals_fast_on_many_frames(int_model, backend, batch):
-    pytest.importorskip("torch")
+    if backend == "native":
+        _native_or_skip()
+    else:
+        pytest.importorskip("torch")
     if backend == "int8":
         pytest.importorskip("numba")
-    fast, tor = Engine(int_model, "fast"), Engine(int_model, backend)
-    images = frames(FRAMES if batch == 8 else FRAMES // 5, 100 + batch)
+    images, expected = _fast_outputs(int_model, batch)
+    tor = Engine(int_model, backend)
     mismatches = 0
-    for s in range(0, len(images), batch):
+    for k, s in enumerate(range(0, len(images), batch)):
         x = images[s:s + batch]
         mismatches += sum(not np.array_equal(a, b)
-                          for a, b in zip(stages(fast, x), stages(tor, x), strict=True))
+                          for a, b in zip(expected[k], stages(tor, x), strict=True))
     assert mismatches == 0
+
+
+_FAST = {}
+
+
+def _fast_outputs(int_model, batch):
+    """The frames and the fast backend's stages for them, computed once per batch size and
+    shared by every backend compared with them."""
+    if batch not in _FAST:
+        fast = Engine(int_model, "fast")
+        images = frames(FRAMES if batch == 8 else FRAMES // 5, 100 + batch)
+        _FAST[batch] = images, [stages(fast, images[s:s + batch])
+                                for s in range(0, len(images), batch)]
+    return _FAST[batch]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("batch", [1, 3, 8])
+def test_native_two_threads_and_portable_path_equal_fast(int_model, batch):
+    """Two threads (batch 1 shares each op, 3 and 8 are split between the threads) and the
+    portable C path (what a CPU without AVX512-VNNI runs) give the fast backend's bytes."""
+    native = _native_or_skip()
+    fast, two = Engine(int_model, "fast"), Engine(int_model, "native", threads=2)
+    images = frames(4 * batch, 300 + batch)
+    try:
+        for simd in (True, False):
+            native.set_simd(simd)
+            for s in range(0, len(images), batch):
+                x = images[s:s + batch]
+                for a, b in zip(stages(fast, x), stages(two, x), strict=True):
+                    assert np.array_equal(a, b), f"simd={simd}"
+    finally:
+        native.set_simd(True)
+
+
+def test_native_without_a_compiler_is_a_clear_error(int_model, monkeypatch, tmp_path):
+    from branchguard.engine import model, native
+    from branchguard.errors import BranchguardError
+
+    monkeypatch.setattr(native, "_LIB", {})
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    with pytest.raises(BranchguardError, match="needs a C compiler"):
+        Engine(int_model, "native")
+    assert model.fastest_cpu_backend() != "native"  # the default falls back
 
 
 def test_branches_concatenate_in_order(int_model):

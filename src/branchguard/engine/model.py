@@ -12,13 +12,18 @@ from branchguard.engine.ops import Stage, merge_branches
 from branchguard.engine.prepare import StagePlan, prepare
 from branchguard.errors import BranchguardError
 
-BACKENDS = ("reference", "fast", "torch", "int8")
+BACKENDS = ("reference", "fast", "torch", "int8", "native")
 
 
 def fastest_cpu_backend() -> str:
-    """``int8`` where torch and numba are installed, else ``fast``: same bits, less time."""
+    """``native`` where a C compiler builds it, else ``int8`` where torch and numba are
+    installed, else ``fast``: the same bits, less time (docs/benchmarks.md)."""
     import importlib.util
 
+    from branchguard.engine import native
+
+    if native.available():
+        return "native"
     if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
         return "int8"
     return "fast"
@@ -116,6 +121,13 @@ def stage_runner(plan: StagePlan, backend: str, device: str = "cpu", threads: in
         from branchguard.engine.torch_backend import TorchStage
 
         return TorchStage(plan, device, threads)
+    if backend == "native":
+        if device != "cpu":
+            raise BranchguardError("the native backend runs on the CPU only; use torch for "
+                                   f"device {device!r}")
+        from branchguard.engine.native import NativeStage
+
+        return NativeStage(plan, threads)
     raise BranchguardError(f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
 
 

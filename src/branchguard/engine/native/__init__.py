@@ -1,0 +1,346 @@
+"""``native`` backend (CPU): a whole stage in one C call, NHWC, integer only.
+
+``bg_native.c`` (beside this file) runs every op of a prepared stage (engine/prepare.py) in
+one call: convolutions as unsigned x signed int8 dot products (AVX512-VNNI's VPDPBUSD where
+the CPU has it, portable C elsewhere) with the requantization fused after each block of
+outputs, depthwise convolutions, the residual add, pools and the linear layers, all in the
+reference's own int64 arithmetic; docs/integer-spec.md section 9.4 proves the rewritings.
+Samples run one after another through the whole stage, so that one sample's activations
+stay in the caches. Threads are OpenMP, exactly ``threads``: a batch of at least
+``threads`` samples is split between them (each runs its samples, no barriers), a smaller
+one shares every op (a barrier after each); one thread runs no parallel region at all.
+
+The library is compiled on first use with the system C compiler (``cc``, or ``$CC``) into a
+per-user cache (``$BRANCHGUARD_CACHE``, else ``~/.cache/branchguard``), named by a hash of
+the source and the command, so a changed source or compiler builds anew. Needs NumPy and a C
+compiler; no torch, no Numba.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from branchguard.engine.prepare import (
+    ConvPlan,
+    FlattenPlan,
+    GapPlan,
+    LinearPlan,
+    MaxPoolPlan,
+    ResidualPlan,
+    StagePlan,
+)
+from branchguard.errors import BranchguardError
+
+SOURCE = Path(__file__).with_name("bg_native.c")
+OP_GEMM, OP_DEPTHWISE, OP_RESIDUAL, OP_MAXPOOL, OP_GAP, OP_FLATTEN = 1, 2, 3, 4, 5, 6
+SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 past a row
+
+
+class _Op(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_int32) for n in (
+        "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
+        "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "rq32")] + \
+        [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
+                                        "rnd2", "shift2", "mx", "mb")]
+
+
+_LIB = {}
+
+
+def _cache_dir() -> Path:
+    d = Path(os.environ.get("BRANCHGUARD_CACHE") or Path.home() / ".cache" / "branchguard")
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        return d
+    except OSError:
+        return Path(tempfile.gettempdir())
+
+
+def library() -> ctypes.CDLL:
+    """The compiled backend, built once per source, compiler and flags (see module doc)."""
+    if "lib" in _LIB:
+        return _LIB["lib"]
+    cc = os.environ.get("CC", "cc")
+    if not shutil.which(cc):
+        raise BranchguardError(f"the native backend needs a C compiler ({cc!r} not found); "
+                               "install gcc or use the int8 or fast backend")
+    flags = ["-O3", "-std=gnu11", "-fopenmp", "-fPIC", "-shared"]
+    src = SOURCE.read_bytes()
+    tag = hashlib.sha256(src + " ".join([cc, *flags]).encode()).hexdigest()[:16]
+    so = _cache_dir() / f"bg_native-{tag}.so"
+    if not so.exists():
+        tmp = so.with_name(f"{so.name}.{os.getpid()}.tmp")
+        r = subprocess.run([cc, *flags, "-o", str(tmp), str(SOURCE)], capture_output=True,
+                           text=True)
+        if r.returncode:
+            raise BranchguardError(f"the native backend did not compile with {cc}: "
+                                   f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
+        os.replace(tmp, so)  # atomic: a concurrent build leaves one complete file
+    lib = ctypes.CDLL(str(so))
+    lib.bg_native_init.restype = ctypes.c_int
+    lib.bg_native_init.argtypes = [ctypes.c_int]
+    lib.bg_native_kmax.restype = ctypes.c_int
+    lib.bg_native_cmax.restype = ctypes.c_int
+    lib.bg_native_run.restype = None
+    lib.bg_native_run.argtypes = [ctypes.POINTER(_Op), ctypes.c_int, ctypes.c_int,
+                                  ctypes.POINTER(ctypes.c_void_p), ctypes.c_void_p,
+                                  ctypes.c_int]
+    lib.bg_native_run_each.restype = None
+    lib.bg_native_run_each.argtypes = [
+        ctypes.POINTER(_Op), ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_long,
+        ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
+        ctypes.c_int, ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
+    simd = os.environ.get("BRANCHGUARD_NATIVE_SIMD", "1") != "0"
+    _LIB["simd"] = bool(lib.bg_native_init(int(simd)))
+    _LIB["lib"] = lib
+    return lib
+
+
+def simd_enabled() -> bool:
+    """Whether the AVX512-VNNI path runs (``BRANCHGUARD_NATIVE_SIMD=0`` forces portable C)."""
+    library()
+    return _LIB["simd"]
+
+
+def set_simd(allowed: bool) -> bool:
+    """Allow or forbid the AVX512-VNNI path for every stage of this process (tests run both
+    paths on one machine); returns whether it now runs."""
+    _LIB["simd"] = bool(library().bg_native_init(int(allowed)))
+    return _LIB["simd"]
+
+
+def available() -> bool:
+    try:
+        library()
+        return True
+    except (BranchguardError, OSError):
+        return False
+
+
+def _fits_rq32(bound: int, mult: np.ndarray, shift: np.ndarray) -> bool:
+    """Whether ``(acc * M + 2^(S-1) + 128 * 2^S) >> S`` stays an int32, and its int64 sum
+    below 2^63, for every |acc| <= bound (exact Python integers, per channel)."""
+    for m, s in zip(mult.tolist(), shift.tolist(), strict=True):
+        r = (1 << (s - 1)) + (128 << s)
+        if s > 54 or bound * m + r >= 2**62:
+            return False
+        if (bound * m + r) >> s >= 2**31 or (r - bound * m) >> s < -2**31:
+            return False
+    return True
+
+
+def _wrap32(a) -> np.ndarray:
+    """int64 values modulo 2^32 as int32: the sums wrap the same way (spec section 9)."""
+    return np.asarray(a, np.int64).astype(np.uint32).view(np.int32)
+
+
+def _padded(a, n: int, dtype) -> np.ndarray:
+    out = np.zeros(n + 16, dtype)
+    out[:len(a)] = a
+    return out
+
+
+class NativeStage:
+    """A prepared stage as one C call: NCHW (or (B, F)) int8 in, like every backend out."""
+
+    def __init__(self, plan: StagePlan, threads: int = 1):
+        self.lib, self.plan, self.threads = library(), plan, threads
+        self.kmax = self.lib.bg_native_kmax()
+        self.keep = []  # every array a descriptor points into
+        self.ops = []
+        self.elems = [int(np.prod(plan.in_shape))]
+        self.nbuf = 1
+        self.pinned = set()  # buffers holding a residual's input while its body runs
+        cur = self._emit_all(plan.ops, 0)
+        self.out_buf = cur
+        self.table = (_Op * max(1, len(self.ops)))(*self.ops)
+        self.max_elems = max(self.elems)
+        self.capacity = 0
+        self.out32 = bool(self.ops) and self.ops[-1].out32 == 1
+
+    # ---- building the op table ------------------------------------------------------------
+    def _arr(self, a, dtype) -> int:
+        a = np.ascontiguousarray(a, dtype)
+        self.keep.append(a)
+        return a.ctypes.data
+
+    def _free(self, cur: int) -> int:
+        for i in range(self.nbuf):
+            if i != cur and i not in self.pinned:
+                return i
+        self.nbuf += 1
+        return self.nbuf - 1
+
+    def _emit_all(self, plans, cur: int) -> int:
+        for p in plans:
+            cur = self._emit(p, cur)
+        return cur
+
+    def _requant(self, op: _Op, rq, n: int, groups: int = 1) -> None:
+        """Per-channel (M, 2^(S-1), S) twice: flat for the portable path, and for the SIMD
+        path per chunk of 16 outputs (each group's N padded to chunks) with the 8 even
+        channels first, then the 8 odd ones (rqv in bg_native.c). Where every channel
+        allows it (rq32), the SIMD rounding term also holds 128 * 2^S: the shift then gives
+        q + 128, and the clamp runs in int32."""
+        nc = n // groups
+        nblk = -(-nc // 16)
+        mult, shift = np.asarray(rq.mult, np.int64), np.asarray(rq.shift, np.int64)
+        rnd = np.asarray(rq.rounding, np.int64)
+        op.rq32 = int(_fits_rq32(rq.bound, mult, shift))
+        rnd2 = rnd + (np.int64(128) << shift) if op.rq32 else rnd
+        for name, a, a2 in (("mult", mult, mult), ("rnd", rnd, rnd2), ("shift", shift, shift)):
+            setattr(op, name, self._arr(_padded(a, n, np.int64), np.int64))
+            chunks = np.zeros((groups, nblk * 16), np.int64)
+            chunks[:, :nc] = a2.reshape(groups, nc)
+            chunks = chunks.reshape(-1, 8, 2).transpose(0, 2, 1)
+            setattr(op, f"{name}2", self._arr(chunks.reshape(-1), np.int64))
+        op.lo, op.hi = rq.lo, rq.hi
+
+    def _gemm(self, op: _Op, weight: np.ndarray, groups: int, bias: np.ndarray, where: str):
+        """Pack (cout, cg, kh, kw) weights as [g][nblk][kpad/4][16][4] with K in (i, j, c)
+        order, and fold -128 * sum(w) into the bias (section 9.4)."""
+        cout, cg, kh, kw = weight.shape
+        nc, kc = cout // groups, cg * kh * kw
+        kpad, nblk = -(-kc // 4) * 4, -(-nc // 16)
+        if kpad > self.kmax:
+            raise BranchguardError(f"{where}: K={kc} exceeds the native backend's {self.kmax}")
+        w = weight.reshape(groups, nc, cg, kh, kw).transpose(0, 1, 3, 4, 2).reshape(
+            groups, nc, kc).astype(np.int8)
+        packed = np.zeros((groups, nblk * 16, kpad), np.int8)
+        packed[:, :nc, :kc] = w
+        packed = packed.reshape(groups, nblk, 16, kpad // 4, 4).transpose(0, 1, 3, 2, 4)
+        folded = bias.astype(np.int64) - 128 * weight.reshape(cout, -1).astype(np.int64).sum(1)
+        op.wp = self._arr(packed, np.int8)
+        op.bias = self._arr(_padded(_wrap32(folded), cout, np.int32), np.int32)
+        op.groups, op.kc, op.kpad, op.nc, op.nblk = groups, kc, kpad, nc, nblk
+
+    def _emit(self, p, cur: int) -> int:
+        if isinstance(p, FlattenPlan):
+            if len(p.in_shape) == 1 or p.in_shape[1:] == (1, 1):
+                return cur  # (B, C) or (B, C, 1, 1): NHWC and NCHW orders agree
+            op = _Op(kind=OP_FLATTEN, cin=p.in_shape[0], h=p.in_shape[1], w=p.in_shape[2])
+            return self._push(op, p, cur)
+        if isinstance(p, ResidualPlan):
+            self.pinned.add(cur)
+            f = self._emit_all(p.body, cur)
+            self.pinned.discard(cur)
+            c = p.in_shape[0]
+            op = _Op(kind=OP_RESIDUAL, src=f, dst=f, aux=cur, h=p.in_shape[1], w=p.in_shape[2],
+                     cout=c)
+            op.mx = self._arr(p.mult_x, np.int64)
+            op.mb = self._arr(p.mult_body, np.int64)
+            op.rnd = self._arr(p.rounding, np.int64)
+            op.shift = self._arr(p.shift, np.int64)
+            self.ops.append(op)  # y = f in place: each element reads x[i], f[i], then writes
+            return f
+        op = _Op()
+        where = f"native {type(p).__name__}"
+        if isinstance(p, ConvPlan):
+            c, o = p.op, p.out_shape
+            op.h, op.w, op.cin = p.in_shape[1], p.in_shape[2], p.in_shape[0]
+            op.ho, op.wo, op.cout = o[1], o[2], o[0]
+            op.kh, op.kw = c.weight.shape[2:]
+            op.stride, op.pad = c.stride, c.padding
+            if p.kind == "depthwise":
+                if o[0] > self.lib.bg_native_cmax() or op.kh * op.kw > 64:
+                    raise BranchguardError(f"{where}: a depthwise layer wider than "
+                                           f"{self.lib.bg_native_cmax()} channels or with "
+                                           "more than 64 taps")
+                op.kind, op.groups = OP_DEPTHWISE, c.groups
+                wd = c.weight[:, 0].reshape(o[0], -1).astype(np.int64)
+                op.wd = self._arr(wd.T, np.int32)
+                # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
+                op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
+                                            np.int32), np.int32)
+            else:
+                op.kind = OP_GEMM
+                self._gemm(op, c.weight, c.groups, c.bias, where)
+            self._requant(op, p.requant, o[0], c.groups if p.kind != "depthwise" else 1)
+        elif isinstance(p, LinearPlan):
+            c = p.op
+            n_out, n_in = c.weight.shape
+            op.kind, op.h = OP_GEMM, 1
+            op.w = op.ho = op.wo = op.kh = op.kw = op.stride = 1
+            op.cin, op.cout = n_in, n_out
+            self._gemm(op, c.weight.reshape(n_out, n_in, 1, 1), 1, p.bias, where)
+            if p.requant is None:
+                op.out32 = 1
+            else:
+                self._requant(op, p.requant, n_out)
+        elif isinstance(p, MaxPoolPlan):
+            op.kind, op.kh = OP_MAXPOOL, p.op.kernel
+            op.kw, op.stride = p.op.kernel, p.op.stride
+            op.h, op.w, op.cout = p.in_shape[1], p.in_shape[2], p.in_shape[0]
+            op.ho, op.wo = p.out_shape[1], p.out_shape[2]
+        elif isinstance(p, GapPlan):
+            op.kind, op.h, op.w, op.cout = OP_GAP, p.in_shape[1], p.in_shape[2], p.in_shape[0]
+            self._requant(op, p.requant, p.in_shape[0])
+        else:
+            raise BranchguardError(f"no native kernel for {type(p).__name__}")
+        return self._push(op, p, cur)
+
+    def _push(self, op: _Op, p, cur: int) -> int:
+        op.src, op.dst = cur, self._free(cur)
+        self.ops.append(op)
+        self.elems.append(int(np.prod(p.out_shape)))
+        return op.dst
+
+    # ---- running --------------------------------------------------------------------------
+    def _grow(self, batch: int) -> None:
+        """Buffers for ``batch`` samples: one sample's worth per thread (samples run one
+        after another), and a batch's worth in set 0 for a batch smaller than the thread
+        count (then the threads share every op); staging for the whole batch in and out."""
+        if batch <= self.capacity:
+            return
+        self.capacity = max(batch, 2 * self.capacity)
+        t = self.threads
+        shared = max(1, min(self.capacity, t - 1))
+        sizes = [shared] + [1] * (t - 1)
+        self.sets = [[np.zeros(n * self.max_elems + SLACK, np.uint8) for _ in range(self.nbuf)]
+                     for n in sizes]
+        flat = [b.ctypes.data for bufs in self.sets for b in bufs]
+        self.all_ptrs = (ctypes.c_void_p * len(flat))(*flat)
+        self.ptrs0 = (ctypes.c_void_p * self.nbuf)(*flat[:self.nbuf])
+        self.x_in = np.zeros(self.capacity * self.elems[0] + SLACK, np.uint8)
+        self.y_out = np.zeros(self.capacity * int(np.prod(self.plan.out_shape)) + SLACK,
+                              np.uint8)
+        self.acc = np.zeros(self.capacity * max(1, self.plan.out_shape[0]), np.int32)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        batch = x.shape[0]
+        self._grow(batch)
+        t = self.threads
+        nhwc = x.transpose(0, 2, 3, 1) if x.ndim == 4 else x
+        n_in, shape = int(np.prod(x.shape)), self.plan.out_shape
+        per = int(np.prod(shape))
+        if t > 1 and batch < t:  # too few samples to split: the threads share every op
+            # biased bytes u = v + 128 are the int8 bit patterns with the sign bit flipped
+            np.bitwise_xor(nhwc.view(np.uint8), 0x80,
+                           out=self.sets[0][0][:n_in].reshape(nhwc.shape))
+            self.lib.bg_native_run(self.table, len(self.ops), batch, self.ptrs0,
+                                   self.acc.ctypes.data, t)
+            u = self.sets[0][self.out_buf][:batch * per]
+        else:
+            np.bitwise_xor(nhwc.view(np.uint8), 0x80, out=self.x_in[:n_in].reshape(nhwc.shape))
+            self.lib.bg_native_run_each(
+                self.table, len(self.ops), batch, self.x_in.ctypes.data, self.elems[0],
+                self.y_out.ctypes.data, per, self.out_buf, self.all_ptrs, self.nbuf,
+                self.acc.ctypes.data if self.out32 else None, shape[0], t)
+            u = self.y_out[:batch * per]
+        if self.out32:
+            return self.acc[:batch * shape[0]].reshape(batch, shape[0]).copy()
+        out = np.empty((batch, *shape), np.int8)
+        if len(shape) == 3:
+            u = u.reshape(batch, shape[1], shape[2], shape[0]).transpose(0, 3, 1, 2)
+        else:
+            u = u.reshape(batch, *shape)
+        np.bitwise_xor(u, 0x80, out=out.view(np.uint8))
+        return out
