@@ -81,7 +81,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                     help="processes for the reference pass")
-    ap.add_argument("--backends", default="fast,torch,int8")
+    ap.add_argument("--backends", default="fast,torch,int8,native")
     args = ap.parse_args()
     if os.environ.get("_BG_THREADS") != str(args.threads):
         # BLAS reads its thread count at import: re-exec with it set for numpy and torch.
