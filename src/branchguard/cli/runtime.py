@@ -15,8 +15,9 @@ import typer
 
 from branchguard.errors import BranchguardError
 
-BACKEND_HELP = ("Engine backend: fast (NumPy), int8 (fastest on a CPU; needs torch and "
-                "numba), torch (CPU or CUDA) or reference.")
+BACKEND_HELP = ("Engine backend: native (fastest on a CPU; compiled with the system C "
+                "compiler on first use), int8 (needs torch and numba), fast (NumPy), torch "
+                "(CPU or CUDA) or reference.")
 
 fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
@@ -229,7 +230,8 @@ def edge_run(
     json_out: str | None = typer.Option(None, "--json", help="Write every frame record and the "
                                                              "summary here (streamed)."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
-    backend: str = typer.Option("fast", help=BACKEND_HELP),
+    backend: str | None = typer.Option(None, help=BACKEND_HELP + " Default: the fastest "
+                                                                  "installed."),
     threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
     transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
@@ -240,7 +242,7 @@ def edge_run(
     Exit status: 0 when the fog answered at least one frame in time; 3 when every frame ran
     but the fog never did (no fog, wrong key, overloaded); 2 for bad input or a refusal
     before the first frame."""
-    from branchguard.engine import load_model
+    from branchguard.engine import BACKENDS, load_model
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
     from branchguard.runtime.report import RunReport
@@ -259,7 +261,14 @@ def edge_run(
     dataset = None if source == "synth" else open_dataset(source)
     if loop and dataset is None:
         raise BranchguardError("--loop replays a dataset file; --source synth is endless")
+    if backend is not None and backend not in BACKENDS:
+        raise BranchguardError(f"unknown backend {backend!r}: choose one of "
+                               f"{', '.join(BACKENDS)}")
     qm = load_model(model)
+    if backend is None:
+        from branchguard.engine import fastest_cpu_backend
+
+        backend = fastest_cpu_backend()
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
                      load_key(key_file) if key_file else None, backend, max_payload=max_payload,
                      threads=threads, transport=transport)
