@@ -7,7 +7,8 @@ local pool and Ray Serve pools, and what killing a replica or a node costs.
 
 Edges are the simulated edges of benchmarks/edges.py (the real EdgeRuntime, recorded
 tensors, every branch of every reply checked bit for bit), at ``--fps`` frames/s each with
-the 250 ms deadline. One fog per pool (int8 backend, one compute thread per replica), the
+the 250 ms deadline. One fog per pool (``--backend``, default native, the fog's default; one
+compute thread per replica), the
 edge counts in turn. Reported per row: frames/s answered in time, p50/p95/p99 reply latency,
 late replies, declined or waiting frames, mismatches; and the CPU that Ray's own processes
 (raylet, GCS, Serve controller) and the replicas used, read from /proc.
@@ -54,13 +55,13 @@ def ray_cpu_seconds() -> dict:
     return out
 
 
-def engine_rate(model: str, batch: int = 16) -> float:
-    """Frames/s of all branches at ``batch`` on the int8 engine, one thread (the local pool's
+def engine_rate(model: str, backend: str, batch: int = 16) -> float:
+    """Frames/s of all branches at ``batch`` on the engine, one thread (the local pool's
     ceiling)."""
     from branchguard.engine import Engine, load_model
 
     qm = load_model(model)
-    e = Engine(qm, "int8", threads=1)
+    e = Engine(qm, backend, threads=1)
     x = np.zeros((batch, *qm.trunk.out_shape), np.int8)
     for _ in range(3):
         e.branches(x)
@@ -85,7 +86,7 @@ def load(args, recorded: str, tmp: str) -> list[dict]:
     rows = []
     for pool in args.pools.split(","):
         print(f"pool {pool}: starting the fog", flush=True)
-        with fog_process(args.model, tmp, "--backend", "int8", *pool_args(pool)) as fog:
+        with fog_process(args.model, tmp, "--backend", args.backend, *pool_args(pool)) as fog:
             for m in [int(e) for e in args.edges.split(",")]:
                 cpu0, t0 = ray_cpu_seconds(), time.monotonic()
                 res = run_edges(ROOT, args.model, recorded, fog.port, m, args.seconds,
@@ -104,7 +105,7 @@ def load(args, recorded: str, tmp: str) -> list[dict]:
     return rows
 
 
-def plot(rows: list[dict], path: str, rate: float, deadline_ms: float) -> None:
+def plot(rows: list[dict], path: str, rate: float, deadline_ms: float, backend: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -121,7 +122,8 @@ def plot(rows: list[dict], path: str, rate: float, deadline_ms: float) -> None:
     a.plot(m_all, [fps * x for x in m_all], "k:", lw=1, label=f"offered: {fps:.0f} frames/s "
                                                             f"per edge")
     a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows), rate))
-    a.axhline(rate, color="gray", ls="--", lw=1, label=f"int8 engine, batch 16: {rate:.0f}/s")
+    a.axhline(rate, color="gray", ls="--", lw=1,
+              label=f"{backend} engine, batch 16: {rate:.0f}/s")
     b.axhline(deadline_ms, color="tab:red", ls="--", lw=1, label="edge deadline")
     for ax, title, ylabel in ((a, "frames answered in time", "frames/s"),
                               (b, "p95 reply latency", "ms")):
@@ -154,7 +156,7 @@ def faults(args, recorded: str, tmp: str) -> dict:
     ray.init(address=cluster.address, log_to_driver=False, configure_logging=False)
     events: dict[str, float] = {}
     try:
-        with fog_process(args.model, tmp, "--backend", "int8", "--pool", "ray", "--replicas",
+        with fog_process(args.model, tmp, "--backend", args.backend, "--pool", "ray", "--replicas",
                          str(args.replicas), "--ray-address", cluster.address) as fog:
             out: list = []
             t_start = time.time() + 2.0 + 0.4  # when run_edges starts its edges
@@ -224,14 +226,14 @@ def overhead(args) -> dict:
     from branchguard.fleet.ray_pool import RayPool
 
     qm = load_model(args.model)
-    pool = RayPool(args.model, qm.fingerprint, 1, "int8")
+    pool = RayPool(args.model, qm.fingerprint, 1, args.backend)
 
     @serve.deployment(ray_actor_options={"num_cpus": 0})
     class Noop:
         async def __call__(self, x):
             return x
     noop = serve.run(Noop.bind(), name="noop", route_prefix=None)
-    local = Engine(qm, "int8", threads=1)
+    local = Engine(qm, args.backend, threads=1)
 
     async def median(call) -> float:
         for _ in range(5):
@@ -274,6 +276,7 @@ def main() -> None:
     ap.add_argument("--replicas", type=int, default=2, choices=(1, 2), help="--faults: replicas")
     ap.add_argument("--json")
     ap.add_argument("--plot")
+    ap.add_argument("--backend", default="native", help="the fog's engine backend")
     args = ap.parse_args()
     args.model = os.path.abspath(args.model)
     with tempfile.TemporaryDirectory() as tmp:
@@ -282,16 +285,16 @@ def main() -> None:
             result = faults(args, recorded, tmp) if args.faults else overhead(args)
             print(json.dumps(result, indent=1))
         else:
-            rate = engine_rate(args.model)
-            print(f"int8 engine, all branches, batch 16, 1 thread: {rate:.1f} frames/s; "
+            rate = engine_rate(args.model, args.backend)
+            print(f"{args.backend} engine, all branches, batch 16, 1 thread: {rate:.1f} frames/s; "
                   f"load average {os.getloadavg()[0]:.2f}")
             print("| pool | edges | frames/s in time | p50 ms | p95 ms | p99 ms | late | "
                   "declined/s | mismatches | Ray system cores | replica cores |")
             print("|---|---|---|---|---|---|---|---|---|---|---|", flush=True)
             rows = load(args, recorded, tmp)
-            result = {"engine_rate": rate, "fps": args.fps, "rows": rows}
+            result = {"engine_rate": rate, "backend": args.backend, "fps": args.fps, "rows": rows}
             if args.plot:
-                plot(rows, args.plot, rate, args.deadline_ms)
+                plot(rows, args.plot, rate, args.deadline_ms, args.backend)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)

@@ -162,8 +162,20 @@ class Engine:
                                    f"got {tuple(x.shape[1:])}")
         return self._run[stage](x)
 
+    def _images(self, stage: str, images: np.ndarray) -> np.ndarray:
+        images = _batch(images, 3)
+        run = self._run[stage]
+        if hasattr(run, "run_images"):  # the native backend reads camera bytes as they are
+            if images.dtype != np.uint8:
+                raise BranchguardError(f"images must be uint8, got {images.dtype}")
+            if (1, *images.shape[1:]) != self._in[stage]:
+                raise BranchguardError(f"the {stage} stage takes per-sample shape "
+                                       f"{self._in[stage]}, got {(1, *images.shape[1:])}")
+            return run.run_images(images)
+        return self._call(stage, reference.image_to_int8(images))
+
     def trunk(self, images: np.ndarray) -> np.ndarray:
-        return self._call("trunk", reference.image_to_int8(_batch(images, 3)))
+        return self._images("trunk", images)
 
     def branch(self, t: np.ndarray, i: int) -> np.ndarray:
         if not 0 <= i < self.model.num_branches:
@@ -180,7 +192,7 @@ class Engine:
     def fallback(self, images: np.ndarray) -> np.ndarray:
         if "fallback" not in self._run:
             raise BranchguardError("this model file has no fallback network")
-        return self._call("fallback", reference.image_to_int8(_batch(images, 3)))
+        return self._images("fallback", images)
 
     def warm_up(self) -> None:
         """Run every stage once on a blank frame, so that one-time costs (Numba compiling,

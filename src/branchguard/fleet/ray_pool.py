@@ -84,7 +84,7 @@ class RayPool:
     model share one deployment, named by its fingerprint."""
 
     def __init__(self, model_path: str, fingerprint: str, replicas: int = 1,
-                 backend: str = "int8", threads: int = 1, address: str | None = None,
+                 backend: str = "native", threads: int = 1, address: str | None = None,
                  timeout_s: float = 2.0):
         try:
             import ray

@@ -315,21 +315,29 @@ class NativeStage:
         self.acc = np.zeros(self.capacity * max(1, self.plan.out_shape[0]), np.int32)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        batch = x.shape[0]
+        nhwc = x.transpose(0, 2, 3, 1) if x.ndim == 4 else x
+        # biased bytes u = v + 128 are the int8 bit patterns with the sign bit flipped
+        return self._run(nhwc.shape[0], lambda out: np.bitwise_xor(
+            nhwc.view(np.uint8), 0x80, out=out.reshape(nhwc.shape)))
+
+    def run_images(self, images: np.ndarray) -> np.ndarray:
+        """The stage on camera images (B, H, W) uint8, for a stage whose input is (1, H, W):
+        spec section 1 makes v = byte - 128, so the biased input u = v + 128 is the byte."""
+        images = np.ascontiguousarray(images, np.uint8)
+        return self._run(images.shape[0], lambda out: np.copyto(out, images.reshape(-1)))
+
+    def _run(self, batch: int, fill) -> np.ndarray:
         self._grow(batch)
         t = self.threads
-        nhwc = x.transpose(0, 2, 3, 1) if x.ndim == 4 else x
-        n_in, shape = int(np.prod(x.shape)), self.plan.out_shape
+        n_in, shape = batch * self.elems[0], self.plan.out_shape
         per = int(np.prod(shape))
         if t > 1 and batch < t:  # too few samples to split: the threads share every op
-            # biased bytes u = v + 128 are the int8 bit patterns with the sign bit flipped
-            np.bitwise_xor(nhwc.view(np.uint8), 0x80,
-                           out=self.sets[0][0][:n_in].reshape(nhwc.shape))
+            fill(self.sets[0][0][:n_in])
             self.lib.bg_native_run(self.table, len(self.ops), batch, self.ptrs0,
                                    self.acc.ctypes.data, t)
             u = self.sets[0][self.out_buf][:batch * per]
         else:
-            np.bitwise_xor(nhwc.view(np.uint8), 0x80, out=self.x_in[:n_in].reshape(nhwc.shape))
+            fill(self.x_in[:n_in])
             self.lib.bg_native_run_each(
                 self.table, len(self.ops), batch, self.x_in.ctypes.data, self.elems[0],
                 self.y_out.ctypes.data, per, self.out_buf, self.all_ptrs, self.nbuf,

@@ -177,20 +177,55 @@ SIMD static inline __attribute__((always_inline)) void gemm_block(
         _mm_mask_storeu_epi8(y + i * ldy + nb * 16, mask, rq16v(acc[i], &q));
 }
 
-SIMD static void gemm_rows_simd(const bg_op *op, int g, const uint8_t *x, long ldx,
-                                int rows, uint8_t *y, long ldy, int32_t *y32) {
-    for (int nb = 0; nb < op->nblk; nb++) {
-        switch (rows) {
-        case 8: gemm_block(op, g, nb, x, ldx, 8, y, ldy, y32); break;
-        case 7: gemm_block(op, g, nb, x, ldx, 7, y, ldy, y32); break;
-        case 6: gemm_block(op, g, nb, x, ldx, 6, y, ldy, y32); break;
-        case 5: gemm_block(op, g, nb, x, ldx, 5, y, ldy, y32); break;
-        case 4: gemm_block(op, g, nb, x, ldx, 4, y, ldy, y32); break;
-        case 3: gemm_block(op, g, nb, x, ldx, 3, y, ldy, y32); break;
-        case 2: gemm_block(op, g, nb, x, ldx, 2, y, ldy, y32); break;
-        default: gemm_block(op, g, nb, x, ldx, 1, y, ldy, y32); break;
+/* two N-blocks (nb, nb + 1, both full) at once: each broadcast row word feeds two dot
+ * products */
+SIMD static inline __attribute__((always_inline)) void gemm_block2(
+        const bg_op *op, int g, int nb, const uint8_t *x, long ldx, const int R, uint8_t *y,
+        long ldy) {
+    const int8_t *wb = op->wp + ((long)g * op->nblk + nb) * op->kpad * 16;
+    const int8_t *wb2 = wb + (long)op->kpad * 16;
+    int kq = op->kpad / 4, c0 = g * op->nc + nb * 16;
+    __m512i b0 = _mm512_loadu_si512(op->bias + c0), b1 = _mm512_loadu_si512(op->bias + c0 + 16);
+    __m512i acc0[RB], acc1[RB];
+    for (int i = 0; i < R; i++) {
+        acc0[i] = b0;
+        acc1[i] = b1;
+    }
+    for (int k = 0; k < kq; k++) {
+        __m512i w0 = _mm512_loadu_si512(wb + k * 64), w1 = _mm512_loadu_si512(wb2 + k * 64);
+        for (int i = 0; i < R; i++) {
+            int32_t xv;
+            memcpy(&xv, x + i * ldx + 4 * k, 4);
+            __m512i xb = _mm512_set1_epi32(xv);
+            acc0[i] = _mm512_dpbusd_epi32(acc0[i], xb, w0);
+            acc1[i] = _mm512_dpbusd_epi32(acc1[i], xb, w1);
         }
     }
+    rqv q0 = rq_load(op, ((long)g * op->nblk + nb) * 16);
+    rqv q1 = rq_load(op, ((long)g * op->nblk + nb + 1) * 16);
+    for (int i = 0; i < R; i++) {
+        _mm_storeu_si128((__m128i *)(y + i * ldy + nb * 16), rq16v(acc0[i], &q0));
+        _mm_storeu_si128((__m128i *)(y + i * ldy + nb * 16 + 16), rq16v(acc1[i], &q1));
+    }
+}
+
+#define BG_ROWS_SWITCH(CALL) \
+    switch (rows) { \
+    case 8: CALL(8); break; case 7: CALL(7); break; case 6: CALL(6); break; \
+    case 5: CALL(5); break; case 4: CALL(4); break; case 3: CALL(3); break; \
+    case 2: CALL(2); break; default: CALL(1); break; }
+
+SIMD static void gemm_rows_simd(const bg_op *op, int g, const uint8_t *x, long ldx,
+                                int rows, uint8_t *y, long ldy, int32_t *y32) {
+    int nb = 0;
+    if (!op->out32) {  /* pairs of full N-blocks */
+#define BG_CALL2(R) gemm_block2(op, g, nb, x, ldx, R, y, ldy)
+        for (; nb + 1 < op->nblk && (nb + 2) * 16 <= op->nc; nb += 2) BG_ROWS_SWITCH(BG_CALL2)
+#undef BG_CALL2
+    }
+#define BG_CALL1(R) gemm_block(op, g, nb, x, ldx, R, y, ldy, y32)
+    for (; nb < op->nblk; nb++) BG_ROWS_SWITCH(BG_CALL1)
+#undef BG_CALL1
 }
 #endif
 
