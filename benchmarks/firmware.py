@@ -137,7 +137,7 @@ def exactness_and_speed(model, n: int) -> tuple[dict, dict]:
     from threadpoolctl import threadpool_limits
 
     from branchguard.engine import Engine
-    from branchguard.firmware.ctypes_lib import CModel
+    from branchguard.firmware.ctypes_lib import CModel, count_mismatches
     from branchguard.sim.sources import synth_sequence
 
     rng = np.random.default_rng(2026)
@@ -150,15 +150,7 @@ def exactness_and_speed(model, n: int) -> tuple[dict, dict]:
         engines = {"fast": Engine(model, "fast", threads=1),
                    "int8": Engine(model, "int8", threads=1)}
         e = engines["int8"]
-        bad = 0
-        for im in images:
-            t = e.trunk(im[None])[0]
-            ct = c.trunk(im)
-            b = e.branches(t[None])[0]
-            cb = np.concatenate([c.branch(j, ct) for j in range(8)])
-            bad += not (np.array_equal(ct, t) and np.array_equal(cb, b)
-                        and np.array_equal(c.head(cb), e.head(b[None])[0])
-                        and np.array_equal(c.fallback(im), e.fallback(im[None])[0]))
+        bad = count_mismatches(c, e, images)
         print(f"C library vs the int8 engine: {n} frames, every stage, {bad} mismatches")
         im = images[2]
         t = e.trunk(im[None])

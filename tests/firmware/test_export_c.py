@@ -77,20 +77,12 @@ def test_c_library_through_ctypes_matches_the_engine_on_200_frames(tmp_path):
     images = rng.integers(0, 256, (200, 96, 160), dtype=np.uint8)
     images[0], images[1] = 0, 255
     images[2:22] = np.stack([im for im, _ in synth_sequence(20, seed=4)])
-    mismatches = 0
     from branchguard.engine import fastest_cpu_backend
+    from branchguard.firmware.ctypes_lib import count_mismatches
 
     with threadpool_limits(1):
         e = Engine(model, fastest_cpu_backend())     # exact: tests/engine checks it
-        for im in images:
-            t = e.trunk(im[None])[0]
-            ct = c.trunk(im)
-            b = e.branches(t[None])[0]
-            cb = np.concatenate([c.branch(k, ct) for k in range(8)])
-            mismatches += not (np.array_equal(ct, t) and np.array_equal(cb, b)
-                               and np.array_equal(c.head(cb), e.head(b[None])[0])
-                               and np.array_equal(c.fallback(im), e.fallback(im[None])[0]))
-    assert mismatches == 0
+        assert count_mismatches(c, e, images) == 0
 
 
 @pytest.mark.skipif(shutil.which("clang") is None, reason="clang not installed")

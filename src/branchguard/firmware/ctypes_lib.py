@@ -58,3 +58,19 @@ class CModel:
         acc = np.empty(self.n_out, np.int32)
         self.lib.bg_fallback_run(self._p(image), self._p(acc))
         return acc
+
+
+def count_mismatches(c: CModel, engine, images: np.ndarray) -> int:
+    """Frames of ``images`` (N, H, W) on which any stage of the C library (trunk, the N
+    branches one by one, head, fallback) differs from ``engine``'s bytes."""
+    bad = 0
+    n = c.model.num_branches
+    for im in images:
+        t = engine.trunk(im[None])[0]
+        ct = c.trunk(im)
+        b = engine.branches(t[None])[0]
+        cb = np.concatenate([c.branch(k, ct) for k in range(n)])
+        bad += not (np.array_equal(ct, t) and np.array_equal(cb, b)
+                    and np.array_equal(c.head(cb), engine.head(b[None])[0])
+                    and np.array_equal(c.fallback(im), engine.fallback(im[None])[0]))
+    return bad

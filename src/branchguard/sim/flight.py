@@ -181,7 +181,7 @@ def run_flight(cfg: FlightConfig) -> dict:
 
         bar = tqdm(total=int(seconds), unit="sim s", desc=f"fly {cfg.predictor}", leave=False)
     try:
-        pred.start(_Ctx(cfg.out))
+        pred.start(cfg.out)
         for k in range(n_steps + 1):
             t = k / PHYSICS_HZ
             s = drone.state
@@ -280,11 +280,6 @@ def run_flight(cfg: FlightConfig) -> dict:
         with open(os.path.join(cfg.out, "summary.json"), "w") as f:
             json.dump(summary, f, indent=2)
     return summary
-
-
-@dataclass
-class _Ctx:
-    out: str
 
 
 def _config_dict(cfg: FlightConfig) -> dict:

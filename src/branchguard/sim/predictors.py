@@ -1,7 +1,8 @@
 """Pose predictors for the closed-loop flight: one interface, three plug-ins (docs/flight.md).
 
-``start(flight)``, then per captured image ``predict(image, truth, t) -> Prediction`` (the pose
-or None, where it came from, the trust state, its latency in simulated seconds), and
+``start(out)`` (the flight's output folder), then per captured image
+``predict(image, truth, t) -> Prediction`` (the pose or None, where it came from, the trust
+state, its latency in simulated seconds), and
 ``set_attack(on)`` / ``close()``. ``needs_image`` says whether the flight must render the
 camera for it (mocap needs none).
 
@@ -50,7 +51,7 @@ class Mocap:
         self.rng = np.random.default_rng([0x30CA9, seed])
         self.period = MOCAP_PERIOD_S
 
-    def start(self, flight) -> None:
+    def start(self, out: str) -> None:
         pass
 
     def describe_timing(self) -> dict:
@@ -83,7 +84,7 @@ class Frontnet:
         self.onboard_s = frontnet_seconds(self.model, device)
         self.device = device
 
-    def start(self, flight) -> None:
+    def start(self, out: str) -> None:
         pass
 
     def describe_timing(self) -> dict:
@@ -138,13 +139,14 @@ class SplitMbv2:
     def describe_timing(self) -> dict:
         return self.split.as_dict()
 
-    def start(self, flight) -> None:
+    def start(self, out: str) -> None:
+        """Start the fog (and the attack proxy) with their logs in the flight's folder."""
         from branchguard.protocol.crypto import load_key
         from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
         from branchguard.sim.launch import ServerProcess, fog_process
 
         o = self.opts
-        work = flight.out
+        work = out
         key_args = ["--key-file", o.key_file] if o.key_file else []
         fog_args = [*key_args, "--threads", "1"]
         if o.fog_backend:

@@ -47,7 +47,8 @@ SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 
 class _Op(ctypes.Structure):
     _fields_ = [(n, ctypes.c_int32) for n in (
         "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
-        "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "rq32")] + \
+        "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "kw4",
+        "rq32")] + \
         [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
                                         "rnd2", "shift2", "mx", "mb")]
 
@@ -214,6 +215,14 @@ class NativeStage:
             raise BranchguardError(f"{where}: K={kc} exceeds the native backend's {self.kmax}")
         w = weight.reshape(groups, nc, cg, kh, kw).transpose(0, 1, 3, 4, 2).reshape(
             groups, nc, kc).astype(np.int8)
+        if cg == 1 and groups == 1 and kh * kw > 1 and kw % 4 and kh * -(-kw // 4) * 4 <= self.kmax:
+            # one input channel (a camera image): K as (kh, kw padded to 4) with zero
+            # weights in the padding, so im2col copies each window row as whole words
+            op.kw4 = -(-kw // 4) * 4
+            wk = np.zeros((1, nc, kh, op.kw4), np.int8)
+            wk[0, :, :, :kw] = weight.reshape(nc, kh, kw)
+            kc = kpad = kh * op.kw4
+            w = wk.reshape(1, nc, kc)
         packed = np.zeros((groups, nblk * 16, kpad), np.int8)
         packed[:, :nc, :kc] = w
         packed = packed.reshape(groups, nblk, 16, kpad // 4, 4).transpose(0, 1, 3, 2, 4)

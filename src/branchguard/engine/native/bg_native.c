@@ -39,6 +39,8 @@ typedef struct {
     int32_t kh, kw, stride, pad, groups;
     int32_t kc, kpad, nc, nblk;       /* GEMM per group: K, K padded to 4, N, N/16 rounded up */
     int32_t lo, hi, out32;            /* clamp; out32: the final linear layer, int32 out */
+    int32_t kw4;                      /* > 0: one input channel, K laid out (kh, kw4) with kw
+                                       * padded to kw4 (a multiple of 4) by zero weights */
     int32_t rq32;                     /* 1: rnd2 holds 2^(S-1) + 128 * 2^S and q + 128 fits
                                        * int32 for every reachable acc (rq16v) */
     const int8_t *wp;                 /* GEMM: [g][nblk][kpad/4][16][4] */
@@ -272,6 +274,29 @@ long blk0, blk1;
                 uint8_t *cr = col + (long)i * op->kpad;
                 int k = 0;
                 int ii0 = oi * op->stride - op->pad, jj0 = oj * op->stride - op->pad;
+                if (op->kw4) {  /* one input channel: each window row is a word or two */
+                    int inside = ii0 >= 0 && ii0 + op->kh <= op->h && jj0 >= 0 &&
+                                 jj0 + op->kw <= op->w;
+                    for (int di = 0; di < op->kh; di++, k += op->kw4) {
+                        int ii = ii0 + di;
+                        const uint8_t *src = x + (b * op->h + ii) * op->w + jj0;
+                        if (inside) {  /* bytes past kw meet zero weights (and the slack) */
+                            for (int q = 0; q < op->kw4; q += 4) {
+                                uint32_t v;
+                                memcpy(&v, src + q, 4);
+                                memcpy(cr + k + q, &v, 4);
+                            }
+                            continue;
+                        }
+                        for (int dj = 0; dj < op->kw4; dj++) {
+                            int jj = jj0 + dj;
+                            cr[k + dj] = (dj < op->kw && ii >= 0 && ii < op->h && jj >= 0 &&
+                                          jj < op->w) ? src[dj] : 128;
+                        }
+                    }
+                    for (; k < op->kpad; k++) cr[k] = 128;
+                    continue;
+                }
                 if (op->groups == 1 && ii0 >= 0 && ii0 + op->kh <= op->h && jj0 >= 0 &&
                     jj0 + op->kw <= op->w) {
                     /* inside the image, one group: each window row is kw * cin bytes in a
