@@ -79,16 +79,15 @@ def _digest(a) -> str:
     return hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()
 
 
-def _expected(model_path: str, batches: list[int]) -> dict:
+def _expected(model_path: str, data: dict) -> dict:
     """The fast backend's output digest per (stage, batch): what every exact backend must give."""
     from branchguard.engine import Engine, load_model
 
     e = Engine(load_model(model_path), "fast")
     out = {}
-    for b in batches:
-        d = _inputs(model_path, b)
-        out[("trunk", b)] = _digest(e.trunk(d["images"]))
-        out[("all branches", b)] = _digest(e.branches(d["t"]))
+    for b, d in data.items():
+        out[("trunk", b)] = _digest(d["t"])
+        out[("all branches", b)] = _digest(d["b"])
         out[("one branch", b)] = _digest(e.branch(d["t"], 0))
         out[("head", b)] = _digest(e.head(d["b"]))
     return out
@@ -133,8 +132,7 @@ def _contender(name: str, threads: int, args: dict, conn) -> None:
 def _build(name: str, threads: int, args: dict) -> dict:
     from branchguard.engine import load_model
 
-    qm = load_model(args["model"])
-    data = {b: _inputs(args["model"], b) for b in args["batches"]}
+    data = args["data"]  # computed once by the parent, the same bytes for every contender
     calls = {}
     if name == "pytorch-fp32":
         import torch
@@ -177,7 +175,7 @@ def _build(name: str, threads: int, args: dict) -> dict:
         from branchguard.engine import Engine
 
         threadpool_limits(threads)
-        e = Engine(qm, name, threads=threads)
+        e = Engine(load_model(args["model"]), name, threads=threads)
         e.warm_up()
         for b, d in data.items():
             calls[("trunk", b)] = (lambda v: lambda: e.trunk(v))(d["images"])
@@ -311,8 +309,9 @@ def main() -> None:
     macs = {"trunk": _macs(qm.plans["trunk"]), "all branches": _macs(merged),
             "one branch": _macs(qm.plans["branch0"]), "head": _macs(qm.plans["head"])}
     batches = [int(b) for b in args.batches.split(",")]
+    data = {b: _inputs(args.model, b) for b in batches}
     shared = {"model": args.model, "ckpt": args.ckpt, "batches": batches, "macs": macs,
-              "expected": _expected(args.model, batches)}
+              "data": data, "expected": _expected(args.model, data)}
     contenders = args.backends.split(",")
     if not args.no_float:
         import ort_contenders

@@ -100,22 +100,15 @@ def library() -> ctypes.CDLL:
         ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
         ctypes.c_int, ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
     simd = os.environ.get("BRANCHGUARD_NATIVE_SIMD", "1") != "0"
-    _LIB["simd"] = bool(lib.bg_native_init(int(simd)))
+    lib.bg_native_init(int(simd))
     _LIB["lib"] = lib
     return lib
-
-
-def simd_enabled() -> bool:
-    """Whether the AVX512-VNNI path runs (``BRANCHGUARD_NATIVE_SIMD=0`` forces portable C)."""
-    library()
-    return _LIB["simd"]
 
 
 def set_simd(allowed: bool) -> bool:
     """Allow or forbid the AVX512-VNNI path for every stage of this process (tests run both
     paths on one machine); returns whether it now runs."""
-    _LIB["simd"] = bool(library().bg_native_init(int(allowed)))
-    return _LIB["simd"]
+    return bool(library().bg_native_init(int(allowed)))
 
 
 def available() -> bool:
