@@ -140,12 +140,13 @@ def env_for(src: str) -> dict:
 
 def run_edges(src: str, model: str, recorded: str, port: int, edges: int, seconds: float,
               fps: float, deadline_ms: float, tmp: str, until_first: bool = False,
-              verify: int = 0, trace: bool = False) -> list[dict]:
-    """``edges`` edges in up to 4 client processes, all starting at the same moment;
-    ``verify`` 0 checks every branch of every reply."""
+              verify: int = 0, trace: bool = False, start: float | None = None) -> list[dict]:
+    """``edges`` edges in up to 4 client processes, all starting at the same moment
+    (``start``, wall-clock seconds; default: when every client has had time to import and
+    load); ``verify`` 0 checks every branch of every reply."""
     procs, outs = [], []
     per = -(-edges // min(4, edges))
-    start = time.time() + 2.0 + 0.05 * edges  # time for every client to import and load
+    start = start_time(edges) if start is None else start
     first = 0
     while first < edges:
         count = min(per, edges - first)
@@ -165,6 +166,11 @@ def run_edges(src: str, model: str, recorded: str, port: int, edges: int, second
         with open(out) as f:
             results.extend(json.load(f))
     return results
+
+
+def start_time(edges: int) -> float:
+    """When ``edges`` edges started now can all be running (client imports and loads)."""
+    return time.time() + 2.0 + 0.05 * edges
 
 
 def jain(x: list[float]) -> float:

@@ -1,17 +1,25 @@
 """The fog for a fleet: throughput and reply latency against the number of edges, for the
 local pool and Ray Serve pools, and what killing a replica or a node costs.
 
-    python benchmarks/fleet.py --edges 1,2,4,8,16,32,64 --fps 10 --seconds 10 \\
-        --pools local,ray:1,ray:2 --json runs/bench/fleet.json --plot docs/img/fleet.png
-    python benchmarks/fleet.py --faults --json runs/bench/fleet-faults.json
+    python benchmarks/fleet.py --edges 1,2,4,8,16,32,64,96 --fps 10 --seconds 10 \\
+        --pools local,local/int8,ray:1,ray:2 --rounds 3 --json runs/bench/fleet.json \\
+        --plot docs/img/fleet.png
+    python benchmarks/fleet.py --faults --replicas 2|1 --json runs/bench/fleet-faults.json
+    python benchmarks/fleet.py --overhead          # what one Serve call costs here
 
 Edges are the simulated edges of benchmarks/edges.py (the real EdgeRuntime, recorded
 tensors, every branch of every reply checked bit for bit), at ``--fps`` frames/s each with
-the 250 ms deadline. One fog per pool (``--backend``, default native, the fog's default; one
-compute thread per replica), the
-edge counts in turn. Reported per row: frames/s answered in time, p50/p95/p99 reply latency,
-late replies, declined or waiting frames, mismatches; and the CPU that Ray's own processes
-(raylet, GCS, Serve controller) and the replicas used, read from /proc.
+the 250 ms deadline. One fog at a time, per pool spec (``local`` or ``ray:R``, each with an
+optional ``/BACKEND``; default ``--backend`` native, the fog's default; one compute thread
+per replica), the edge counts in turn; ``--rounds`` repeats the whole sequence (every fog
+started afresh, the engine's rate measured first in each round), because this machine's
+speed drifts by tens of percent between minutes and the fleet issue's criteria are ratios
+of numbers measured minutes apart. Reported per row: frames/s answered in time,
+p50/p95/p99 reply latency, late replies, declined frames, mismatches, and the cores the
+gateway, Ray's own processes (raylet, GCS, Serve controller) and the replicas used during
+the edges' active window (read from /proc); then per round and as medians: the local
+pools' saturated rate as a share of the engine's, the Ray pools' as a share of the local
+pool's of the same backend, and the p50 latency Ray adds at 8 edges.
 """
 
 from __future__ import annotations
@@ -27,15 +35,16 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from edges import recorded_tensors, run_edges, summarize  # noqa: E402
+from edges import recorded_tensors, run_edges, start_time, summarize  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 TICK = os.sysconf("SC_CLK_TCK")
 
 
-def ray_cpu_seconds() -> dict:
-    """CPU seconds so far of Ray's processes on this machine: system and replicas."""
-    out = {"ray_system": 0.0, "replicas": 0.0}
+def cpu_seconds() -> dict:
+    """CPU seconds so far of the gateway (``fog serve``) and of Ray's processes on this
+    machine: system (raylet, GCS, Serve controller) and replicas."""
+    out = {"gateway": 0.0, "ray_system": 0.0, "replicas": 0.0}
     for pid in os.listdir("/proc"):
         if not pid.isdigit():
             continue
@@ -49,6 +58,8 @@ def ray_cpu_seconds() -> dict:
         cpu = (int(fields[11]) + int(fields[12])) / TICK  # utime + stime
         if "ServeReplica" in cmd:
             out["replicas"] += cpu
+        elif "branchguard fog serve" in cmd:
+            out["gateway"] += cpu
         elif any(k in cmd for k in ("raylet", "gcs_server", "ServeController", "ray::",
                                     "dashboard", "log_monitor", "monitor.py")):
             out["ray_system"] += cpu
@@ -73,39 +84,154 @@ def engine_rate(model: str, backend: str, batch: int = 16) -> float:
     return batch / float(np.median(ts))
 
 
-def pool_args(pool: str) -> list[str]:
+def parse_pool(spec: str, backend: str) -> tuple[list[str], str]:
+    """``local``, ``ray:R``, either with ``/BACKEND`` (default ``backend``): the fog's pool
+    arguments and its engine backend."""
+    pool, _, be = spec.partition("/")
+    be = be or backend
     if pool == "local":
-        return ["--pool", "local"]
-    _, replicas = pool.split(":")
-    return ["--pool", "ray", "--replicas", replicas]
+        return ["--pool", "local", "--backend", be], be
+    kind, _, replicas = pool.partition(":")
+    if kind != "ray" or not replicas.isdigit():
+        raise SystemExit(f"--pools: {spec!r} is not local, ray:R, local/BACKEND or ray:R/BACKEND")
+    return ["--pool", "ray", "--replicas", replicas, "--backend", be], be
+
+
+class CpuWindow:
+    """CPU seconds used between two wall-clock moments (the edges' active window, without
+    their start-up), per process kind, sampled by a timer thread."""
+
+    def __init__(self, t0: float, t1: float):
+        self.samples: list[dict] = []
+        self.t0, self.t1 = t0, t1
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self) -> None:
+        for t in (self.t0, self.t1):
+            time.sleep(max(0.0, t - time.time()))
+            self.samples.append(cpu_seconds())
+
+    def cores(self) -> dict:
+        self.thread.join(timeout=30)
+        if len(self.samples) < 2:
+            return {}
+        a, b = self.samples
+        return {k: (b[k] - a[k]) / (self.t1 - self.t0) for k in a}
 
 
 def load(args, recorded: str, tmp: str) -> list[dict]:
+    """Every pool with every edge count, ``args.rounds`` times (each round starts every fog
+    afresh and first measures the engine's rate), one fog at a time."""
     from branchguard.sim.launch import fog_process
 
     rows = []
-    for pool in args.pools.split(","):
-        print(f"pool {pool}: starting the fog", flush=True)
-        with fog_process(args.model, tmp, "--backend", args.backend, *pool_args(pool)) as fog:
-            for m in [int(e) for e in args.edges.split(",")]:
-                cpu0, t0 = ray_cpu_seconds(), time.monotonic()
-                res = run_edges(ROOT, args.model, recorded, fog.port, m, args.seconds,
-                                args.fps, args.deadline_ms, tmp)
-                wall = time.monotonic() - t0
-                cpu1 = ray_cpu_seconds()
-                row = {"pool": pool, **summarize(res, args.seconds),
-                       "ray_system_cores": (cpu1["ray_system"] - cpu0["ray_system"]) / wall,
-                       "replica_cores": (cpu1["replicas"] - cpu0["replicas"]) / wall}
-                rows.append(row)
-                print(f"| {pool} | {m} | {row['goodput']:.1f} | {row['p50_ms']:.1f} | "
-                      f"{row['p95_ms']:.1f} | {row['p99_ms']:.1f} | {row['late']} | "
-                      f"{row['declined']:.1f} | {row['mismatches']} | "
-                      f"{row['ray_system_cores']:.2f} | {row['replica_cores']:.2f} |", flush=True)
-                time.sleep(1.0)
+    for rnd in range(args.rounds):
+        pools = [(spec, *parse_pool(spec, args.backend)) for spec in args.pools.split(",")]
+        rates = {be: engine_rate(args.model, be) for be in dict.fromkeys(p[2] for p in pools)}
+        print(f"round {rnd + 1}/{args.rounds}: engine, all branches, batch 16, 1 thread: " +
+              ", ".join(f"{be} {r:.1f} frames/s" for be, r in rates.items()) +
+              f"; load average {os.getloadavg()[0]:.2f}", flush=True)
+        for spec, fog_args, backend in pools:
+            print(f"pool {spec}: starting the fog", flush=True)
+            with fog_process(args.model, tmp, *fog_args) as fog:
+                for m in [int(e) for e in args.edges.split(",")]:
+                    start = start_time(m)
+                    window = CpuWindow(start + 0.5, start + args.seconds - 0.5)
+                    res = run_edges(ROOT, args.model, recorded, fog.port, m, args.seconds,
+                                    args.fps, args.deadline_ms, tmp, start=start)
+                    cores = window.cores()
+                    row = {"round": rnd, "pool": spec, "backend": backend,
+                           "engine_rate": rates[backend], **summarize(res, args.seconds),
+                           **{f"{k}_cores": v for k, v in cores.items()}}
+                    rows.append(row)
+                    print(table_row(row), flush=True)
+                    time.sleep(1.0)
     return rows
 
 
-def plot(rows: list[dict], path: str, rate: float, deadline_ms: float, backend: str) -> None:
+HEADER = ("| pool | edges | frames/s in time | p50 ms | p95 ms | p99 ms | late | declined/s | "
+          "mismatches | gateway cores | Ray system cores | replica cores |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def table_row(row: dict) -> str:
+    def c(k):
+        v = row.get(f"{k}_cores")
+        return "-" if v is None or (k != "gateway" and not row["pool"].startswith("ray")) \
+            else f"{v:.2f}"
+    return (f"| {row['pool']} | {row['edges']} | {row['goodput']:.1f} | {row['p50_ms']:.1f} | "
+            f"{row['p95_ms']:.1f} | {row['p99_ms']:.1f} | {row['late']} | "
+            f"{row['declined']:.1f} | {row['mismatches']} | {c('gateway')} | "
+            f"{c('ray_system')} | {c('replicas')} |")
+
+
+def medians(rows: list[dict]) -> list[dict]:
+    """One row per (pool, edges): the median of every number over the rounds; mismatches
+    and late replies summed."""
+    out = []
+    for key in dict.fromkeys((r["pool"], r["edges"]) for r in rows):
+        rs = [r for r in rows if (r["pool"], r["edges"]) == key]
+        med = {k: float(np.median([r[k] for r in rs])) for k in rs[0]
+               if isinstance(rs[0][k], float) and all(r.get(k) is not None for r in rs)}
+        out.append({**rs[0], **med, "late": sum(r["late"] for r in rs),
+                    "mismatches": sum(r["mismatches"] for r in rs), "rounds": len(rs)})
+    return out
+
+
+def criteria(rows: list[dict], at_edges: int = 8) -> list[dict]:
+    """Per round and local pool: the saturated rate (the largest edge count) as a share of
+    the engine's rate measured in the same round; per Ray pool of the same backend: its
+    saturated rate as a share of the local pool's, and the p50 it adds at ``at_edges``."""
+    out = []
+    top = max(r["edges"] for r in rows)
+
+    def get(rnd, pool, m):
+        return next((r for r in rows if (r["round"], r["pool"], r["edges"]) == (rnd, pool, m)),
+                    None)
+    for rnd in sorted({r["round"] for r in rows}):
+        for loc in [r for r in rows if r["round"] == rnd and r["edges"] == top
+                    and r["pool"].startswith("local")]:
+            out.append({"round": rnd, "pool": loc["pool"], "engine_rate": loc["engine_rate"],
+                        "saturated": loc["goodput"],
+                        "share_of_engine": loc["goodput"] / loc["engine_rate"]})
+            for ray in [r for r in rows if r["round"] == rnd and r["edges"] == top
+                        and r["pool"].startswith("ray") and r["backend"] == loc["backend"]]:
+                local_m, ray_m = get(rnd, loc["pool"], at_edges), get(rnd, ray["pool"], at_edges)
+                out.append({"round": rnd, "pool": ray["pool"], "vs": loc["pool"],
+                            "saturated": ray["goodput"],
+                            "share_of_local": ray["goodput"] / loc["goodput"],
+                            "added_p50_ms": (ray_m["p50_ms"] - local_m["p50_ms"]
+                                             if local_m and ray_m else None)})
+    return out
+
+
+def print_criteria(crit: list[dict], at_edges: int = 8) -> None:
+    print("\ncriteria per round (saturated = the largest edge count):")
+    for c in crit:
+        if "share_of_engine" in c:
+            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s = "
+                  f"{100 * c['share_of_engine']:.1f} % of the engine's {c['engine_rate']:.1f}")
+        else:
+            added = "-" if c["added_p50_ms"] is None else f"{c['added_p50_ms']:+.1f} ms"
+            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s = "
+                  f"{100 * c['share_of_local']:.1f} % of {c['vs']}; p50 at {at_edges} edges "
+                  f"{added}")
+    for pool in dict.fromkeys(c["pool"] for c in crit):
+        cs = [c for c in crit if c["pool"] == pool]
+        if "share_of_engine" in cs[0]:
+            print(f"  median {pool}: {100 * np.median([c['share_of_engine'] for c in cs]):.1f} "
+                  f"% of the engine")
+        else:
+            added = [c["added_p50_ms"] for c in cs if c["added_p50_ms"] is not None]
+            print(f"  median {pool}: {100 * np.median([c['share_of_local'] for c in cs]):.1f} "
+                  f"% of {cs[0]['vs']}" + (f"; adds {np.median(added):+.1f} ms p50 at "
+                                           f"{at_edges} edges" if added else ""))
+
+
+def plot(rows: list[dict], path: str, deadline_ms: float) -> None:
+    """Throughput and p95 latency against the number of edges (the median rows), with the
+    engine's rate of each backend (its median over the rounds)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -121,9 +247,11 @@ def plot(rows: list[dict], path: str, rate: float, deadline_ms: float, backend: 
     fps = rows[0]["offered"] / rows[0]["edges"]
     a.plot(m_all, [fps * x for x in m_all], "k:", lw=1, label=f"offered: {fps:.0f} frames/s "
                                                             f"per edge")
-    a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows), rate))
-    a.axhline(rate, color="gray", ls="--", lw=1,
-              label=f"{backend} engine, batch 16: {rate:.0f}/s")
+    rates = {r["backend"]: r["engine_rate"] for r in rows}
+    a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows), *rates.values()))
+    for (backend, rate), ls in zip(rates.items(), ("--", "-.", ":"), strict=False):
+        a.axhline(rate, color="gray", ls=ls, lw=1,
+                  label=f"{backend} engine, batch 16: {rate:.0f}/s")
     b.axhline(deadline_ms, color="tab:red", ls="--", lw=1, label="edge deadline")
     for ax, title, ylabel in ((a, "frames answered in time", "frames/s"),
                               (b, "p95 reply latency", "ms")):
@@ -159,11 +287,11 @@ def faults(args, recorded: str, tmp: str) -> dict:
         with fog_process(args.model, tmp, "--backend", args.backend, "--pool", "ray", "--replicas",
                          str(args.replicas), "--ray-address", cluster.address) as fog:
             out: list = []
-            t_start = time.time() + 2.0 + 0.4  # when run_edges starts its edges
+            t_start = start_time(8)
 
             def drive():
                 out.extend(run_edges(ROOT, args.model, recorded, fog.port, 8, 36.0, 10.0,
-                                     args.deadline_ms, tmp, trace=True))
+                                     args.deadline_ms, tmp, trace=True, start=t_start))
             th = threading.Thread(target=drive)
             th.start()
 
@@ -270,13 +398,17 @@ def main() -> None:
     ap.add_argument("--fps", type=float, default=10.0)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--deadline-ms", type=float, default=250.0)
-    ap.add_argument("--pools", default="local,ray:1,ray:2")
+    ap.add_argument("--pools", default="local,ray:1,ray:2",
+                    help="comma-separated: local or ray:R, each optionally /BACKEND")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="repeat every pool and edge count this often (medians reported)")
     ap.add_argument("--faults", action="store_true", help="the fault run instead of the load")
     ap.add_argument("--overhead", action="store_true", help="what one Serve call costs here")
     ap.add_argument("--replicas", type=int, default=2, choices=(1, 2), help="--faults: replicas")
     ap.add_argument("--json")
     ap.add_argument("--plot")
-    ap.add_argument("--backend", default="native", help="the fog's engine backend")
+    ap.add_argument("--backend", default="native",
+                    help="the fogs' engine backend where a pool names none")
     args = ap.parse_args()
     args.model = os.path.abspath(args.model)
     with tempfile.TemporaryDirectory() as tmp:
@@ -285,16 +417,19 @@ def main() -> None:
             result = faults(args, recorded, tmp) if args.faults else overhead(args)
             print(json.dumps(result, indent=1))
         else:
-            rate = engine_rate(args.model, args.backend)
-            print(f"{args.backend} engine, all branches, batch 16, 1 thread: {rate:.1f} frames/s; "
-                  f"load average {os.getloadavg()[0]:.2f}")
-            print("| pool | edges | frames/s in time | p50 ms | p95 ms | p99 ms | late | "
-                  "declined/s | mismatches | Ray system cores | replica cores |")
-            print("|---|---|---|---|---|---|---|---|---|---|---|", flush=True)
+            print(HEADER, flush=True)
             rows = load(args, recorded, tmp)
-            result = {"engine_rate": rate, "backend": args.backend, "fps": args.fps, "rows": rows}
+            med = medians(rows)
+            if args.rounds > 1:
+                print(f"\nmedians over {args.rounds} rounds:\n{HEADER}")
+                for row in med:
+                    print(table_row(row))
+            crit = criteria(rows)
+            print_criteria(crit)
+            result = {"fps": args.fps, "seconds": args.seconds, "rounds": args.rounds,
+                      "rows": rows, "medians": med, "criteria": crit}
             if args.plot:
-                plot(rows, args.plot, rate, args.deadline_ms, args.backend)
+                plot(med, args.plot, args.deadline_ms)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)

@@ -55,14 +55,19 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
                  if "SERVE_REPLICA" in a["name"]]
     ray.kill(ray.get_actor(replica["name"], namespace=replica["namespace"]), no_restart=True)
     t_kill = time.monotonic()
-    recs, t_back = [], None
+    # the kill lands asynchronously (a frame sent just after it may still be answered by the
+    # dying replica), so serving has resumed when 10 frames in a row are served again
+    recs, t_back, run = [], None, 0
     for _ in range(600):  # bounded: at most ~60 s of frames
         rec = frames(edge, 1, 0.1)[0]
         recs.append(rec)
-        if rec.source == "fog":
+        run = run + 1 if rec.source == "fog" else 0
+        if run == 1:
             t_back = time.monotonic() - t_kill
+        if run == 10:
             break
-    assert t_back is not None, "the pool never came back"
+    assert run == 10, "the pool never came back"
+    assert any(r.source != "fog" for r in recs), "the killed replica was never missed"
     after = frames(edge, 30)
     edge.close()
     every = before + recs + after

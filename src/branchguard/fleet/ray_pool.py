@@ -20,11 +20,14 @@ from branchguard.errors import BranchguardError
 
 log = logging.getLogger("branchguard.fleet")
 APP_PREFIX = "branchguard-"
-# Replies of a 16-frame batch are ~0.8 MB: returned inline over the RPC instead of through the
-# object store (the default limit is 100 kB), which saves a round trip to the raylet. A
-# cluster started elsewhere (--ray-address) should be started with the same setting:
+# Replies of a 16-frame batch are ~0.8 MB. Frames travel over Serve's gRPC transport (see
+# RayPool._data_handle); calls through a default handle (the start-up checks and timing) are
+# Ray actor calls, whose replies this setting returns inline over the RPC instead of through
+# the object store (the default limit is 100 kB). A cluster started elsewhere
+# (--ray-address) may be started with the same setting:
 #   ray start --head --system-config='{"max_direct_call_object_size": 2097152}'
 RAY_SYSTEM_CONFIG = {"max_direct_call_object_size": 2 << 20}
+DEPLOYMENT = "BranchReplica"
 
 
 class PoolError(RuntimeError):
@@ -34,9 +37,12 @@ class PoolError(RuntimeError):
 def _deployment():
     from ray import serve
 
-    # the replica runs its methods on its own event loop, one thread hop less per request
-    @serve.deployment(ray_actor_options={"num_cpus": 1, "runtime_env": {"env_vars": {
+    # the replica runs its methods on its own event loop, one thread hop less per request;
+    # no access-log line per request (errors and Serve's own messages are still logged)
+    @serve.deployment(name=DEPLOYMENT,
+                      ray_actor_options={"num_cpus": 1, "runtime_env": {"env_vars": {
                           "RAY_SERVE_RUN_USER_CODE_IN_SEPARATE_THREAD": "0"}}},
+                      logging_config={"enable_access_log": False},
                       max_ongoing_requests=32, max_constructor_retry_count=2,
                       health_check_period_s=1.0, health_check_timeout_s=10.0,
                       graceful_shutdown_timeout_s=1.0)
@@ -132,6 +138,7 @@ class RayPool:
             raise BranchguardError(f"the Ray Serve app {self.app} serves {served[:16]}..., not "
                                    f"{fingerprint[:16]}...")
         self._ids = itertools.count(1)
+        self._fast = None  # the data-path handle, made on the gateway's loop (see compute)
         log.info("Ray Serve pool %s: %d replica(s)%s", self.app, replicas,
                  "" if self._own_app else " (shared, already running)")
 
@@ -147,11 +154,24 @@ class RayPool:
         rid = next(self._ids)
         return self._check(self.handle.compute.remote(rid, x).result(), rid)
 
+    def _data_handle(self):
+        """The handle the gateway's frames go through: its router runs on the gateway's own
+        event loop (no hop to Serve's router thread and back), and it talks to the replicas
+        over Serve's direct gRPC transport (``_by_reference=False``) instead of Ray actor
+        calls. Measured here: 2.5 ms less per one-frame call at 8 edges (docs/fleet.md)."""
+        if self._fast is None:
+            from ray.serve.handle import DeploymentHandle
+
+            handle = DeploymentHandle(DEPLOYMENT, self.app)
+            handle._init(_run_router_in_separate_loop=False)
+            self._fast = handle.options(_by_reference=False)
+        return self._fast
+
     async def compute(self, x: np.ndarray) -> np.ndarray:
         """One batch's branches; raises (the gateway declines the batch) when a replica
         fails or does not answer within ``timeout_s`` (a killed replica or node)."""
         rid = next(self._ids)
-        response = self.handle.compute.remote(rid, x)
+        response = self._data_handle().compute.remote(rid, x)
         try:
             answer = await asyncio.wait_for(asyncio.ensure_future(response), self.timeout_s)
         except asyncio.TimeoutError:
