@@ -66,13 +66,13 @@ def cpu_seconds() -> dict:
     return out
 
 
-def engine_rate(model: str, backend: str, batch: int = 16) -> float:
+def engine_rate(model: str, backend: str, batch: int = 16, device: str = "cpu") -> float:
     """Frames/s of all branches at ``batch`` on the engine, one thread (the local pool's
     ceiling)."""
     from branchguard.engine import Engine, load_model
 
     qm = load_model(model)
-    e = Engine(qm, backend, threads=1)
+    e = Engine(qm, backend, device, threads=1)
     x = np.zeros((batch, *qm.trunk.out_shape), np.int8)
     for _ in range(3):
         e.branches(x)
@@ -84,17 +84,18 @@ def engine_rate(model: str, backend: str, batch: int = 16) -> float:
     return batch / float(np.median(ts))
 
 
-def parse_pool(spec: str, backend: str) -> tuple[list[str], str]:
+def parse_pool(spec: str, backend: str, device: str = "cpu") -> tuple[list[str], str]:
     """``local``, ``ray:R``, either with ``/BACKEND`` (default ``backend``): the fog's pool
-    arguments and its engine backend."""
+    arguments and its engine backend; torch pools compute on ``device``."""
     pool, _, be = spec.partition("/")
     be = be or backend
+    dev = ["--device", device] if be == "torch" and device != "cpu" else []
     if pool == "local":
-        return ["--pool", "local", "--backend", be], be
+        return ["--pool", "local", "--backend", be, *dev], be
     kind, _, replicas = pool.partition(":")
     if kind != "ray" or not replicas.isdigit():
         raise SystemExit(f"--pools: {spec!r} is not local, ray:R, local/BACKEND or ray:R/BACKEND")
-    return ["--pool", "ray", "--replicas", replicas, "--backend", be], be
+    return ["--pool", "ray", "--replicas", replicas, "--backend", be, *dev], be
 
 
 class CpuWindow:
@@ -127,8 +128,10 @@ def load(args, recorded: str, tmp: str) -> list[dict]:
 
     rows = []
     for rnd in range(args.rounds):
-        pools = [(spec, *parse_pool(spec, args.backend)) for spec in args.pools.split(",")]
-        rates = {be: engine_rate(args.model, be) for be in dict.fromkeys(p[2] for p in pools)}
+        pools = [(spec, *parse_pool(spec, args.backend, args.device))
+                 for spec in args.pools.split(",")]
+        rates = {be: engine_rate(args.model, be, device=args.device if be == "torch" else "cpu")
+                 for be in dict.fromkeys(p[2] for p in pools)}
         print(f"round {rnd + 1}/{args.rounds}: engine, all branches, batch 16, 1 thread: " +
               ", ".join(f"{be} {r:.1f} frames/s" for be, r in rates.items()) +
               f"; load average {os.getloadavg()[0]:.2f}", flush=True)
@@ -343,8 +346,10 @@ def faults(args, recorded: str, tmp: str) -> dict:
 
 
 def overhead(args) -> dict:
-    """What one Serve call costs here: a no-op deployment, then RayPool.compute against the
-    local engine at batch 1 and 8 (medians of 50 sequential calls)."""
+    """What one Serve call costs here: a no-op deployment, then RayPool.compute (the
+    gateway's path: direct gRPC, router on this loop), the same call as a Ray actor task
+    (an ordinary handle) and the local engine, at batch 1 and 8 (medians of 50 sequential
+    calls)."""
     import asyncio
 
     import ray
@@ -381,6 +386,7 @@ def overhead(args) -> dict:
         for b in (1, 8):
             x = np.zeros((b, *qm.trunk.out_shape), np.int8)
             out[f"ray_b{b}_ms"] = await median(lambda x=x: pool.compute(x))
+            out[f"ray_actor_b{b}_ms"] = await median(lambda x=x: pool.handle.compute.remote(0, x))
             out[f"local_b{b}_ms"] = await median(lambda x=x: local_call(x))
         return out
     try:
@@ -409,6 +415,10 @@ def main() -> None:
     ap.add_argument("--plot")
     ap.add_argument("--backend", default="native",
                     help="the fogs' engine backend where a pool names none")
+    ap.add_argument("--device", default="cpu",
+                    help="where pools of the torch backend compute: cpu or cuda (a Ray "
+                         "replica then reserves one GPU), e.g. --pools local/torch,ray:1/torch "
+                         "--device cuda")
     args = ap.parse_args()
     args.model = os.path.abspath(args.model)
     with tempfile.TemporaryDirectory() as tmp:

@@ -129,6 +129,13 @@ def test_backend_choice_errors_are_clear(int_model, monkeypatch):
         Engine(int_model, "gpu")
     with pytest.raises(BranchguardError, match="CPU only"):
         Engine(int_model, "int8", device="cuda")
+    with pytest.raises(BranchguardError, match="device must be cpu, cuda or cuda:N"):
+        Engine(int_model, "torch", device="gpu")
+    torch = pytest.importorskip("torch")
+    # one line naming the problem, not torch's AssertionError ("not compiled with CUDA")
+    missing = "only \\d+ CUDA device" if torch.cuda.is_available() else "sees no CUDA device"
+    with pytest.raises(BranchguardError, match=missing):
+        Engine(int_model, "torch", device="cuda:99")
     monkeypatch.delitem(sys.modules, "branchguard.engine.int8", raising=False)
     monkeypatch.setitem(sys.modules, "numba", None)  # as if numba were not installed
     with pytest.raises(BranchguardError, match="needs torch and numba"):

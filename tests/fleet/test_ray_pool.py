@@ -16,11 +16,19 @@ from branchguard.engine import load_model  # noqa: E402
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime  # noqa: E402
 
 
+def gpus() -> int:
+    try:
+        import torch
+    except ImportError:
+        return 0
+    return torch.cuda.device_count()
+
+
 @pytest.fixture(scope="module")
 def cluster():
     from ray.cluster_utils import Cluster
 
-    c = Cluster(initialize_head=True, head_node_args={"num_cpus": 2,
+    c = Cluster(initialize_head=True, head_node_args={"num_cpus": 2, "num_gpus": gpus(),
                                                       "include_dashboard": False})
     ray.init(address=c.address, log_to_driver=False, configure_logging=False)
     yield c
@@ -108,3 +116,38 @@ def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
         edge.connect()
         assert all(r.source == "fog" and r.match for r in frames(edge, 20))
         edge.close()
+
+
+def test_gpu_replicas_are_checked_before_anything_is_deployed(cluster, tiny_model_file):
+    """--device cuda: one GPU per replica, reserved from Ray; a cluster without enough GPUs
+    is refused at once (Serve would otherwise wait for them forever), and a device or
+    backend a replica cannot use is refused before Ray is touched."""
+    from ray import serve
+
+    from branchguard.errors import BranchguardError
+    from branchguard.fleet.ray_pool import APP_PREFIX, RayPool, _deployment
+
+    assert _deployment(1).ray_actor_options["num_gpus"] == 1
+    assert _deployment().ray_actor_options["num_gpus"] == 0
+    path = str(tiny_model_file(seed=3))  # a model no other test deploys
+    fp = load_model(path).fingerprint
+    with pytest.raises(BranchguardError, match="only the torch backend|needs the torch"):
+        RayPool(path, fp, 1, "native", address=cluster.address, device="cuda")
+    with pytest.raises(BranchguardError, match="must be cpu or cuda"):
+        RayPool(path, fp, 1, "torch", address=cluster.address, device="cuda:1")
+    if gpus() == 0:
+        with pytest.raises(BranchguardError, match="need a GPU each; the Ray cluster has 0"):
+            RayPool(path, fp, 1, "torch", address=cluster.address, device="cuda")
+        assert APP_PREFIX + fp[:16] not in serve.status().applications
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(gpus() == 0, reason="needs a CUDA GPU (the device machine)")
+def test_a_gpu_replica_serves_edges_bit_for_bit(cluster, tiny_model_file, start_fog):
+    model = load_model(str(tiny_model_file(seed=4)))
+    fog = start_fog(tiny_model_file(seed=4), "--pool", "ray", "--replicas", "1",
+                    "--ray-address", cluster.address, "--device", "cuda")
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=2000))
+    edge.connect()
+    assert all(r.source == "fog" and r.match for r in frames(edge, 30))
+    edge.close()

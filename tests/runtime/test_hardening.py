@@ -308,7 +308,13 @@ def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path)
         ((*edge, "--json", str(tmp_path / "missing" / "f.json")), "does not exist"),
         (("edge", "run", "--model", long_path), "cannot read model file"),
         ((*edge, "--no-such-option"), "No such option"),
+        ((*fog, "--device", "gpu0"), "device must be cpu, cuda or cuda:N"),
+        ((*fog, "--device", "cuda", "--backend", "native"), "only the torch backend runs"),
+        ((*fog, "--device", "cuda", "--pool", "ray", "--replicas", "0"),
+         "--replicas must be at least 1"),
     ]
+    if not _cuda():  # this machine: a CPU build of torch
+        cases.append(((*fog, "--device", "cuda"), "sees no CUDA device"))
     with ThreadPoolExecutor(4) as pool:
         results = list(pool.map(lambda c: cli(*c[0]), cases))
     busy.close()
@@ -318,6 +324,14 @@ def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path)
         assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0], \
             (args, r.stderr)
         assert r.stdout == "", (args, r.stdout)  # no frame ran, nothing was served
+
+
+def _cuda() -> bool:
+    try:
+        import torch
+    except ImportError:
+        return False
+    return torch.cuda.is_available()
 
 
 def test_edge_waits_as_a_declining_fog_asks(tiny_model_file):

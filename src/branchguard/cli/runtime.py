@@ -100,7 +100,10 @@ def fog_serve(
     port: int = typer.Option(5005, help="TCP port (0: any free port)."),
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode only."),
     backend: str | None = typer.Option(None, help=BACKEND_HELP + " Default: the fastest "
-                                                  "installed (int8, else fast)."),
+                                                  "installed on the CPU (native, else int8, "
+                                                  "else fast); torch with --device cuda."),
+    device: str = typer.Option("cpu", help="cpu, or cuda / cuda:N: the torch backend on a "
+                                           "GPU (--pool ray: one GPU per replica)."),
     max_batch: int = typer.Option(16, help="Most trunk tensors computed in one batch."),
     budget_ms: float = typer.Option(200.0, help="A frame the fog cannot answer within this "
                                                 "many ms of its arrival is declined (server "
@@ -168,6 +171,16 @@ def fog_serve(
         raise BranchguardError(f"--transport must be tcp or cpx, got {transport!r}")
     if pool not in ("local", "ray"):
         raise BranchguardError(f"--pool must be local or ray, got {pool!r}")
+    from branchguard.engine.torch_backend import check_device, check_device_name
+
+    check_device_name(device)
+    if device != "cpu":
+        if backend not in (None, "torch"):
+            raise BranchguardError(f"--device {device}: only the torch backend runs on a GPU, "
+                                   f"not {backend}")
+        backend = "torch"
+        if pool == "local":  # a ray pool's GPUs are on its nodes, checked by RayPool
+            check_device(device)
     if replicas < 1:
         raise BranchguardError(f"--replicas must be at least 1, got {replicas}")
     if metrics_port is not None and not 0 <= metrics_port < 65536:
@@ -186,14 +199,15 @@ def fog_serve(
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
     cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
-                    transport)
+                    transport, device)
     compute_pool = None
     if pool == "ray":
         from branchguard.engine import fastest_cpu_backend
         from branchguard.fleet.ray_pool import RayPool
 
         compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas,
-                               backend or fastest_cpu_backend(), threads, ray_address)
+                               backend or fastest_cpu_backend(), threads, ray_address,
+                               device=device)
     server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
     server.metrics_port = bound_metrics
     try:

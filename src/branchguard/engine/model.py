@@ -118,8 +118,9 @@ def stage_runner(plan: StagePlan, backend: str, device: str = "cpu", threads: in
                                    "install them or use the fast backend") from None
         return Int8Stage(plan, threads)
     if backend == "torch":
-        from branchguard.engine.torch_backend import TorchStage
+        from branchguard.engine.torch_backend import TorchStage, check_device
 
+        check_device(device)
         return TorchStage(plan, device, threads)
     if backend == "native":
         if device != "cpu":

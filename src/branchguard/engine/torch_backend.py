@@ -11,6 +11,8 @@ else in int64 as the reference.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from branchguard.engine.prepare import (
@@ -23,6 +25,7 @@ from branchguard.engine.prepare import (
     ResidualPlan,
     StagePlan,
 )
+from branchguard.errors import BranchguardError
 
 
 def _torch():
@@ -31,6 +34,26 @@ def _torch():
     torch.backends.cuda.matmul.allow_tf32 = False
     torch.backends.cudnn.allow_tf32 = False
     return torch
+
+
+def check_device_name(device: str) -> None:
+    if not (device in ("cpu", "cuda") or re.fullmatch(r"cuda:\d+", device)):
+        raise BranchguardError(f"device must be cpu, cuda or cuda:N, got {device!r}")
+
+
+def check_device(device: str) -> None:
+    """``cpu``, or a CUDA device this torch build can use (one line, not a traceback)."""
+    check_device_name(device)
+    if device == "cpu":
+        return
+    torch = _torch()
+    if not torch.cuda.is_available():
+        raise BranchguardError(f"device {device}: this torch ({torch.__version__}) sees no CUDA "
+                               f"device")
+    index = int(device.partition(":")[2] or 0)
+    if index >= torch.cuda.device_count():
+        raise BranchguardError(f"device {device}: only {torch.cuda.device_count()} CUDA "
+                               f"device(s) here")
 
 
 class TorchStage:

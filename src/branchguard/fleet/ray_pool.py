@@ -34,14 +34,16 @@ class PoolError(RuntimeError):
     """An answer the gateway cannot use (another model, another request)."""
 
 
-def _deployment():
+def _deployment(gpus: float = 0):
+    """The replica class; ``gpus``: GPUs each replica reserves (1 for the torch backend on
+    CUDA: Ray then shows the replica only its own GPU, as device ``cuda``)."""
     from ray import serve
 
     # the replica runs its methods on its own event loop, one thread hop less per request;
     # no access-log line per request (errors and Serve's own messages are still logged)
     @serve.deployment(name=DEPLOYMENT,
-                      ray_actor_options={"num_cpus": 1, "runtime_env": {"env_vars": {
-                          "RAY_SERVE_RUN_USER_CODE_IN_SEPARATE_THREAD": "0"}}},
+                      ray_actor_options={"num_cpus": 1, "num_gpus": gpus, "runtime_env": {
+                          "env_vars": {"RAY_SERVE_RUN_USER_CODE_IN_SEPARATE_THREAD": "0"}}},
                       logging_config={"enable_access_log": False},
                       max_ongoing_requests=32, max_constructor_retry_count=2,
                       health_check_period_s=1.0, health_check_timeout_s=10.0,
@@ -49,7 +51,8 @@ def _deployment():
     class BranchReplica:
         """All N branches of the frames it is sent, batched across callers."""
 
-        def __init__(self, model_path: str, fingerprint: str, backend: str, threads: int):
+        def __init__(self, model_path: str, fingerprint: str, backend: str, threads: int,
+                     device: str = "cpu"):
             from branchguard.engine import Engine, load_model
 
             model = load_model(model_path)
@@ -58,7 +61,7 @@ def _deployment():
                                        f"{model.fingerprint[:16]}..., the gateway serves "
                                        f"{fingerprint[:16]}...")
             self.fingerprint = model.fingerprint
-            self.engine = Engine(model, backend, threads=threads)
+            self.engine = Engine(model, backend, device, threads)
             self.engine.warm_up()
             # compute off the replica's event loop, so it receives and sends other batches
             # meanwhile (the kernels release the GIL)
@@ -91,7 +94,7 @@ class RayPool:
 
     def __init__(self, model_path: str, fingerprint: str, replicas: int = 1,
                  backend: str = "native", threads: int = 1, address: str | None = None,
-                 timeout_s: float = 2.0):
+                 timeout_s: float = 2.0, device: str = "cpu"):
         try:
             import ray
             from ray import serve
@@ -100,6 +103,11 @@ class RayPool:
                                    "'branchguard[fleet]'") from None
         if replicas < 1:
             raise BranchguardError(f"--replicas must be at least 1, got {replicas}")
+        if device not in ("cpu", "cuda"):
+            raise BranchguardError(f"--pool ray: --device must be cpu or cuda (each replica "
+                                   f"uses the GPU Ray gives it), got {device!r}")
+        if device == "cuda" and backend != "torch":
+            raise BranchguardError(f"--device cuda needs the torch backend, not {backend}")
         self.fingerprint, self.replicas, self.timeout_s = fingerprint, replicas, timeout_s
         self.concurrency = 2 * replicas  # per replica: one batch computing, one in transit
         self._own_ray = not ray.is_initialized() and address is None
@@ -120,9 +128,15 @@ class RayPool:
                 raise LookupError(self.app)
             self.handle = serve.get_app_handle(self.app)
         except Exception:  # noqa: BLE001 - Ray raises several types for "no such app"
-            replica = _deployment().options(num_replicas=replicas)
+            gpus = 1 if device == "cuda" else 0
+            have = ray.cluster_resources().get("GPU", 0)
+            if gpus and have < replicas:  # else Serve would wait for GPUs forever
+                raise BranchguardError(f"--device cuda: {replicas} replica(s) need a GPU each; "
+                                       f"the Ray cluster has {have:g}") from None
+            replica = _deployment(gpus).options(num_replicas=replicas)
             try:
-                self.handle = serve.run(replica.bind(model_path, fingerprint, backend, threads),
+                self.handle = serve.run(replica.bind(model_path, fingerprint, backend, threads,
+                                                     device),
                                         name=self.app, route_prefix=None)
             except RuntimeError as exc:  # a replica refused (another model file) or failed
                 raise BranchguardError(f"the Ray Serve pool did not start: its replicas "

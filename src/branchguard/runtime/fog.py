@@ -77,7 +77,7 @@ attack suite plug in here; the runtime knows nothing about them)."""
 
 @dataclass
 class FogConfig:
-    backend: str | None = None      # None: the fastest exact backend installed (int8, fast)
+    backend: str | None = None      # None: the fastest exact CPU backend (native, int8, fast)
     key: bytes | None = None        # pre-shared key: authenticated mode only
     max_batch: int = 16             # most frames computed in one batch
     max_payload: int = DEFAULT_MAX_PAYLOAD
@@ -85,6 +85,7 @@ class FogConfig:
     max_sessions: int = 512         # further HELLOs are refused with code 5 (server busy)
     threads: int = 1                # compute threads of the engine
     transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
+    device: str = "cpu"             # the torch backend on CUDA: "cuda" or "cuda:N"
 
 
 class _CpxReader:
@@ -204,9 +205,9 @@ class LocalPool:
     def compute_blocking(self, x: np.ndarray) -> np.ndarray:
         return self.engine.branches(x)
 
-    async def compute(self, x: np.ndarray) -> np.ndarray:
-        return await asyncio.get_running_loop().run_in_executor(self._thread,
-                                                                 self.engine.branches, x)
+    def compute(self, x: np.ndarray) -> asyncio.Future:
+        """Starts the batch on the worker thread at once (not when a task first runs)."""
+        return asyncio.get_running_loop().run_in_executor(self._thread, self.engine.branches, x)
 
     def close(self) -> None:
         self._thread.shutdown(wait=False, cancel_futures=True)
@@ -362,10 +363,15 @@ class Scheduler:
             job.session.fill(job.slot, Decline(job.seq, Code.BUSY,
                                                self.retry_after_ms(job.session, now)))
 
-    async def _compute(self, batch: list[Job]) -> None:
-        t0 = time.perf_counter()
+    async def _compute(self, batch: list[Job], pending, t0: float) -> None:
+        """Waits for a batch the pool has been given (``pending``) and answers its frames. The
+        pool's slot is freed as soon as the pool answers, so the next batch computes while
+        this one's replies are encoded and written."""
         try:
-            out = await self.pool.compute(np.stack([j.tensor for j in batch]))
+            try:
+                out = await pending
+            finally:
+                self._free(asyncio.current_task())
         except Exception as exc:  # a pool or engine failure must not kill the server
             log.warning("computing a batch of %d frames failed (%s: %s); declined", len(batch),
                         type(exc).__name__, exc)
@@ -402,13 +408,28 @@ class Scheduler:
                 self.metrics.batch.observe(b)
                 for j in batch:
                     self.metrics.queue_wait.observe(now - j.arrival)
-            task = asyncio.create_task(self._compute(batch))
+            t0 = time.perf_counter()
+            task = asyncio.create_task(self._compute(batch, self._start(batch), t0))
             self.running[task] = now + self.cost.predict(b)
             task.add_done_callback(self._done)
 
+    def _start(self, batch: list[Job]) -> asyncio.Future:
+        """Gives the pool a batch. A local pool starts computing here, before anything else
+        the loop has ready (the replies of the batch before are written meanwhile); a pool
+        whose compute is a coroutine, when its task first runs."""
+        try:
+            pending = self.pool.compute(np.stack([j.tensor for j in batch]))
+        except Exception as exc:  # noqa: BLE001 - answered as a failed batch by _compute
+            pending = asyncio.get_running_loop().create_future()
+            pending.set_exception(exc)
+        return asyncio.ensure_future(pending)
+
+    def _free(self, task: asyncio.Task | None) -> None:
+        if self.running.pop(task, None) is not None:
+            self.wake.set()
+
     def _done(self, task: asyncio.Task) -> None:
-        self.running.pop(task, None)
-        self.wake.set()
+        self._free(task)
         if not task.cancelled() and task.exception() is not None:  # a bug: say so, serve on
             log.error("batch bookkeeping failed", exc_info=task.exception())
 
@@ -429,13 +450,13 @@ class FogServer:
         model.check_split()
         self.model, self.cfg = model, cfg or FogConfig()
         if self.cfg.backend is None:
-            self.cfg.backend = fastest_cpu_backend()
+            self.cfg.backend = "torch" if self.cfg.device != "cpu" else fastest_cpu_backend()
         self.reply_hook = reply_hook
         self._on_event = on_event
         self.metrics = metrics
         self.metrics_port: int | None = None  # set by whoever serves the metrics
         if pool is None:
-            engine = Engine(model, self.cfg.backend, threads=self.cfg.threads)
+            engine = Engine(model, self.cfg.backend, self.cfg.device, self.cfg.threads)
             engine.warm_up()
             pool = LocalPool(engine)
         self.pool = pool
