@@ -137,15 +137,23 @@ def load(args, recorded: str, tmp: str) -> list[dict]:
               f"; load average {os.getloadavg()[0]:.2f}", flush=True)
         for spec, fog_args, backend in pools:
             print(f"pool {spec}: starting the fog", flush=True)
+            device = args.device if backend == "torch" else "cpu"
             with fog_process(args.model, tmp, *fog_args) as fog:
                 for m in [int(e) for e in args.edges.split(",")]:
+                    # rows that may saturate the pool: the engine's rate just before and
+                    # just after (the fog idle), against the machine's drift
+                    near = m * args.fps >= 0.25 * rates[backend]
+                    before = engine_rate(args.model, backend, device=device) if near else None
                     start = start_time(m)
                     window = CpuWindow(start + 0.5, start + args.seconds - 0.5)
                     res = run_edges(ROOT, args.model, recorded, fog.port, m, args.seconds,
                                     args.fps, args.deadline_ms, tmp, start=start)
                     cores = window.cores()
+                    after = engine_rate(args.model, backend, device=device) if near else None
                     row = {"round": rnd, "pool": spec, "backend": backend,
-                           "engine_rate": rates[backend], **summarize(res, args.seconds),
+                           "engine_rate": (before + after) / 2 if near else rates[backend],
+                           "engine_before": before, "engine_after": after,
+                           **summarize(res, args.seconds),
                            **{f"{k}_cores": v for k, v in cores.items()}}
                     rows.append(row)
                     print(table_row(row), flush=True)
@@ -183,43 +191,54 @@ def medians(rows: list[dict]) -> list[dict]:
 
 
 def criteria(rows: list[dict], at_edges: int = 8) -> list[dict]:
-    """Per round and local pool: the saturated rate (the largest edge count) as a share of
-    the engine's rate measured in the same round; per Ray pool of the same backend: its
-    saturated rate as a share of the local pool's, and the p50 it adds at ``at_edges``."""
+    """Per round and pool, its saturated rate: the most frames/s in time over the edge
+    counts. For a local pool, that as a share of the engine's rate measured just before and
+    after that row; for a Ray pool of the same backend, as a share of the local pool's
+    (raw, and with each divided by its own row's engine rate: the machine's drift between
+    the two rows taken out), and the p50 it adds at ``at_edges`` edges."""
     out = []
-    top = max(r["edges"] for r in rows)
 
-    def get(rnd, pool, m):
-        return next((r for r in rows if (r["round"], r["pool"], r["edges"]) == (rnd, pool, m)),
-                    None)
+    def peak(rnd, pool):
+        rs = [r for r in rows if r["round"] == rnd and r["pool"] == pool]
+        return max(rs, key=lambda r: r["goodput"]) if rs else None
+
+    def at(rnd, pool):
+        return next((r for r in rows if (r["round"], r["pool"], r["edges"])
+                     == (rnd, pool, at_edges)), None)
     for rnd in sorted({r["round"] for r in rows}):
-        for loc in [r for r in rows if r["round"] == rnd and r["edges"] == top
-                    and r["pool"].startswith("local")]:
-            out.append({"round": rnd, "pool": loc["pool"], "engine_rate": loc["engine_rate"],
-                        "saturated": loc["goodput"],
+        pools = list(dict.fromkeys(r["pool"] for r in rows if r["round"] == rnd))
+        for lp in [p for p in pools if p.startswith("local")]:
+            loc = peak(rnd, lp)
+            out.append({"round": rnd, "pool": lp, "edges": loc["edges"],
+                        "engine_rate": loc["engine_rate"], "saturated": loc["goodput"],
                         "share_of_engine": loc["goodput"] / loc["engine_rate"]})
-            for ray in [r for r in rows if r["round"] == rnd and r["edges"] == top
-                        and r["pool"].startswith("ray") and r["backend"] == loc["backend"]]:
-                local_m, ray_m = get(rnd, loc["pool"], at_edges), get(rnd, ray["pool"], at_edges)
-                out.append({"round": rnd, "pool": ray["pool"], "vs": loc["pool"],
+            for rp in [p for p in pools if p.startswith("ray")]:
+                ray = peak(rnd, rp)
+                if ray["backend"] != loc["backend"]:
+                    continue
+                lm, rm = at(rnd, lp), at(rnd, rp)
+                out.append({"round": rnd, "pool": rp, "vs": lp, "edges": ray["edges"],
                             "saturated": ray["goodput"],
                             "share_of_local": ray["goodput"] / loc["goodput"],
-                            "added_p50_ms": (ray_m["p50_ms"] - local_m["p50_ms"]
-                                             if local_m and ray_m else None)})
+                            "share_of_local_drift_free": (ray["goodput"] / ray["engine_rate"])
+                            / (loc["goodput"] / loc["engine_rate"]),
+                            "added_p50_ms": rm["p50_ms"] - lm["p50_ms"] if lm and rm else None})
     return out
 
 
 def print_criteria(crit: list[dict], at_edges: int = 8) -> None:
-    print("\ncriteria per round (saturated = the largest edge count):")
+    print("\ncriteria per round (saturated: the most frames/s in time over the edge counts):")
     for c in crit:
         if "share_of_engine" in c:
-            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s = "
-                  f"{100 * c['share_of_engine']:.1f} % of the engine's {c['engine_rate']:.1f}")
+            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s at "
+                  f"{c['edges']} edges = {100 * c['share_of_engine']:.1f} % of the engine's "
+                  f"{c['engine_rate']:.1f}")
         else:
             added = "-" if c["added_p50_ms"] is None else f"{c['added_p50_ms']:+.1f} ms"
-            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s = "
-                  f"{100 * c['share_of_local']:.1f} % of {c['vs']}; p50 at {at_edges} edges "
-                  f"{added}")
+            print(f"  round {c['round'] + 1} {c['pool']}: {c['saturated']:.1f} frames/s at "
+                  f"{c['edges']} edges = {100 * c['share_of_local']:.1f} % of {c['vs']} "
+                  f"({100 * c['share_of_local_drift_free']:.1f} % drift-free); p50 at "
+                  f"{at_edges} edges {added}")
     for pool in dict.fromkeys(c["pool"] for c in crit):
         cs = [c for c in crit if c["pool"] == pool]
         if "share_of_engine" in cs[0]:
@@ -228,8 +247,10 @@ def print_criteria(crit: list[dict], at_edges: int = 8) -> None:
         else:
             added = [c["added_p50_ms"] for c in cs if c["added_p50_ms"] is not None]
             print(f"  median {pool}: {100 * np.median([c['share_of_local'] for c in cs]):.1f} "
-                  f"% of {cs[0]['vs']}" + (f"; adds {np.median(added):+.1f} ms p50 at "
-                                           f"{at_edges} edges" if added else ""))
+                  f"% of {cs[0]['vs']} ("
+                  f"{100 * np.median([c['share_of_local_drift_free'] for c in cs]):.1f} % "
+                  f"drift-free)" + (f"; adds {np.median(added):+.1f} ms p50 at {at_edges} "
+                                    f"edges" if added else ""))
 
 
 def plot(rows: list[dict], path: str, deadline_ms: float) -> None:
