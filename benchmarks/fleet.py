@@ -253,9 +253,20 @@ def print_criteria(crit: list[dict], at_edges: int = 8) -> None:
                                     f"edges" if added else ""))
 
 
-def plot(rows: list[dict], path: str, deadline_ms: float) -> None:
+def engine_rates(rows: list[dict]) -> dict:
+    """Per backend: the median, least and most of every engine rate this run measured."""
+    out = {}
+    for be in dict.fromkeys(r["backend"] for r in rows):
+        v = [x for r in rows if r["backend"] == be
+             for x in (r.get("engine_before"), r.get("engine_after"), r["engine_rate"])
+             if x is not None]
+        out[be] = (float(np.median(v)), min(v), max(v))
+    return out
+
+
+def plot(rows: list[dict], path: str, deadline_ms: float, rates: dict) -> None:
     """Throughput and p95 latency against the number of edges (the median rows), with the
-    engine's rate of each backend (its median over the rounds)."""
+    engine's rate of each backend (``rates``: median, least, most measured)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -271,11 +282,12 @@ def plot(rows: list[dict], path: str, deadline_ms: float) -> None:
     fps = rows[0]["offered"] / rows[0]["edges"]
     a.plot(m_all, [fps * x for x in m_all], "k:", lw=1, label=f"offered: {fps:.0f} frames/s "
                                                             f"per edge")
-    rates = {r["backend"]: r["engine_rate"] for r in rows}
-    a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows), *rates.values()))
-    for (backend, rate), ls in zip(rates.items(), ("--", "-.", ":"), strict=False):
+    a.set_ylim(0, 1.15 * max(max(r["goodput"] for r in rows),
+                             *(v[0] for v in rates.values())))
+    for (backend, (rate, lo, hi)), ls in zip(rates.items(), ("--", "-.", ":"), strict=False):
         a.axhline(rate, color="gray", ls=ls, lw=1,
-                  label=f"{backend} engine, batch 16: {rate:.0f}/s")
+                  label=f"{backend} engine alone, batch 16: {rate:.0f}/s "
+                        f"(measured {lo:.0f}-{hi:.0f})")
     b.axhline(deadline_ms, color="tab:red", ls="--", lw=1, label="edge deadline")
     for ax, title, ylabel in ((a, "frames answered in time", "frames/s"),
                               (b, "p95 reply latency", "ms")):
@@ -460,7 +472,7 @@ def main() -> None:
             result = {"fps": args.fps, "seconds": args.seconds, "rounds": args.rounds,
                       "rows": rows, "medians": med, "criteria": crit}
             if args.plot:
-                plot(med, args.plot, args.deadline_ms)
+                plot(med, args.plot, args.deadline_ms, engine_rates(rows))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)

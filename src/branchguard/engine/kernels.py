@@ -10,7 +10,8 @@ where it provably holds the exact integer (spec section 9, engine/fast.py):
   worst case), so each is exactly representable and the result is exact; the integer path
   (``use_float`` False) does the int64 arithmetic of the reference instead.
 Arrays are C-contiguous unless a parameter says otherwise; per-channel constants are flat
-(C,) arrays indexed by the NHWC channel.
+(C,) arrays indexed by the NHWC channel. The kernels release the GIL (``nogil``), so a fog's
+event loop keeps serving its connections while its compute thread runs one.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(cache=True, boundscheck=False, inline="always")
+@njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _requant_float(acc, mf, cf, lo, hi, out):
     """out[k] = clamp(floor(acc[k] * mf[k] + cf[k]), lo, hi) over one contiguous row."""
     for k in range(acc.shape[0]):
@@ -29,7 +30,7 @@ def _requant_float(acc, mf, cf, lo, hi, out):
         out[k] = np.int8(np.int32(v))
 
 
-@njit(cache=True, boundscheck=False, inline="always")
+@njit(cache=True, nogil=True, boundscheck=False, inline="always")
 def _requant_int(acc, bias, m, r, s, lo, hi, out):
     """out[k] = clamp(((acc[k] + bias[k]) * m[k] + r[k]) >> s[k], lo, hi): the reference."""
     for k in range(acc.shape[0]):
@@ -39,7 +40,7 @@ def _requant_int(acc, bias, m, r, s, lo, hi, out):
         out[k] = np.int8(q)
 
 
-@njit(cache=True, boundscheck=False, parallel=True)
+@njit(cache=True, nogil=True, boundscheck=False, parallel=True)
 def requant_groups_float(acc, mf, cf, lo, hi, out):
     """acc int32 (G, P, N) -> out int8 (P, G*N): group g's N channels land at g*N."""
     groups, rows, n = acc.shape
@@ -50,7 +51,7 @@ def requant_groups_float(acc, mf, cf, lo, hi, out):
             _requant_float(acc[g, p], mf[sl], cf[sl], flo, fhi, out[p, sl])
 
 
-@njit(cache=True, boundscheck=False, parallel=True)
+@njit(cache=True, nogil=True, boundscheck=False, parallel=True)
 def requant_groups_int(acc, bias, m, r, s, lo, hi, out):
     groups, rows, n = acc.shape
     for p in prange(rows):
@@ -67,7 +68,7 @@ def requant_groups(acc, use_float, mf, cf, bias, m, r, s, lo, hi, out):
         requant_groups_int(acc, bias, m, r, s, lo, hi, out)
 
 
-@njit(cache=True, boundscheck=False)
+@njit(cache=True, nogil=True, boundscheck=False)
 def _depthwise_acc(x, w, stride, pad, b, i, j, acc):
     """acc (C,) float32 = the k x k window of image b at output (i, j), zero padding."""
     h, wd, c_n = x.shape[1], x.shape[2], x.shape[3]
@@ -85,7 +86,7 @@ def _depthwise_acc(x, w, stride, pad, b, i, j, acc):
                 acc[c] += wr[c] * np.float32(xr[c])
 
 
-@njit(cache=True, boundscheck=False, parallel=True)
+@njit(cache=True, nogil=True, boundscheck=False, parallel=True)
 def depthwise_float(x, w, stride, pad, mf, cf, lo, hi, out):
     """x int8 (B, H, W, C), w float32 (kh, kw, C) -> out int8 (B, Ho, Wo, C)."""
     flo, fhi = np.float64(lo), np.float64(hi)
@@ -98,7 +99,7 @@ def depthwise_float(x, w, stride, pad, mf, cf, lo, hi, out):
             _requant_float(acc, mf, cf, flo, fhi, out[b, i, j])
 
 
-@njit(cache=True, boundscheck=False, parallel=True)
+@njit(cache=True, nogil=True, boundscheck=False, parallel=True)
 def depthwise_int(x, w, stride, pad, bias, m, r, s, lo, hi, out):
     ho = out.shape[1]
     for row in prange(x.shape[0] * ho):
@@ -116,7 +117,7 @@ def depthwise(x, w, stride, pad, use_float, mf, cf, bias, m, r, s, lo, hi, out):
         depthwise_int(x, w, stride, pad, bias, m, r, s, lo, hi, out)
 
 
-@njit(cache=True, boundscheck=False, parallel=True)
+@njit(cache=True, nogil=True, boundscheck=False, parallel=True)
 def residual(x, y, mx, mb, r, scale, out):
     """clamp(floor((x*Mx + y*Mb + 2^(S-1)) * 2^-S), -128, 127) on (P, C); sums < 2^40."""
     rows, c_n = x.shape

@@ -172,7 +172,7 @@ class RayPool:
         """The handle the gateway's frames go through: its router runs on the gateway's own
         event loop (no hop to Serve's router thread and back), and it talks to the replicas
         over Serve's direct gRPC transport (``_by_reference=False``) instead of Ray actor
-        calls. Measured here: 2.5 ms less per one-frame call at 8 edges (docs/fleet.md)."""
+        calls. Measured here: about 2 ms less per one-frame call at 8 edges (docs/fleet.md)."""
         if self._fast is None:
             from ray.serve.handle import DeploymentHandle
 
