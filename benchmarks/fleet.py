@@ -25,6 +25,7 @@ pool's of the same backend, and the p50 latency Ray adds at 8 edges.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import sys
@@ -66,9 +67,9 @@ def cpu_seconds() -> dict:
     return out
 
 
-def engine_rate(model: str, backend: str, batch: int = 16, device: str = "cpu") -> float:
-    """Frames/s of all branches at ``batch`` on the engine, one thread (the local pool's
-    ceiling)."""
+@functools.cache
+def _engine(model: str, backend: str, device: str, batch: int):
+    """One warmed engine and a batch of input per configuration, for every rate measured."""
     from branchguard.engine import Engine, load_model
 
     qm = load_model(model)
@@ -76,6 +77,13 @@ def engine_rate(model: str, backend: str, batch: int = 16, device: str = "cpu") 
     x = np.zeros((batch, *qm.trunk.out_shape), np.int8)
     for _ in range(3):
         e.branches(x)
+    return e, x
+
+
+def engine_rate(model: str, backend: str, batch: int = 16, device: str = "cpu") -> float:
+    """Frames/s of all branches at ``batch`` on the engine, one thread (the local pool's
+    ceiling)."""
+    e, x = _engine(model, backend, device, batch)
     ts = []
     for _ in range(15):
         t0 = time.perf_counter()
@@ -84,18 +92,19 @@ def engine_rate(model: str, backend: str, batch: int = 16, device: str = "cpu") 
     return batch / float(np.median(ts))
 
 
-def parse_pool(spec: str, backend: str, device: str = "cpu") -> tuple[list[str], str]:
+def parse_pool(spec: str, backend: str, device: str = "cpu") -> tuple[list[str], str, str]:
     """``local``, ``ray:R``, either with ``/BACKEND`` (default ``backend``): the fog's pool
-    arguments and its engine backend; torch pools compute on ``device``."""
+    arguments, its engine backend and device (``device`` for torch pools, else the CPU)."""
     pool, _, be = spec.partition("/")
     be = be or backend
-    dev = ["--device", device] if be == "torch" and device != "cpu" else []
+    dev = device if be == "torch" else "cpu"
+    fog = ["--backend", be, "--device", dev]
     if pool == "local":
-        return ["--pool", "local", "--backend", be, *dev], be
+        return ["--pool", "local", *fog], be, dev
     kind, _, replicas = pool.partition(":")
     if kind != "ray" or not replicas.isdigit():
         raise SystemExit(f"--pools: {spec!r} is not local, ray:R, local/BACKEND or ray:R/BACKEND")
-    return ["--pool", "ray", "--replicas", replicas, "--backend", be, *dev], be
+    return ["--pool", "ray", "--replicas", replicas, *fog], be, dev
 
 
 class CpuWindow:
@@ -130,14 +139,13 @@ def load(args, recorded: str, tmp: str) -> list[dict]:
     for rnd in range(args.rounds):
         pools = [(spec, *parse_pool(spec, args.backend, args.device))
                  for spec in args.pools.split(",")]
-        rates = {be: engine_rate(args.model, be, device=args.device if be == "torch" else "cpu")
-                 for be in dict.fromkeys(p[2] for p in pools)}
+        rates = {be: engine_rate(args.model, be, device=dev)
+                 for be, dev in dict.fromkeys(p[2:] for p in pools)}
         print(f"round {rnd + 1}/{args.rounds}: engine, all branches, batch 16, 1 thread: " +
               ", ".join(f"{be} {r:.1f} frames/s" for be, r in rates.items()) +
               f"; load average {os.getloadavg()[0]:.2f}", flush=True)
-        for spec, fog_args, backend in pools:
+        for spec, fog_args, backend, device in pools:
             print(f"pool {spec}: starting the fog", flush=True)
-            device = args.device if backend == "torch" else "cpu"
             with fog_process(args.model, tmp, *fog_args) as fog:
                 for m in [int(e) for e in args.edges.split(",")]:
                     # rows that may saturate the pool: the engine's rate just before and

@@ -152,7 +152,7 @@ class RayPool:
             raise BranchguardError(f"the Ray Serve app {self.app} serves {served[:16]}..., not "
                                    f"{fingerprint[:16]}...")
         self._ids = itertools.count(1)
-        self._fast = None  # the data-path handle, made on the gateway's loop (see compute)
+        self._fast = None  # the frames' handle, made on the gateway's loop: _data_handle
         log.info("Ray Serve pool %s: %d replica(s)%s", self.app, replicas,
                  "" if self._own_app else " (shared, already running)")
 
