@@ -34,9 +34,10 @@ try:
     from branchguard.engine import native
 
     if native.available():  # needs a C compiler
-        # the AVX512-VNNI path (where the CPU has it), the portable C path, and two threads
-        # (a batch split between them, or one op shared by both)
-        BACKENDS += ["native", "native-portable", "native-2threads"]
+        # every instruction-set path this CPU runs (the others are checked where they run:
+        # tests/engine/test_isa.py says which are skipped), and two threads (a batch split
+        # between them, or one op shared by both)
+        BACKENDS += [f"native-{isa}" for isa in native.supported_isas()] + ["native-2threads"]
 except ImportError:
     pass
 
@@ -45,14 +46,14 @@ def run_backend(backend: str, ops, x):
     plan = prepare(Stage(tuple(ops), x.shape[1:], ()))
     if not backend.startswith("native-"):
         return stage_runner(plan, backend)(x)
-    from branchguard.engine.native import set_simd
+    from branchguard.engine.native import set_isa
 
-    portable = backend == "native-portable"
-    set_simd(not portable)
+    two = backend == "native-2threads"
+    set_isa(None if two else backend[len("native-"):])
     try:
-        return stage_runner(plan, "native", threads=1 if portable else 2)(x)
+        return stage_runner(plan, "native", threads=2 if two else 1)(x)
     finally:
-        set_simd(True)
+        set_isa(None)
 
 
 def rand_requant(rng, c, lo=None, hi=2**31):

@@ -85,21 +85,21 @@ def _fast_outputs(int_model, batch):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("batch", [1, 3, 8])
-def test_native_two_threads_and_portable_path_equal_fast(int_model, batch):
-    """Two threads (batch 1 shares each op, 3 and 8 are split between the threads) and the
-    portable C path (what a CPU without AVX512-VNNI runs) give the fast backend's bytes."""
+def test_native_two_threads_and_every_path_equal_fast(int_model, batch):
+    """Two threads (batch 1 shares each op, 3 and 8 are split between the threads) on every
+    instruction-set path this CPU runs, portable C included, give the fast backend's bytes."""
     native = _native_or_skip()
     fast, two = Engine(int_model, "fast"), Engine(int_model, "native", threads=2)
     images = frames(4 * batch, 300 + batch)
     try:
-        for simd in (True, False):
-            native.set_simd(simd)
+        for isa in native.supported_isas():
+            native.set_isa(isa)
             for s in range(0, len(images), batch):
                 x = images[s:s + batch]
                 for a, b in zip(stages(fast, x), stages(two, x), strict=True):
-                    assert np.array_equal(a, b), f"simd={simd}"
+                    assert np.array_equal(a, b), f"path {isa}"
     finally:
-        native.set_simd(True)
+        native.set_isa(None)
 
 
 def test_native_without_a_compiler_is_a_clear_error(int_model, monkeypatch, tmp_path):

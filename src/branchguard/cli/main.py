@@ -12,6 +12,7 @@ from branchguard import __version__
 from branchguard.cli import attack as attack_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
+from branchguard.cli import engine as engine_cli
 from branchguard.cli import export as export_cli
 from branchguard.cli import fly as fly_cli
 from branchguard.cli import models as models_cli
@@ -44,6 +45,8 @@ app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")
 app.command("quantize")(quantize_cli.quantize_command)
 app.add_typer(export_cli.app, name="export", help="Export a model for the drone (C99).")
+app.add_typer(engine_cli.app, name="engine",
+              help="The CPU paths and backends this machine runs, and the default's choice.")
 models_cli.app.command("inspect")(quantize_cli.inspect_command)
 
 # soft_wrap: an error is one line whatever the terminal (or pipe) width

@@ -15,18 +15,15 @@ from branchguard.errors import BranchguardError
 BACKENDS = ("reference", "fast", "torch", "int8", "native")
 
 
-def fastest_cpu_backend() -> str:
-    """``native`` where a C compiler builds it, else ``int8`` where torch and numba are
-    installed, else ``fast``: the same bits, less time (docs/benchmarks.md)."""
-    import importlib.util
+def fastest_cpu_backend(model: IntegerModel | None = None, threads: int = 1) -> str:
+    """The exact CPU backend that computes ``model`` fastest here, measured once per CPU,
+    build, thread count and model and then cached (engine/choose.py); without a model, the
+    first installed of native, int8, torch, fast. The same bits either way."""
+    from branchguard.engine import choose
 
-    from branchguard.engine import native
-
-    if native.available():
-        return "native"
-    if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
-        return "int8"
-    return "fast"
+    if model is None:
+        return choose.installed()[0]
+    return choose.choose(model, threads).backend
 
 
 @dataclass(eq=False)

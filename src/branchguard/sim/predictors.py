@@ -78,7 +78,7 @@ class Frontnet:
         self.model = load_model(model_path)
         if self.model.fallback is None:
             raise BranchguardError(f"{model_path}: the model file has no fallback (Frontnet)")
-        self.engine = Engine(self.model, fastest_cpu_backend(), threads=1)
+        self.engine = Engine(self.model, fastest_cpu_backend(self.model), threads=1)
         self.engine.warm_up()
         self.timing = timing
         self.onboard_s = frontnet_seconds(self.model, device)
@@ -168,7 +168,7 @@ class SplitMbv2:
         cfg = EdgeConfig(port=port, verify=o.verify, deadline_ms=o.deadline_ms,
                          on_alarm=o.on_alarm, recovery_frames=o.recovery_frames,
                          key=load_key(o.key_file) if o.key_file else None,
-                         backend=_edge_backend(), name="flight")
+                         backend=_edge_backend(self.model), name="flight")
         self.edge = EdgeRuntime(self.model, cfg, on_problem=self.problems.append)
 
     def set_attack(self, on: bool) -> None:
@@ -212,10 +212,10 @@ class SplitMbv2:
                 server.stop()
 
 
-def _edge_backend() -> str:
+def _edge_backend(model) -> str:
     from branchguard.engine import fastest_cpu_backend
 
-    return fastest_cpu_backend()
+    return fastest_cpu_backend(model)
 
 
 def make_predictor(name: str, model_path: str, seed: int, timing: str,

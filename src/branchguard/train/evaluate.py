@@ -23,7 +23,8 @@ def predict_any(model_path: str, ds: PoseDataset, part: str = "split",
     if model_path.endswith(".bgm"):
         from branchguard.engine import Engine, fastest_cpu_backend, load_model
 
-        engine = Engine(load_model(model_path), fastest_cpu_backend())
+        qm = load_model(model_path)
+        engine = Engine(qm, fastest_cpu_backend(qm))
         out = []
         for s in range(0, len(ds), batch):
             x = ds.images[s:s + batch]

@@ -1,10 +1,16 @@
 """``native`` backend (CPU): a whole stage in one C call, NHWC, integer only.
 
 ``bg_native.c`` (beside this file) runs every op of a prepared stage (engine/prepare.py) in
-one call: convolutions as unsigned x signed int8 dot products (AVX512-VNNI's VPDPBUSD where
-the CPU has it, portable C elsewhere) with the requantization fused after each block of
-outputs, depthwise convolutions, the residual add, pools and the linear layers, all in the
-reference's own int64 arithmetic; docs/integer-spec.md section 9.4 proves the rewritings.
+one call: convolutions as int8 dot products with the requantization fused after each block
+of outputs, depthwise convolutions, the residual add, pools and the linear layers, all in
+the reference's own int64 arithmetic; docs/integer-spec.md section 9 proves the rewritings.
+
+One source holds a path per instruction set, chosen at run time by what the CPU has
+(``ISAS``, fastest first: AVX512-VNNI, AVX-512BW, AVX-VNNI, AVX2 on x86-64; NEON with the
+dot-product extension, then plain NEON, on ARM64; portable C anywhere), the same bits on
+each. ``BRANCHGUARD_NATIVE_ISA=vnni|avx512bw|avxvnni|avx2|neon|neon-nodot|portable`` forces
+one (an unsupported one is an error that names what the CPU has); ``set_isa`` does the same
+in a running process, and ``isa()`` names the path in use.
 Samples run one after another through the whole stage, so that one sample's activations
 stay in the caches. Threads are OpenMP, exactly ``threads``: a batch of at least
 ``threads`` samples is split between them (each runs its samples, no barriers), a smaller
@@ -40,7 +46,17 @@ from branchguard.engine.prepare import (
 from branchguard.errors import BranchguardError
 
 SOURCE = Path(__file__).with_name("bg_native.c")
+INCLUDES = ("bg_x512.inc", "bg_x256.inc", "bg_neon.inc")
+# path names, in bg_native.c's numbering (ISA_PORTABLE = 0 ...)
+ISA_IDS = {"portable": 0, "avx2": 1, "avx512bw": 2, "avxvnni": 3, "vnni": 4, "neon-nodot": 5,
+           "neon": 6}
+ISA_NAMES = {v: k for k, v in ISA_IDS.items()}
+# what each path needs, for messages
+ISA_NEEDS = {"vnni": "AVX512-VNNI", "avx512bw": "AVX-512 F/BW/DQ/VL", "avxvnni": "AVX-VNNI",
+             "avx2": "AVX2 and FMA", "neon": "ARM64 with the dot-product extension",
+             "neon-nodot": "ARM64", "portable": "a C compiler"}
 OP_GEMM, OP_DEPTHWISE, OP_RESIDUAL, OP_MAXPOOL, OP_GAP, OP_FLATTEN = 1, 2, 3, 4, 5, 6
+SPINCOUNT = 3000  # GOMP_SPINCOUNT unless the user sets it or OMP_WAIT_POLICY (library())
 SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 past a row
 
 
@@ -48,12 +64,17 @@ class _Op(ctypes.Structure):
     _fields_ = [(n, ctypes.c_int32) for n in (
         "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
         "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "kw4",
-        "rq32")] + \
+        "nonneg", "rq32")] + \
         [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
-                                        "rnd2", "shift2", "mx", "mb")]
+                                        "rnd2", "shift2", "mx", "mb", "wp16", "bias_v")]
 
 
 _LIB = {}
+
+
+class IsaError(BranchguardError):
+    """A forced path (BRANCHGUARD_NATIVE_ISA) that is unknown or that this CPU cannot run:
+    the user asked for it, so it is said, never silently replaced by another backend."""
 
 
 def _cache_dir() -> Path:
@@ -74,7 +95,7 @@ def library() -> ctypes.CDLL:
         raise BranchguardError(f"the native backend needs a C compiler ({cc!r} not found); "
                                "install gcc or use the int8 or fast backend")
     flags = ["-O3", "-std=gnu11", "-fopenmp", "-fPIC", "-shared"]
-    src = SOURCE.read_bytes()
+    src = SOURCE.read_bytes() + b"".join(SOURCE.with_name(n).read_bytes() for n in INCLUDES)
     tag = hashlib.sha256(src + " ".join([cc, *flags]).encode()).hexdigest()[:16]
     so = _cache_dir() / f"bg_native-{tag}.so"
     if not so.exists():
@@ -85,9 +106,18 @@ def library() -> ctypes.CDLL:
             raise BranchguardError(f"the native backend did not compile with {cc}: "
                                    f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
         os.replace(tmp, so)  # atomic: a concurrent build leaves one complete file
+    if "OMP_WAIT_POLICY" not in os.environ:
+        # libgomp reads this when it loads (with this library, below): a thread that waits at
+        # a barrier spins this many rounds, then sleeps. Its default (300,000) spins for
+        # milliseconds, so a waiting thread steals the core that its partner, preempted by
+        # another process, needs: 13x slower at two threads beside a CPU burner, measured;
+        # 3,000 costs little when idle (docs/benchmarks.md, "Every CPU")
+        os.environ.setdefault("GOMP_SPINCOUNT", str(SPINCOUNT))
     lib = ctypes.CDLL(str(so))
-    lib.bg_native_init.restype = ctypes.c_int
-    lib.bg_native_init.argtypes = [ctypes.c_int]
+    for f in ("bg_native_init", "bg_native_supported"):
+        getattr(lib, f).restype = ctypes.c_int
+        getattr(lib, f).argtypes = [ctypes.c_int]
+    lib.bg_native_isa.restype = ctypes.c_int
     lib.bg_native_kmax.restype = ctypes.c_int
     lib.bg_native_cmax.restype = ctypes.c_int
     lib.bg_native_run.restype = None
@@ -99,22 +129,55 @@ def library() -> ctypes.CDLL:
         ctypes.POINTER(_Op), ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_long,
         ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
         ctypes.c_int, ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
-    simd = os.environ.get("BRANCHGUARD_NATIVE_SIMD", "1") != "0"
-    lib.bg_native_init(int(simd))
+    want = os.environ.get("BRANCHGUARD_NATIVE_ISA", "").strip().lower() or None
+    if os.environ.get("BRANCHGUARD_NATIVE_SIMD") == "0" and want is None:
+        want = "portable"  # the older switch
+    _select(lib, want, "BRANCHGUARD_NATIVE_ISA=")
     _LIB["lib"] = lib
     return lib
 
 
+def _select(lib, name: str | None, where: str = "") -> str:
+    if name is not None and name not in ISA_IDS:
+        raise IsaError(f"{where}{name}: not a native path (one of {', '.join(ISA_IDS)})")
+    got = lib.bg_native_init(-1 if name is None else ISA_IDS[name])
+    if got < 0:
+        have = [n for n, i in ISA_IDS.items() if lib.bg_native_supported(i)]
+        raise IsaError(f"{where}{name}: this CPU lacks {ISA_NEEDS[name]} (it runs: "
+                       f"{', '.join(have)})")
+    return ISA_NAMES[got]
+
+
+def set_isa(name: str | None) -> str:
+    """Run every stage of this process on path ``name`` (None: the best this CPU has);
+    returns the path now in use. Tests run each path the machine has."""
+    return _select(library(), name)
+
+
+def isa() -> str:
+    """The path in use: one of ``ISA_IDS``."""
+    return ISA_NAMES[library().bg_native_isa()]
+
+
+def supported_isas() -> list[str]:
+    """The paths this CPU runs, fastest first."""
+    lib = library()
+    order = ("vnni", "avx512bw", "avxvnni", "avx2", "neon", "neon-nodot", "portable")
+    return [n for n in order if lib.bg_native_supported(ISA_IDS[n])]
+
+
 def set_simd(allowed: bool) -> bool:
-    """Allow or forbid the AVX512-VNNI path for every stage of this process (tests run both
-    paths on one machine); returns whether it now runs."""
-    return bool(library().bg_native_init(int(allowed)))
+    """The best path (True) or the portable one (False); returns whether a SIMD path runs."""
+    return set_isa(None if allowed else "portable") != "portable"
 
 
 def available() -> bool:
+    """Whether the backend builds and loads here; a bad BRANCHGUARD_NATIVE_ISA is raised."""
     try:
         library()
         return True
+    except IsaError:
+        raise
     except (BranchguardError, OSError):
         return False
 
@@ -153,6 +216,7 @@ class NativeStage:
         self.elems = [int(np.prod(plan.in_shape))]
         self.nbuf = 1
         self.pinned = set()  # buffers holding a residual's input while its body runs
+        self.lo = None  # lower clamp of the tensor the next op reads (None: -128 or unknown)
         cur = self._emit_all(plan.ops, 0)
         self.out_buf = cur
         self.table = (_Op * max(1, len(self.ops)))(*self.ops)
@@ -219,9 +283,13 @@ class NativeStage:
         packed = np.zeros((groups, nblk * 16, kpad), np.int8)
         packed[:, :nc, :kc] = w
         packed = packed.reshape(groups, nblk, 16, kpad // 4, 4).transpose(0, 1, 3, 2, 4)
+        # the AVX2 / AVX-512BW kernels take steps of 2 K as int16: [g][nblk][kpad/2][16][2]
+        wide = packed.reshape(groups, nblk, kpad // 4, 16, 2, 2).transpose(0, 1, 2, 4, 3, 5)
         folded = bias.astype(np.int64) - 128 * weight.reshape(cout, -1).astype(np.int64).sum(1)
         op.wp = self._arr(packed, np.int8)
+        op.wp16 = self._arr(wide.astype(np.int16), np.int16)
         op.bias = self._arr(_padded(_wrap32(folded), cout, np.int32), np.int32)
+        op.bias_v = self._arr(_padded(bias.astype(np.int32), cout, np.int32), np.int32)
         op.groups, op.kc, op.kpad, op.nc, op.nblk = groups, kc, kpad, nc, nblk
 
     def _emit(self, p, cur: int) -> int:
@@ -234,6 +302,7 @@ class NativeStage:
             self.pinned.add(cur)
             f = self._emit_all(p.body, cur)
             self.pinned.discard(cur)
+            self.lo = None  # section 5 clamps to -128..127
             c = p.in_shape[0]
             op = _Op(kind=OP_RESIDUAL, src=f, dst=f, aux=cur, h=p.in_shape[1], w=p.in_shape[2],
                      cout=c)
@@ -245,6 +314,8 @@ class NativeStage:
             return f
         op = _Op()
         where = f"native {type(p).__name__}"
+        # a GEMM reading the output of a clamp with lo >= 0 may use VPMADDUBSW (bg_x512.inc)
+        op.nonneg = int(self.lo is not None and self.lo >= 0)
         if isinstance(p, ConvPlan):
             c, o = p.op, p.out_shape
             op.h, op.w, op.cin = p.in_shape[1], p.in_shape[2], p.in_shape[0]
@@ -258,7 +329,8 @@ class NativeStage:
                                            "more than 64 taps")
                 op.kind, op.groups = OP_DEPTHWISE, c.groups
                 wd = c.weight[:, 0].reshape(o[0], -1).astype(np.int64)
-                op.wd = self._arr(wd.T, np.int32)
+                # [taps][C], + 16 so that a vector read past the last channel stays inside
+                op.wd = self._arr(_padded(wd.T.reshape(-1), wd.size, np.int32), np.int32)
                 # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
                 op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
                                             np.int32), np.int32)
@@ -287,6 +359,11 @@ class NativeStage:
             self._requant(op, p.requant, p.in_shape[0])
         else:
             raise BranchguardError(f"no native kernel for {type(p).__name__}")
+        if isinstance(p, GapPlan):
+            self.lo = None  # section 6 clamps to -128..127
+        elif isinstance(p, (ConvPlan, LinearPlan)):
+            self.lo = p.requant.lo if p.requant is not None else None
+        # max pooling keeps its input's range: self.lo stands
         return self._push(op, p, cur)
 
     def _push(self, op: _Op, p, cur: int) -> int:
@@ -328,6 +405,25 @@ class NativeStage:
         images = np.ascontiguousarray(images, np.uint8)
         return self._run(images.shape[0], lambda out: np.copyto(out, images.reshape(-1)))
 
+    def biased_input(self, x: np.ndarray) -> np.ndarray:
+        """What the C call reads for ``x`` (NCHW int8, or (B, F)): biased NHWC bytes."""
+        nhwc = x.transpose(0, 2, 3, 1) if x.ndim == 4 else x
+        return np.bitwise_xor(np.ascontiguousarray(nhwc).view(np.uint8), 0x80).reshape(-1)
+
+    def decode_output(self, u: np.ndarray, batch: int) -> np.ndarray:
+        """The C call's output (biased NHWC bytes, or int32) as every backend returns it."""
+        shape = self.plan.out_shape
+        if self.out32:
+            return np.asarray(u).view(np.int32)[:batch * shape[0]].reshape(batch, shape[0]).copy()
+        out = np.empty((batch, *shape), np.int8)
+        u = np.asarray(u, np.uint8)[:batch * int(np.prod(shape))]
+        if len(shape) == 3:
+            u = u.reshape(batch, shape[1], shape[2], shape[0]).transpose(0, 3, 1, 2)
+        else:
+            u = u.reshape(batch, *shape)
+        np.bitwise_xor(u, 0x80, out=out.view(np.uint8))
+        return out
+
     def _run(self, batch: int, fill) -> np.ndarray:
         self._grow(batch)
         t = self.threads
@@ -345,12 +441,4 @@ class NativeStage:
                 self.y_out.ctypes.data, per, self.out_buf, self.all_ptrs, self.nbuf,
                 self.acc.ctypes.data if self.out32 else None, shape[0], t)
             u = self.y_out[:batch * per]
-        if self.out32:
-            return self.acc[:batch * shape[0]].reshape(batch, shape[0]).copy()
-        out = np.empty((batch, *shape), np.int8)
-        if len(shape) == 3:
-            u = u.reshape(batch, shape[1], shape[2], shape[0]).transpose(0, 3, 1, 2)
-        else:
-            u = u.reshape(batch, *shape)
-        np.bitwise_xor(u, 0x80, out=out.view(np.uint8))
-        return out
+        return self.decode_output(self.acc if self.out32 else u, batch)

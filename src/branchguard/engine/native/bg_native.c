@@ -1,20 +1,24 @@
 /* branchguard "native" backend: a whole stage in one call, NHWC, bit for bit the spec.
  *
- * docs/integer-spec.md sections 1-7 define the arithmetic; section 9.4 proves the two
- * rewritings this file uses:
+ * docs/integer-spec.md sections 1-7 define the arithmetic; section 9 proves the rewritings
+ * this file uses:
  *   - activations are kept biased, u = v + 128 (uint8), so that a convolution is the
- *     unsigned x signed dot product sum(w * u) that AVX512-VNNI's VPDPBUSD computes, and
+ *     unsigned x signed dot product sum(w * u) that VPDPBUSD computes, and
  *     sum(w * v) = sum(w * u) - 128 * sum(w): the second term is folded into the bias
- *     (the caller packs it; padding taps then hold u = 128, i.e. v = 0);
- *   - int32 accumulation wraps (two's complement, VPDPBUSD and the portable path alike, the
- *     latter through uint32); the true sum + bias is below 2^31 (section 4), so the
- *     wrapped result equals it whatever the order and the intermediate overflows.
+ *     (the caller packs it; padding taps then hold u = 128, i.e. v = 0); the ARM kernels
+ *     multiply v = u - 128 itself and add the layer's own bias;
+ *   - int32 accumulation wraps (two's complement, every path alike, the portable one
+ *     through uint32); the true sum + bias is below 2^31 (section 4), so the wrapped result
+ *     equals it whatever the order and the intermediate overflows.
  * Requantization is the reference's int64 arithmetic, ((acc) * M + 2^(S-1)) >> S with an
  * arithmetic (flooring) shift, clamped; no floating point anywhere.
  *
- * Two code paths: AVX512 (F, BW, DQ, VL, VNNI), chosen at run time where the CPU has it,
- * and portable C99 for any other CPU; both give the same bits (tests force each). Threads:
- * OpenMP, exactly the count the caller passes; 1 means no parallel region at all.
+ * One source, several instruction sets, chosen at run time (bg_native_init): AVX512-VNNI,
+ * AVX-VNNI, AVX-512BW and AVX2 on x86-64 (bg_x512.inc, bg_x256.inc, each included twice
+ * with its own target attribute), NEON with and without the dot-product extension on
+ * AArch64 (bg_neon.inc), and portable C99 for any CPU. Every path gives the same bits
+ * (tests force each one the CPU has). Threads: OpenMP, exactly the count the caller
+ * passes; 1 means no parallel region at all.
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -25,6 +29,14 @@
 #if defined(__x86_64__)
 #include <immintrin.h>
 #define BG_X86 1
+#endif
+#if defined(__aarch64__)
+#include <arm_neon.h>
+#include <sys/auxv.h>
+#define BG_ARM 1
+#ifndef HWCAP_ASIMDDP
+#define HWCAP_ASIMDDP (1 << 20)
+#endif
 #endif
 
 enum { OP_GEMM = 1, OP_DEPTHWISE = 2, OP_RESIDUAL = 3, OP_MAXPOOL = 4, OP_GAP = 5,
@@ -41,6 +53,8 @@ typedef struct {
     int32_t lo, hi, out32;            /* clamp; out32: the final linear layer, int32 out */
     int32_t kw4;                      /* > 0: one input channel, K laid out (kh, kw4) with kw
                                        * padded to kw4 (a multiple of 4) by zero weights */
+    int32_t nonneg;                   /* 1: the input is >= 0 (it follows a clamp with lo >=
+                                       * 0): VPMADDUBSW on v = u - 128 cannot saturate */
     int32_t rq32;                     /* 1: rnd2 holds 2^(S-1) + 128 * 2^S and q + 128 fits
                                        * int32 for every reachable acc (rq16v) */
     const int8_t *wp;                 /* GEMM: [g][nblk][kpad/4][16][4] */
@@ -49,9 +63,19 @@ typedef struct {
     const int64_t *mult, *rnd, *shift;/* (cout) each, padded to a multiple of 16 */
     const int64_t *mult2, *rnd2, *shift2; /* the same, even/odd order per 16 (rqv) */
     const int64_t *mx, *mb;           /* residual */
+    const int16_t *wp16;              /* GEMM for AVX2 / AVX-512BW: [g][nblk][kpad/2][16][2] */
+    const int32_t *bias_v;            /* GEMM (cout): the layer's own bias, for the paths
+                                       * that multiply v = u - 128 (ARM) */
 } bg_op;
 
-static int use_simd = 0;
+/* instruction-set paths; the numbers are the Python side's (native/__init__.py) */
+enum { ISA_PORTABLE = 0, ISA_AVX2 = 1, ISA_AVX512BW = 2, ISA_AVXVNNI = 3, ISA_VNNI = 4,
+       ISA_NEON = 5, ISA_NEONDOT = 6, ISA_COUNT = 7 };
+
+static int isa = ISA_PORTABLE;
+typedef void (*gemm_fn)(const bg_op *, int, const uint8_t *, long, int, uint8_t *, long,
+                        int32_t *);
+typedef void (*dw_fn)(const bg_op *, const uint8_t *, int, int, uint8_t *);
 /* 1 while the threads of a parallel region share each op (run_ops with par = 1): share()
  * gives each its part of a loop and run_ops puts a barrier after every op */
 static _Thread_local int par_mode = 0;
@@ -81,133 +105,37 @@ static inline uint8_t rq_u8(int32_t acc, int64_t m, int64_t r, int64_t s, int lo
     return (uint8_t)(q + 128);
 }
 
-/* rows x (16*nblk) of one group: x rows of kpad biased bytes at stride ldx */
+/* rows x (16*nblk) of one group: x rows of kpad biased bytes at stride ldx. The 16 lanes
+ * of a block are one inner loop of independent uint32 sums, which compilers vectorise with
+ * whatever SIMD the build targets (the last resort of a CPU with none of the paths below). */
 static void gemm_rows_c(const bg_op *op, int g, const uint8_t *x, long ldx, int rows,
                         uint8_t *y, long ldy, int32_t *y32) {
     const int8_t *wg = op->wp + (long)g * op->nblk * op->kpad * 16;
+    int kq = op->kpad / 4;
     for (int r = 0; r < rows; r++) {
         const uint8_t *xr = x + r * ldx;
-        for (int n = 0; n < op->nc; n++) {
-            int nb = n / 16, lane = n % 16, c = g * op->nc + n;
+        for (int nb = 0; nb < op->nblk; nb++) {
             const int8_t *wb = wg + (long)nb * op->kpad * 16;
-            uint32_t acc = (uint32_t)op->bias[c];
-            for (int k = 0; k < op->kpad; k++)
-                acc += (uint32_t)((int32_t)xr[k] * (int32_t)wb[(k / 4) * 64 + lane * 4 + k % 4]);
-            if (op->out32)
-                y32[r * op->cout + c] = (int32_t)acc;
-            else
-                y[r * ldy + n] = rq_u8((int32_t)acc, op->mult[c], op->rnd[c], op->shift[c],
-                                       op->lo, op->hi);
+            int c0 = g * op->nc + nb * 16, n = op->nc - nb * 16 < 16 ? op->nc - nb * 16 : 16;
+            uint32_t acc[16];
+            for (int l = 0; l < 16; l++) acc[l] = (uint32_t)op->bias[c0 + l];  /* padded */
+            for (int k = 0; k < kq; k++) {
+                const int8_t *wk = wb + k * 64;
+                int32_t x0 = xr[4 * k], x1 = xr[4 * k + 1], x2 = xr[4 * k + 2],
+                        x3 = xr[4 * k + 3];
+                for (int l = 0; l < 16; l++)
+                    acc[l] += (uint32_t)(x0 * wk[4 * l] + x1 * wk[4 * l + 1] +
+                                         x2 * wk[4 * l + 2] + x3 * wk[4 * l + 3]);
+            }
+            for (int l = 0; l < n; l++) {
+                int c = c0 + l;
+                if (op->out32)
+                    y32[r * op->cout + c] = (int32_t)acc[l];
+                else
+                    y[r * ldy + nb * 16 + l] = rq_u8((int32_t)acc[l], op->mult[c], op->rnd[c],
+                                                     op->shift[c], op->lo, op->hi);
+            }
         }
-    }
-}
-
-/* ---------------------------------------------------------------- AVX512 path ---------- */
-#ifdef BG_X86
-#define SIMD __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vnni")))
-
-/* Requantization constants of channels c0..c0+15 in registers: (M, 2^(S-1), S) of the even
- * channels c0, c0+2, ... in one vector and of the odd ones in another, each as int64 lanes
- * (the "2" arrays hold them in that order, 16 to a chunk). */
-typedef struct { __m512i me, mo, re, ro, se, so, lo, hi; int rq32; } rqv;
-
-SIMD static inline rqv rq_load(const bg_op *op, long c0) {
-    rqv q;
-    q.me = _mm512_loadu_si512(op->mult2 + c0);
-    q.mo = _mm512_loadu_si512(op->mult2 + c0 + 8);
-    q.re = _mm512_loadu_si512(op->rnd2 + c0);
-    q.ro = _mm512_loadu_si512(op->rnd2 + c0 + 8);
-    q.se = _mm512_loadu_si512(op->shift2 + c0);
-    q.so = _mm512_loadu_si512(op->shift2 + c0 + 8);
-    q.rq32 = op->rq32;
-    if (op->rq32) {  /* the clamp in int32 lanes, on q + 128 */
-        q.lo = _mm512_set1_epi32(op->lo + 128);
-        q.hi = _mm512_set1_epi32(op->hi + 128);
-    } else {
-        q.lo = _mm512_set1_epi64(op->lo);
-        q.hi = _mm512_set1_epi64(op->hi);
-    }
-    return q;
-}
-
-/* 16 int32 accumulators -> 16 biased bytes. VPMULDQ multiplies the low int32 of each int64
- * lane: the even accumulators in place, the odd ones after a 32-bit shift; both products
- * are the exact int64 acc * M (|acc| < 2^31, 0 <= M < 2^31). With rq32 the rounding term
- * also adds 128 * 2^S, so the shift yields q + 128 exactly, which fits an int32 lane: the
- * even and odd results are merged first and clamped once, in 16 int32 lanes. */
-SIMD static inline __m128i rq16v(__m512i acc, const rqv *q) {
-    __m512i e = _mm512_add_epi64(_mm512_mul_epi32(acc, q->me), q->re);
-    __m512i o = _mm512_add_epi64(_mm512_mul_epi32(_mm512_srli_epi64(acc, 32), q->mo), q->ro);
-    e = _mm512_srav_epi64(e, q->se);
-    o = _mm512_srav_epi64(o, q->so);
-    if (q->rq32) {
-        __m512i v = _mm512_mask_blend_epi32(0xAAAA, e, _mm512_slli_epi64(o, 32));
-        return _mm512_cvtepi32_epi8(_mm512_min_epi32(_mm512_max_epi32(v, q->lo), q->hi));
-    }
-    e = _mm512_min_epi64(_mm512_max_epi64(e, q->lo), q->hi);
-    o = _mm512_min_epi64(_mm512_max_epi64(o, q->lo), q->hi);
-    __m512i v = _mm512_mask_blend_epi32(0xAAAA, e, _mm512_slli_epi64(o, 32));
-    return _mm512_cvtepi32_epi8(_mm512_add_epi32(v, _mm512_set1_epi32(128)));
-}
-
-/* rows (<= RB) x 16 outputs of N-block nb: R is a constant in every call below, so the
- * loops unroll and the accumulators stay in registers */
-SIMD static inline __attribute__((always_inline)) void gemm_block(
-        const bg_op *op, int g, int nb, const uint8_t *x, long ldx, const int R, uint8_t *y,
-        long ldy, int32_t *y32) {
-    const int8_t *wb = op->wp + ((long)g * op->nblk + nb) * op->kpad * 16;
-    int kq = op->kpad / 4, c0 = g * op->nc + nb * 16, nlane = op->nc - nb * 16;
-    __mmask16 mask = nlane >= 16 ? 0xFFFF : (__mmask16)((1u << nlane) - 1);
-    __m512i b = _mm512_maskz_loadu_epi32(mask, op->bias + c0);
-    __m512i acc[RB];
-    for (int i = 0; i < R; i++) acc[i] = b;
-    for (int k = 0; k < kq; k++) {
-        __m512i wv = _mm512_loadu_si512(wb + k * 64);
-        for (int i = 0; i < R; i++) {
-            int32_t xv;
-            memcpy(&xv, x + i * ldx + 4 * k, 4);
-            acc[i] = _mm512_dpbusd_epi32(acc[i], _mm512_set1_epi32(xv), wv);
-        }
-    }
-    if (op->out32) {
-        for (int i = 0; i < R; i++)
-            _mm512_mask_storeu_epi32(y32 + (long)i * op->cout + c0, mask, acc[i]);
-        return;
-    }
-    rqv q = rq_load(op, ((long)g * op->nblk + nb) * 16);
-    for (int i = 0; i < R; i++)
-        _mm_mask_storeu_epi8(y + i * ldy + nb * 16, mask, rq16v(acc[i], &q));
-}
-
-/* two N-blocks (nb, nb + 1, both full) at once: each broadcast row word feeds two dot
- * products */
-SIMD static inline __attribute__((always_inline)) void gemm_block2(
-        const bg_op *op, int g, int nb, const uint8_t *x, long ldx, const int R, uint8_t *y,
-        long ldy) {
-    const int8_t *wb = op->wp + ((long)g * op->nblk + nb) * op->kpad * 16;
-    const int8_t *wb2 = wb + (long)op->kpad * 16;
-    int kq = op->kpad / 4, c0 = g * op->nc + nb * 16;
-    __m512i b0 = _mm512_loadu_si512(op->bias + c0), b1 = _mm512_loadu_si512(op->bias + c0 + 16);
-    __m512i acc0[RB], acc1[RB];
-    for (int i = 0; i < R; i++) {
-        acc0[i] = b0;
-        acc1[i] = b1;
-    }
-    for (int k = 0; k < kq; k++) {
-        __m512i w0 = _mm512_loadu_si512(wb + k * 64), w1 = _mm512_loadu_si512(wb2 + k * 64);
-        for (int i = 0; i < R; i++) {
-            int32_t xv;
-            memcpy(&xv, x + i * ldx + 4 * k, 4);
-            __m512i xb = _mm512_set1_epi32(xv);
-            acc0[i] = _mm512_dpbusd_epi32(acc0[i], xb, w0);
-            acc1[i] = _mm512_dpbusd_epi32(acc1[i], xb, w1);
-        }
-    }
-    rqv q0 = rq_load(op, ((long)g * op->nblk + nb) * 16);
-    rqv q1 = rq_load(op, ((long)g * op->nblk + nb + 1) * 16);
-    for (int i = 0; i < R; i++) {
-        _mm_storeu_si128((__m128i *)(y + i * ldy + nb * 16), rq16v(acc0[i], &q0));
-        _mm_storeu_si128((__m128i *)(y + i * ldy + nb * 16 + 16), rq16v(acc1[i], &q1));
     }
 }
 
@@ -217,30 +145,10 @@ SIMD static inline __attribute__((always_inline)) void gemm_block2(
     case 5: CALL(5); break; case 4: CALL(4); break; case 3: CALL(3); break; \
     case 2: CALL(2); break; default: CALL(1); break; }
 
-SIMD static void gemm_rows_simd(const bg_op *op, int g, const uint8_t *x, long ldx,
-                                int rows, uint8_t *y, long ldy, int32_t *y32) {
-    int nb = 0;
-    if (!op->out32) {  /* pairs of full N-blocks */
-#define BG_CALL2(R) gemm_block2(op, g, nb, x, ldx, R, y, ldy)
-        for (; nb + 1 < op->nblk && (nb + 2) * 16 <= op->nc; nb += 2) BG_ROWS_SWITCH(BG_CALL2)
-#undef BG_CALL2
-    }
-#define BG_CALL1(R) gemm_block(op, g, nb, x, ldx, R, y, ldy, y32)
-    for (; nb < op->nblk; nb++) BG_ROWS_SWITCH(BG_CALL1)
-#undef BG_CALL1
-}
-#endif
-
-static void gemm_rows(const bg_op *op, int g, const uint8_t *x, long ldx, int rows,
-                      uint8_t *y, long ldy, int32_t *y32) {
-#ifdef BG_X86
-    if (use_simd) {
-        gemm_rows_simd(op, g, x, ldx, rows, y, ldy, y32);
-        return;
-    }
-#endif
-    gemm_rows_c(op, g, x, ldx, rows, y, ldy, y32);
-}
+static void dw_row_c(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y);
+/* the kernels of the path in use (bg_native_init) */
+static gemm_fn gemm_rows = gemm_rows_c;
+static dw_fn dw_row = dw_row_c;
 
 /* ---------------------------------------------------------------- ops ------------------ */
 
@@ -339,7 +247,7 @@ long blk0, blk1;
 /* Depthwise: acc = bias' + sum over all kh*kw taps of w * u, where bias' = bias - 128 * sum(w)
  * and a tap outside the image reads u = 128 (v = 0) from PAD128; VPDPWSSD multiplies the
  * 16-bit u (high half 0) by the 16-bit weight and adds, exact in int32. */
-static uint8_t PAD128[16384];
+static uint8_t PAD128[16384 + 64];  /* + 64: vector reads past the widest layer */
 
 static void dw_taps(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
                     const uint8_t **tap) {
@@ -355,70 +263,52 @@ static void dw_taps(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
     }
 }
 
+/* ---------------------------------------------------------------- SIMD paths ----------- */
 #ifdef BG_X86
-SIMD static inline __m512i dw_tap(__m512i acc, const uint8_t *p, __mmask16 mask, __m512i w) {
-    return _mm512_dpwssd_epi32(acc, _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, p)), w);
-}
-
-SIMD static void dw_row_simd(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
-    long c_n = op->cout;
-    int taps = op->kh * op->kw, st = op->stride;
-    uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
-    /* 3 x 3 pixels whose window lies inside the image read three rows at constant offsets;
-     * the others (borders, other kernels) read through tap pointers made once per pixel */
-    int i0 = oi * st - op->pad, rows_in = taps == 9 && i0 >= 0 && i0 + 2 < op->h;
-    const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
-    const uint8_t *r1 = r0 + op->w * c_n, *r2 = r1 + op->w * c_n;
-    const uint8_t *tap[32][64];
-    int inner[32];
-    for (int js = 0; js < op->wo; js += 32) {
-        int nj = op->wo - js < 32 ? op->wo - js : 32;
-        for (int j = 0; j < nj; j++) {
-            int j0 = (js + j) * st - op->pad;
-            inner[j] = rows_in && j0 >= 0 && j0 + 2 < op->w;
-            if (!inner[j]) dw_taps(op, x, b, oi, js + j, tap[j]);
-        }
-        for (long c0 = 0; c0 < c_n; c0 += 16) {
-            int nlane = (int)(c_n - c0);
-            __mmask16 mask = nlane >= 16 ? 0xFFFF : (__mmask16)((1u << nlane) - 1);
-            __m512i bias = _mm512_maskz_loadu_epi32(mask, op->bias + c0);
-            rqv q = rq_load(op, c0);
-            if (taps == 9) {
-                __m512i w[9];
-                for (int t = 0; t < 9; t++)
-                    w[t] = _mm512_maskz_loadu_epi32(mask, op->wd + t * c_n + c0);
-                for (int j = 0; j < nj; j++) {
-                    __m512i acc = bias;
-                    if (inner[j]) {
-                        long o = ((js + j) * st - op->pad) * c_n + c0;
-                        const uint8_t *p0 = r0 + o, *p1 = r1 + o, *p2 = r2 + o;
-                        acc = dw_tap(acc, p0, mask, w[0]);
-                        acc = dw_tap(acc, p0 + c_n, mask, w[1]);
-                        acc = dw_tap(acc, p0 + 2 * c_n, mask, w[2]);
-                        acc = dw_tap(acc, p1, mask, w[3]);
-                        acc = dw_tap(acc, p1 + c_n, mask, w[4]);
-                        acc = dw_tap(acc, p1 + 2 * c_n, mask, w[5]);
-                        acc = dw_tap(acc, p2, mask, w[6]);
-                        acc = dw_tap(acc, p2 + c_n, mask, w[7]);
-                        acc = dw_tap(acc, p2 + 2 * c_n, mask, w[8]);
-                    } else {
-                        for (int t = 0; t < 9; t++)
-                            acc = dw_tap(acc, tap[j][t] + c0, mask, w[t]);
-                    }
-                    _mm_mask_storeu_epi8(yo + (js + j) * c_n + c0, mask, rq16v(acc, &q));
-                }
-                continue;
-            }
-            for (int j = 0; j < nj; j++) {
-                __m512i acc = bias;
-                for (int t = 0; t < taps; t++)
-                    acc = dw_tap(acc, tap[j][t] + c0, mask,
-                                 _mm512_maskz_loadu_epi32(mask, op->wd + t * c_n + c0));
-                _mm_mask_storeu_epi8(yo + (js + j) * c_n + c0, mask, rq16v(acc, &q));
-            }
-        }
-    }
-}
+#define BG_WIDE 0
+#define BGX(n) n##_vnni
+#define BG_TGT __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vnni")))
+#include "bg_x512.inc"
+#undef BGX
+#undef BG_TGT
+#undef BG_WIDE
+#define BG_WIDE 1
+#define BGX(n) n##_avx512bw
+#define BG_TGT __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl")))
+#include "bg_x512.inc"
+#undef BGX
+#undef BG_TGT
+#undef BG_WIDE
+#define BG_WIDE 0
+#define BGY(n) n##_avxvnni
+#define BG_TGT __attribute__((target("avx2,fma,avxvnni")))
+#include "bg_x256.inc"
+#undef BGY
+#undef BG_TGT
+#undef BG_WIDE
+#define BG_WIDE 1
+#define BGY(n) n##_avx2
+#define BG_TGT __attribute__((target("avx2,fma")))
+#include "bg_x256.inc"
+#undef BGY
+#undef BG_TGT
+#undef BG_WIDE
+#endif
+#ifdef BG_ARM
+#define BG_DOT 1
+#define BGN(n) n##_neondot
+#define BG_TGT __attribute__((target("arch=armv8.2-a+dotprod")))
+#include "bg_neon.inc"
+#undef BGN
+#undef BG_TGT
+#undef BG_DOT
+#define BG_DOT 0
+#define BGN(n) n##_neon
+#define BG_TGT
+#include "bg_neon.inc"
+#undef BGN
+#undef BG_TGT
+#undef BG_DOT
 #endif
 
 static void dw_row_c(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
@@ -440,15 +330,7 @@ static void op_depthwise(const bg_op *op, int batch, const uint8_t *x, uint8_t *
     long rows = (long)batch * op->ho;
 long r0, r1;
     share(rows, &r0, &r1);
-    for (long r = r0; r < r1; r++) {
-#ifdef BG_X86
-        if (use_simd) {
-            dw_row_simd(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
-            continue;
-        }
-#endif
-        dw_row_c(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
-    }
+    for (long r = r0; r < r1; r++) dw_row(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
 }
 
 /* section 5: y = clamp((x Mx + f Mb + 2^(S-1)) >> S, -128, 127), all biased bytes */
@@ -546,20 +428,68 @@ static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
 
 /* ---------------------------------------------------------------- entry points --------- */
 
-/* 1 where the AVX512-VNNI path will run; force = 0 selects the portable path */
-int bg_native_init(int allow_simd) {
-    memset(PAD128, 128, sizeof PAD128);
+/* Whether this CPU (and this build) can run a path. */
+int bg_native_supported(int which) {
+    switch (which) {
+    case ISA_PORTABLE: return 1;
 #ifdef BG_X86
-    __builtin_cpu_init();
-    use_simd = allow_simd && __builtin_cpu_supports("avx512f") &&
-               __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vnni");
-#else
-    (void)allow_simd;
-    use_simd = 0;
+    case ISA_AVX2:
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case ISA_AVX512BW:
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+               __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+    case ISA_AVXVNNI:
+        __builtin_cpu_init();
+        return bg_native_supported(ISA_AVX2) && __builtin_cpu_supports("avxvnni");
+    case ISA_VNNI:
+        __builtin_cpu_init();
+        return bg_native_supported(ISA_AVX512BW) && __builtin_cpu_supports("avx512vnni");
 #endif
-    return use_simd;
+#ifdef BG_ARM
+    case ISA_NEON: return 1;  /* Advanced SIMD is part of every ARMv8-A */
+    case ISA_NEONDOT: return (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 0;
+#endif
+    default: return 0;
+    }
 }
+
+/* The best path this CPU runs: the fastest first. */
+static int best_isa(void) {
+    static const int order[] = {ISA_VNNI, ISA_AVX512BW, ISA_AVXVNNI, ISA_AVX2, ISA_NEONDOT,
+                                ISA_NEON};
+    for (unsigned i = 0; i < sizeof order / sizeof order[0]; i++)
+        if (bg_native_supported(order[i])) return order[i];
+    return ISA_PORTABLE;
+}
+
+/* Select a path for every stage of this process: which = -1 picks the best; returns the
+ * path now in use, or -1 (nothing changed) where this CPU cannot run the one asked for. */
+int bg_native_init(int which) {
+    memset(PAD128, 128, sizeof PAD128);
+    if (which < 0) which = best_isa();
+    if (which >= ISA_COUNT || !bg_native_supported(which)) return -1;
+    gemm_rows = gemm_rows_c;
+    dw_row = dw_row_c;
+    switch (which) {
+#ifdef BG_X86
+    case ISA_VNNI: gemm_rows = gemm_rows_vnni; dw_row = dw_row_vnni; break;
+    case ISA_AVX512BW: gemm_rows = gemm_rows_avx512bw; dw_row = dw_row_avx512bw; break;
+    case ISA_AVXVNNI: gemm_rows = gemm_rows_avxvnni; dw_row = dw_row_avxvnni; break;
+    case ISA_AVX2: gemm_rows = gemm_rows_avx2; dw_row = dw_row_avx2; break;
+#endif
+#ifdef BG_ARM
+    case ISA_NEONDOT: gemm_rows = gemm_rows_neondot; dw_row = dw_row_neondot; break;
+    case ISA_NEON: gemm_rows = gemm_rows_neon; dw_row = dw_row_neon; break;
+#endif
+    default: break;
+    }
+    isa = which;
+    return isa;
+}
+
+int bg_native_isa(void) { return isa; }
 
 int bg_native_kmax(void) { return KMAX; }
 int bg_native_cmax(void) { return (int)sizeof PAD128; }  /* widest depthwise layer */
