@@ -266,10 +266,16 @@ def test_refusal_names_every_difference_end_to_end(tiny_model_file, start_fog):
 
 
 def test_fog_default_backend_is_the_fastest_installed(tiny_model_file, start_fog):
-    from branchguard.engine import fastest_cpu_backend
+    """The fog's default is the measured choice for its model and thread count (cached:
+    the fog and this process agree), and its listening event names the native path."""
+    from branchguard.engine import choose, native
 
     fog = start_fog(tiny_model_file())
-    assert fog.ready["backend"] == fastest_cpu_backend()
+    c = choose.choose(load_model(str(tiny_model_file())), 1)
+    assert fog.ready["backend"] == c.backend and c.cached
+    if fog.ready["backend"] == "native":
+        assert fog.ready["native_isa"] == native.isa()
+    assert fog.ready["frame_ms"] > 0
 
 
 def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path):
@@ -375,3 +381,44 @@ def test_edge_waits_as_a_declining_fog_asks(tiny_model_file):
     assert edge.stats.declined == 1 and edge.stats.waited >= 10 and edge.reconnects == 0
     assert recs[1].error.startswith("declined: waiting") and recs[1].source == "fallback"
     assert recs[-1].source == "fog"
+
+
+def _pump(port: int, model, seconds: float, in_flight: int = 1):
+    """A raw edge keeping ``in_flight`` frames outstanding for ``seconds``: (time of each
+    reply since the start, whether it was served)."""
+    e = RawEdge(port, model, "pump")
+    t0 = time.monotonic()
+    for _ in range(in_flight):
+        e.send_trunk()
+    out = []
+    while time.monotonic() - t0 < seconds:
+        ev = e.next()
+        if isinstance(ev, (Branches, Decline)):
+            out.append((time.monotonic() - t0, isinstance(ev, Branches)))
+            e.send_trunk()
+    e.sock.close()
+    return out
+
+
+def test_fog_with_a_wrong_start_up_estimate_serves_within_2_s(tiny_model_file, start_fog):
+    """The start-up measurement is made a million times too high (fault injection): every
+    frame looks hopeless to the cost model, yet the first one to find the fog idle is
+    computed, and that batch corrects the model: frames are served from then on."""
+    path = tiny_model_file()
+    fog = start_fog(path, "--backend", "fast", "--cost-scale", "1e6", "--budget-ms", "200")
+    replies = _pump(fog.port, load_model(str(path)), 3.0, in_flight=4)
+    served = [t for t, ok in replies if ok]
+    assert served and served[0] < 2.0, replies[:10]
+    late = [ok for t, ok in replies if t > 1.0]
+    assert late and sum(late) / len(late) > 0.9, f"{sum(late)} of {len(late)} served after 1 s"
+
+
+def test_a_fog_too_slow_for_its_budget_still_serves_every_frame_that_finds_it_idle(
+        int_model, model_file, start_fog):
+    """A budget of 1 ms that no frame of this model meets on a CPU: the fog says so once at
+    start, and still computes each frame an idle fog receives (one frame in flight)."""
+    fog = start_fog(model_file, "--backend", "fast", "--budget-ms", "1")
+    replies = _pump(fog.port, int_model, 2.0, in_flight=1)
+    assert len(replies) >= 3 and all(ok for _, ok in replies), replies
+    fog.stop()
+    assert "more than the 1 ms budget" in fog.log()

@@ -140,6 +140,9 @@ def fog_serve(
     transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
                                               "AI-deck's Wi-Fi carries them (docs/protocol.md "
                                               "s. 11)."),
+    cost_scale: float = typer.Option(1.0, help="Fault injection: multiply the start-up cost "
+                                               "measurement by this (the fog must heal from "
+                                               "a wrong estimate; docs/runtime.md)."),
 ) -> None:
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
@@ -156,6 +159,8 @@ def fog_serve(
         raise BranchguardError(f"--max-sessions must be at least 1, got {max_sessions}")
     if not (math.isfinite(budget_ms) and budget_ms > 0):
         raise BranchguardError(f"--budget-ms must be a positive number, got {budget_ms}")
+    if not (math.isfinite(cost_scale) and cost_scale > 0):
+        raise BranchguardError(f"--cost-scale must be a positive number, got {cost_scale}")
     if backend is not None and backend not in BACKENDS:
         raise BranchguardError(f"unknown backend {backend!r}: choose one of "
                                f"{', '.join(BACKENDS)}")
@@ -199,14 +204,14 @@ def fog_serve(
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(name)s: %(message)s")
     cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
-                    transport, device)
+                    transport, device, cost_scale)
     compute_pool = None
     if pool == "ray":
         from branchguard.engine import fastest_cpu_backend
         from branchguard.fleet.ray_pool import RayPool
 
         compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas,
-                               backend or fastest_cpu_backend(), threads, ray_address,
+                               backend or fastest_cpu_backend(qm, threads), threads, ray_address,
                                device=device)
     server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
     server.metrics_port = bound_metrics
@@ -282,7 +287,7 @@ def edge_run(
     if backend is None:
         from branchguard.engine import fastest_cpu_backend
 
-        backend = fastest_cpu_backend()
+        backend = fastest_cpu_backend(qm, threads)
     cfg = EdgeConfig(host, port, verify, deadline_ms, on_alarm, recovery_frames,
                      load_key(key_file) if key_file else None, backend, max_payload=max_payload,
                      threads=threads, transport=transport)

@@ -4,11 +4,14 @@ and shed so that every frame it computes can still be answered in time.
 Each connection runs the sans-IO protocol. TRUNK tensors from all sessions go into one
 queue in arrival order; a scheduler computes them in batches in a worker thread and
 predicts, from the measured cost of a batch, when each queued frame would be answered. A
-frame that could not be answered within ``budget_ms`` of its arrival is declined at once
+frame that would wait behind others past ``budget_ms`` from its arrival is declined at once
 (DECLINE, server busy, with a hint of when to try again) instead of being computed for an
 edge that has stopped waiting; when several frames compete, the one whose session was served
-most in the last second goes, so an overloaded fog shares its capacity fairly. Work for
-closed connections is dropped.
+most in the last second goes, so an overloaded fog shares its capacity fairly. A frame that
+finds a compute slot idle is always computed, whatever the cost model says: on a machine too
+slow for the budget the fog still serves what it can, and every computed batch corrects the
+cost model, so a wrong start-up measurement heals with the next frames. Work for closed
+connections is dropped.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from branchguard.engine import Engine, IntegerModel, fastest_cpu_backend
+from branchguard.engine import Engine, IntegerModel
 from branchguard.errors import BranchguardError
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
@@ -86,6 +89,7 @@ class FogConfig:
     threads: int = 1                # compute threads of the engine
     transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
     device: str = "cpu"             # the torch backend on CUDA: "cuda" or "cuda:N"
+    cost_scale: float = 1.0         # fault injection: multiplies the start-up cost measurement
 
 
 class _CpxReader:
@@ -177,8 +181,14 @@ class CostModel:
         return self.k * (self.a + self.c * b)
 
     def observe(self, b: int, seconds: float) -> None:
-        ratio = min(max(seconds / (self.a + self.c * b), 0.1), 20.0)
-        self.k += self.alpha * (ratio - self.k)
+        """Every computed batch: an average follows drift; a measurement more than twice off
+        the prediction (a start-up timed on a busy machine or a cold cache, a neighbour that
+        came or went) replaces the factor at once, so a wrong estimate lasts one batch."""
+        ratio = max(seconds, 1e-7) / max(self.a + self.c * b, 1e-12)
+        if not 0.5 <= ratio / self.k <= 2.0:
+            self.k = ratio
+        else:
+            self.k += self.alpha * (ratio - self.k)
 
 
 @dataclass(eq=False)
@@ -334,22 +344,29 @@ class Scheduler:
             b -= 1
         return b
 
-    def _slots(self, now: float) -> list[float]:
-        """When each of the pool's slots is free (predicted)."""
+    def _slots(self, now: float) -> list[tuple[float, bool]]:
+        """(when each of the pool's slots is free (predicted), whether it is idle now): idle
+        slots first."""
+        idle = max(0, self.pool.concurrency - len(self.running))
         ends = sorted(max(now, t) for t in self.running.values())
-        return ends[:self.pool.concurrency] + [now] * (self.pool.concurrency - len(ends))
+        return [(now, True)] * idle + [(t, False) for t in ends][:self.pool.concurrency - idle]
 
     def _first_late(self, now: float) -> int | None:
-        """Index of the first queued frame the batch plan answers after its deadline."""
+        """Index of the first queued frame the batch plan answers after its deadline. A batch
+        that starts at once in an idle slot waits for nobody: its frames are never late
+        (what they cost is what this machine takes; declining them would serve nothing)."""
         slots = self._slots(now)
         i = 0
         while i < len(self.queue):
-            k = min(range(len(slots)), key=slots.__getitem__)
-            b = self._fit(slots[k], i)
-            slots[k] += self.cost.predict(b)
-            for j in range(i, i + b):
-                if slots[k] > self.queue[j].deadline:
-                    return j
+            k = min(range(len(slots)), key=lambda s: slots[s][0])
+            start, idle = slots[k]
+            b = self._fit(start, i)
+            end = start + self.cost.predict(b)
+            slots[k] = (end, False)
+            if not idle:
+                for j in range(i, i + b):
+                    if end > self.queue[j].deadline:
+                        return j
             i += b
         return None
 
@@ -450,7 +467,14 @@ class FogServer:
         model.check_split()
         self.model, self.cfg = model, cfg or FogConfig()
         if self.cfg.backend is None:
-            self.cfg.backend = "torch" if self.cfg.device != "cpu" else fastest_cpu_backend()
+            if self.cfg.device != "cpu":
+                self.cfg.backend = "torch"
+            else:
+                from branchguard.engine import choose
+
+                choice = choose.choose(model, self.cfg.threads)
+                self.cfg.backend = choice.backend
+                log.info("%s", choice.why)
         self.reply_hook = reply_hook
         self._on_event = on_event
         self.metrics = metrics
@@ -460,9 +484,18 @@ class FogServer:
             engine.warm_up()
             pool = LocalPool(engine)
         self.pool = pool
+        self.native_isa = None
+        if self.cfg.backend == "native":
+            from branchguard.engine import native
+            self.native_isa = native.isa()
+        self.backend_label = self.cfg.backend + (f" ({self.native_isa})" if self.native_isa
+                                                 else "")
         self.trunk_shape = tuple(model.trunk.out_shape)
         self.cost = CostModel.measure(pool.compute_blocking, self.trunk_shape,
                                       self.cfg.max_batch)
+        if self.cfg.cost_scale != 1.0:  # fault injection: a wrong start-up measurement
+            self.cost.a *= self.cfg.cost_scale
+            self.cost.c *= self.cfg.cost_scale
         if metrics is not None:
             metrics.replicas.set(pool.replicas)
         self.offer = Offer.for_model(model, self.cfg.key is not None, self.cfg.max_payload)
@@ -598,9 +631,16 @@ class FogServer:
         host, bound = sock.getsockname()[:2]
         log.info("fog listening on %s:%d, model %s, %d branches, backend %s, budget %.0f ms "
                  "(a batch of 1 takes %.1f ms, each further frame %.1f ms)", host, bound,
-                 self.model.fingerprint[:16], self.model.num_branches, self.cfg.backend,
+                 self.model.fingerprint[:16], self.model.num_branches, self.backend_label,
                  self.cfg.budget_ms, 1000 * self.cost.predict(1), 1000 * self.cost.c)
+        frame_ms = 1000 * self.cost.predict(1)
+        if frame_ms > self.cfg.budget_ms:
+            log.warning("one frame takes %.0f ms on this machine, more than the %.0f ms budget: "
+                        "the fog computes every frame that finds it idle and declines those "
+                        "that would queue behind it; --budget-ms %d lets frames wait their "
+                        "turn", frame_ms, self.cfg.budget_ms, math.ceil(3 * frame_ms))
         self.emit("listening", host=host, port=bound, backend=self.cfg.backend,
+                  native_isa=self.native_isa, frame_ms=round(frame_ms, 2),
                   fingerprint=self.model.fingerprint, budget_ms=self.cfg.budget_ms,
                   pool=type(self.pool).__name__, replicas=self.pool.replicas,
                   pool_shared=getattr(self.pool, "shared", False),
