@@ -2,6 +2,12 @@
 
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 1
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 2
+    python benchmarks/exactness.py --backends fast,native:all --arm64 200
+
+``native:PATH`` runs the native backend on one instruction-set path (``native:all``: every
+path this CPU has, one after another); ``--arm64 N`` also runs the first N frames through the
+ARM64 paths (NEON with and without the dot-product extension) under qemu-aarch64
+(engine/native/crossrun.py), in batches of 8.
 
 The reference (deliberately slow, obvious int64 code) runs once per frame, sharded over
 ``--workers`` processes, and its outputs are cached under runs/exactness/ by model
@@ -82,6 +88,8 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                     help="processes for the reference pass")
     ap.add_argument("--backends", default="fast,torch,int8,native")
+    ap.add_argument("--arm64", type=int, default=0, metavar="N",
+                    help="also the ARM64 paths on the first N frames, under qemu-aarch64")
     args = ap.parse_args()
     if os.environ.get("_BG_THREADS") != str(args.threads):
         # BLAS reads its thread count at import: re-exec with it set for numpy and torch.
@@ -99,7 +107,15 @@ def main() -> None:
     images = np.random.default_rng(args.seed).integers(0, 256, (args.frames, 96, 160),
                                                        dtype=np.uint8)
     ref = reference_outputs(args.model, images, qm.fingerprint, args.seed, args.workers)
-    engines = {b: Engine(qm, b, threads=args.threads) for b in args.backends.split(",")}
+    names = []
+    for b in args.backends.split(","):
+        if b == "native:all":
+            from branchguard.engine import native
+
+            names += [f"native:{p}" for p in native.supported_isas()]
+        else:
+            names.append(b)
+    engines = {b: Engine(qm, b.split(":")[0], threads=args.threads) for b in names}
     if "torch" in engines or "int8" in engines:
         import torch
 
@@ -109,6 +125,10 @@ def main() -> None:
     print(f"model {qm.fingerprint[:16]}, {args.frames} frames, {args.threads} thread(s), "
           f"{n_out} stage outputs per frame and batch size")
     for name, e in engines.items():
+        if name.startswith("native:"):
+            from branchguard.engine import native
+
+            native.set_isa(name.split(":")[1])
         digest, mismatches, compared = hashlib.sha256(), 0, 0
         for batch in (1, 8):
             for s in tqdm(range(0, args.frames, batch), desc=f"{name} batch {batch}",
@@ -129,7 +149,45 @@ def main() -> None:
         failed |= mismatches > 0
         print(f"  {name:<6} {compared} outputs (batch 1 and 8), mismatches vs reference: "
               f"{mismatches}, sha256 {digest.hexdigest()[:32]}")
+    if args.arm64:
+        failed |= _arm64(qm, images[:args.arm64], ref, args.arm64)
     sys.exit(1 if failed else 0)
+
+
+def _arm64(qm, images, ref, n: int) -> bool:
+    """The ARM64 paths under qemu on the first n frames: trunk, all branches, head, fallback,
+    each stage fed the reference's input; True on any mismatch."""
+    import numpy as np
+
+    from branchguard.engine.native import NativeStage
+    from branchguard.engine.native.crossrun import CrossRunner
+    from branchguard.engine.ops import merge_branches
+    from branchguard.engine.prepare import prepare
+
+    run = CrossRunner.find("aarch64")
+    if run is None:
+        print("  arm64: skipped (needs aarch64-linux-gnu-gcc and qemu-aarch64)")
+        return False
+    stages = {"trunk": NativeStage(qm.plans["trunk"]),
+              "branches": NativeStage(prepare(merge_branches(qm.branches))),
+              "head": NativeStage(qm.plans["head"]), "fallback": NativeStage(qm.plans["fallback"])}
+    bad = False
+    for isa, cpu in (("neon", "max"), ("neon-nodot", "cortex-a53")):
+        digest, mismatches, compared, t0 = hashlib.sha256(), 0, 0, time.time()
+        for s in range(0, n, 8):
+            x = images[s:s + 8]
+            ins = {"trunk": x, "branches": ref["trunk"][s:s + 8],
+                   "head": ref["branches"][s:s + 8], "fallback": x}
+            for k, st in stages.items():
+                got = run(st, ins[k], isa, cpu, images=k in ("trunk", "fallback"))
+                digest.update(np.ascontiguousarray(got).tobytes())
+                mismatches += not np.array_equal(got, ref[k][s:s + 8])
+                compared += 1
+        bad |= mismatches > 0
+        print(f"  arm64 {isa} (qemu -cpu {cpu}, ran {run.last_isa}): {n} frames, {compared} "
+              f"stage outputs (batch 8), mismatches vs reference: {mismatches}, "
+              f"sha256 {digest.hexdigest()[:32]} ({time.time() - t0:.0f} s)")
+    return bad
 
 
 if __name__ == "__main__":

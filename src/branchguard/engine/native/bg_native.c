@@ -25,6 +25,8 @@
 #include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
+#include <sched.h>
+#include <stdatomic.h>
 #endif
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -402,8 +404,28 @@ static void op_flatten(const bg_op *op, int batch, const uint8_t *x, uint8_t *y)
                 y[(b * c_n + c) * hw + p] = x[(b * hw + p) * c_n + c];
 }
 
+#ifdef _OPENMP
+/* The barrier after each shared op: a generation counter, spinning briefly and then yielding
+ * the core. OpenMP's own barrier waits by its wait policy: spinning for milliseconds (the
+ * default) starves a partner that another process preempted, sleeping costs a wake-up per
+ * op; this one never sleeps within a call and gives the core up while it waits. One per
+ * call, so concurrent calls never share it. */
+typedef struct { atomic_uint count, gen; } bg_bar;
+
+static void bar_wait(bg_bar *b, int nt) {
+    unsigned g = atomic_load(&b->gen);
+    if (atomic_fetch_add(&b->count, 1) == (unsigned)nt - 1) {
+        atomic_store(&b->count, 0);
+        atomic_fetch_add(&b->gen, 1);
+        return;
+    }
+    for (int spins = 0; atomic_load(&b->gen) == g; spins++)
+        if (spins > 200) sched_yield();
+}
+#endif
+
 static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
-                    int par) {
+                    int par, void *bar) {
     par_mode = par;
     for (int i = 0; i < n_ops; i++) {
         const bg_op *op = &ops[i];
@@ -419,9 +441,10 @@ static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
         default: break;
         }
 #ifdef _OPENMP
-        if (par) {  /* the next op reads what every thread wrote */
-#pragma omp barrier
-        }
+        if (par) bar_wait((bg_bar *)bar, omp_get_num_threads());  /* the next op reads what
+                                                                  * every thread wrote */
+#else
+        (void)bar;
 #endif
     }
 }
@@ -501,14 +524,17 @@ void bg_native_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_
                    int threads) {
 #ifdef _OPENMP
     if (threads > 1) {
+        bg_bar bar;
+        atomic_init(&bar.count, 0);
+        atomic_init(&bar.gen, 0);
 #pragma omp parallel num_threads(threads)
-        run_ops(ops, n_ops, batch, buf, out32, 1);
+        run_ops(ops, n_ops, batch, buf, out32, 1, &bar);
         return;
     }
 #else
     (void)threads;
 #endif
-    run_ops(ops, n_ops, batch, buf, out32, 0);
+    run_ops(ops, n_ops, batch, buf, out32, 0, NULL);
 }
 
 /* Sample after sample through the whole stage (its activations stay in the caches):
@@ -519,7 +545,7 @@ static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_
                      int32_t *out32, long n32) {
     for (long j = j0; j < j1; j++) {
         memcpy(buf[0], xin + j * in_elems, in_elems);
-        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0);
+        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0, NULL);
         if (!out32) memcpy(yout + j * out_elems, buf[out_buf], out_elems);
     }
 }
