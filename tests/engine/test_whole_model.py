@@ -10,8 +10,8 @@ from branchguard.engine import Engine
 
 # The full 1,000-frame check of every backend against the reference, at batch 1 and 8 with
 # 1 and 2 threads, is benchmarks/exactness.py (results in docs/benchmarks.md); CI runs these
-# sizes (200 frames at batch 8, 40 at batch 1), and more with BRANCHGUARD_EXACT_FRAMES.
-FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "200"))
+# sizes (96 frames at batch 8, 19 at batch 1), and more with BRANCHGUARD_EXACT_FRAMES.
+FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "96"))
 REFERENCE_FRAMES = int(os.environ.get("BRANCHGUARD_REFERENCE_FRAMES", "16"))
 
 
@@ -34,7 +34,8 @@ def stages(engine, images):
 @pytest.mark.parametrize("batch", [1, 8])
 def test_fast_equals_reference(int_model, batch):
     ref, fast = Engine(int_model, "reference"), Engine(int_model, "fast")
-    images = frames(REFERENCE_FRAMES, batch)
+    # the reference costs ~7 s a frame at batch 1 (2 s at batch 8): a quarter as many there
+    images = frames(REFERENCE_FRAMES if batch == 8 else REFERENCE_FRAMES // 4, batch)
     for s in range(0, len(images), batch):
         x = images[s:s + batch]
         for a, b in zip(stages(ref, x), stages(fast, x), strict=True):

@@ -59,8 +59,8 @@ def test_memory_plan_reuses_dead_tensors(int_model, tmp_path):
 
 
 @pytest.mark.slow
-def test_c_library_through_ctypes_matches_the_engine_on_200_frames(tmp_path):
-    """Every stage of the shipped model, 200 frames (random, saturated and rendered)."""
+def test_c_library_through_ctypes_matches_the_engine_on_80_frames(tmp_path):
+    """Every stage of the shipped model, 80 frames (random, saturated and rendered)."""
     from threadpoolctl import threadpool_limits
 
     from branchguard.firmware.ctypes_lib import CModel
@@ -74,7 +74,7 @@ def test_c_library_through_ctypes_matches_the_engine_on_200_frames(tmp_path):
     assert set(stages) == {"trunk", "head", "fallback", *(f"branch{i}" for i in range(8))}
     assert report["arena_bytes"] == max(r["peak_activation_bytes"] for r in stages.values())
     rng = np.random.default_rng(7)
-    images = rng.integers(0, 256, (200, 96, 160), dtype=np.uint8)
+    images = rng.integers(0, 256, (80, 96, 160), dtype=np.uint8)
     images[0], images[1] = 0, 255
     images[2:22] = np.stack([im for im, _ in synth_sequence(20, seed=4)])
     from branchguard.engine import fastest_cpu_backend

@@ -59,6 +59,8 @@ from branchguard.runtime.metrics import FogMetrics
 
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
+MAX_PENDING = 16          # frames of one edge accepted but not yet written: then stop reading
+LINGER_S = 2.0            # on stopping: how long a connection drains before it is closed
 
 
 @dataclass(frozen=True)
@@ -233,6 +235,7 @@ class Session:
                                                                      peer, name)
         self.slots: deque[list] = deque()       # [seq, result or None]
         self.outbox: asyncio.Queue = asyncio.Queue()
+        self.room = asyncio.Event()             # set when pending() falls below MAX_PENDING
         self.closed = False
         self.served = self.declined = 0
         self._credit = 0.0
@@ -242,6 +245,10 @@ class Session:
     def credit(self, now: float) -> float:
         """Frames served recently (exponentially forgotten): who has had the most."""
         return self._credit * math.exp(-(now - self._credit_t) / FAIRNESS_WINDOW_S)
+
+    def pending(self) -> int:
+        """Frames accepted and not yet handed to the transport."""
+        return len(self.slots) + self.outbox.qsize()
 
     def open_slot(self, seq: int) -> list:
         slot = [seq, None]
@@ -263,10 +270,23 @@ class Session:
             self.outbox.put_nowait(self.slots.popleft())
 
     async def _send_loop(self) -> None:
+        try:
+            await self._send()
+        finally:
+            self.room.set()  # the reader waits for room only while this loop runs
+
+    async def _send(self) -> None:
         hook, n = self.server.reply_hook, self.server.model.num_branches
         with contextlib.suppress(asyncio.CancelledError, ConnectionError, LocalProtocolError):
             while True:
                 seq, result = await self.outbox.get()
+                if self.pending() < MAX_PENDING:
+                    self.room.set()
+                if self.closed or self.conn.state is not State.READY:
+                    return
+                # at most the transport's high-water mark (64 KiB) waits in this process;
+                # the rest waits here, where stopping can drop it and CLOSE still gets out
+                await self.writer.drain()
                 if self.closed or self.conn.state is not State.READY:
                     return
                 if isinstance(result, Decline):
@@ -502,7 +522,6 @@ class FogServer:
         self.sessions: set[Session] = set()
         self.connections = self.refused_busy = 0
         self._handlers: set[asyncio.Task] = set()
-        self._writers: set[asyncio.StreamWriter] = set()
         self._stopping = False
 
     def emit(self, event: str, **fields) -> None:
@@ -523,15 +542,40 @@ class FogServer:
 
     async def handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         self._handlers.add(asyncio.current_task())
-        self._writers.add(writer)
         try:
             await self._handle(reader, writer)
-        except asyncio.CancelledError:  # shutdown; end quietly (see serve())
+        except asyncio.CancelledError:  # shutdown (see _shutdown): end quietly
             pass
         finally:
-            self._handlers.discard(asyncio.current_task())
-            self._writers.discard(writer)
-            writer.close()
+            try:
+                if self._stopping:
+                    await self._linger(reader, writer)
+            finally:
+                self._handlers.discard(asyncio.current_task())
+                writer.close()
+
+    async def _linger(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+        """A goodbye that arrives: hand what is written (CLOSE last) to the kernel, half-close,
+        and discard what the edge still sends until it closes too, for at most LINGER_S.
+        Closing a TCP socket that holds unread bytes answers with RST, and an RST makes the
+        peer discard what it has not read yet: the CLOSE."""
+        deadline = time.monotonic() + LINGER_S
+        reading = asyncio.ensure_future(self._discard(reader))
+        try:
+            with contextlib.suppress(ConnectionError, OSError, asyncio.TimeoutError):
+                await asyncio.wait_for(writer.drain(), max(0.0, deadline - time.monotonic()))
+                if writer.can_write_eof():
+                    writer.write_eof()
+                await asyncio.wait_for(asyncio.shield(reading),
+                                       max(0.0, deadline - time.monotonic()))
+        finally:
+            reading.cancel()
+
+    @staticmethod
+    async def _discard(reader: asyncio.StreamReader) -> None:
+        with contextlib.suppress(ConnectionError, OSError):
+            while await reader.read(1 << 16):
+                pass
 
     async def _handle(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         host, port = writer.get_extra_info("peername")[:2]
@@ -549,6 +593,8 @@ class FogServer:
         try:
             while True:
                 data = await reader.read(1 << 16)
+                if self._stopping:
+                    return  # CLOSE is written; _linger discards the rest
                 conn.receive_data(data)
                 while (ev := conn.next_event()) is not NEED_DATA:
                     if isinstance(ev, Trunk):
@@ -594,8 +640,13 @@ class FogServer:
                         return
                 if not data:
                     return
+                # an edge that does not read its replies: stop reading its frames until it does
                 if writer.transport.get_write_buffer_size() > high_water:
-                    await writer.drain()  # an edge that does not read its replies: wait
+                    await writer.drain()
+                while (session is not None and session.pending() >= MAX_PENDING
+                       and not session.sender.done()):
+                    session.room.clear()
+                    await session.room.wait()
         except cpx.CpxViolation as exc:     # bad transport input: as bad protocol input
             with contextlib.suppress(Exception):
                 writer.write(conn.send(Error(Code.MALFORMED, f"CPX: {exc}")))
@@ -669,11 +720,11 @@ class FogServer:
                 if s.conn.state is State.READY:
                     s.writer.write(s.conn.send(Close(0)))
                     closed += 1
-            s.close()
-        for w in list(self._writers):
-            w.close()  # the handlers see the end of stream and return
+            s.close()   # its replies not yet written are dropped: CLOSE is next on the wire
+        for t in list(self._handlers):
+            t.cancel()  # each stops reading frames and lingers (handle, _linger)
         if self._handlers:
-            await asyncio.wait(list(self._handlers), timeout=2.0)
+            await asyncio.wait(list(self._handlers), timeout=LINGER_S + 1.0)
         for t in list(self._handlers):
             t.cancel()
         batch_task.cancel()
