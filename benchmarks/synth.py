@@ -20,7 +20,7 @@ def main() -> None:
     print(f"{'workers':>7} {'frames':>7} {'seconds':>8} {'frames/s':>9}")
     for workers in (1, 2):
         t0 = time.perf_counter()
-        count = sum(len(im) for im, _ in generate(args.n, seed=0, workers=workers))
+        count = sum(len(im) for im, _, _ in generate(args.n, seed=0, workers=workers))
         dt = time.perf_counter() - t0
         print(f"{workers:>7} {count:>7} {dt:>8.2f} {count / dt:>9.1f}")
 

@@ -29,6 +29,23 @@ def test_roundtrip_and_same_bytes(tmp_path, ext):
     assert a.read_bytes() == b.read_bytes()
 
 
+@pytest.mark.parametrize("ext", [".h5", ".npz"])
+def test_visibility_roundtrips_and_old_files_read_as_all_visible(tmp_path, ext):
+    images, poses = sample(4)
+    save_dataset(str(tmp_path / f"v{ext}"), images, poses, {}, np.array([1, 0, 1, 0]))
+    ds = load_dataset(str(tmp_path / f"v{ext}"))
+    assert ds.visible.tolist() == [1, 0, 1, 0] and ds.subset(np.array([1, 2])).visible.tolist() \
+        == [0, 1]
+    save_dataset(str(tmp_path / f"old{ext}"), images, poses, {})
+    assert load_dataset(str(tmp_path / f"old{ext}")).visible.tolist() == [1, 1, 1, 1]
+    save_dataset(str(tmp_path / f"bad{ext}"), images, poses, {}, np.array([1, 2, 1, 0]))
+    with pytest.raises(BranchguardError, match="visible must hold only 0 and 1"):
+        load_dataset(str(tmp_path / f"bad{ext}"))
+    save_dataset(str(tmp_path / f"short{ext}"), images, poses, {}, np.array([1, 0]))
+    with pytest.raises(BranchguardError, match=r"visible must have shape \(4,\)"):
+        load_dataset(str(tmp_path / f"short{ext}"))
+
+
 def test_frontnet_pickle(tmp_path):
     images, poses = sample(3)
     df = pd.DataFrame({"x": [im.reshape(96, 160, 1) for im in images],

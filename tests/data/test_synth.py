@@ -76,3 +76,56 @@ def test_same_seed_same_frames_any_worker_count():
     assert not np.array_equal(a[0], c[0])
     assert np.all(a[1][:, 3] > -math.pi) and np.all(a[1][:, 3] <= math.pi)
     assert metadata(12, 3)["seed"] == 3
+
+
+def test_synth_1_still_renders_its_old_bytes():
+    """Files made with the first generator can be re-made from their seed (digest of the
+    first 6 frames of seed 0, computed with the code of 2026-12-15)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for images, poses, _ in generate(6, seed=0, workers=1, version="synth-1"):
+        h.update(images.tobytes())
+        h.update(poses.tobytes())
+    assert h.hexdigest() == "519ba7a867347052f6ffe589461ac0c9b5cb0a3837f99e4731a757c48d263f39"
+
+
+def test_the_head_projects_where_it_is_rendered(world):
+    """The visibility label's camera model is the renderer's: a black head on a white room
+    is found where project() puts it, with the camera pitched and rolled."""
+    from branchguard.data.world import project
+
+    world.set_shades({k: 1.0 for k in ("floor", "walls", "shirt", "pants", "shoes", "badge",
+                                       "backpack")} | {"skin": 0.0})
+    for d, s in ((DroneState(0, 0, 1.2), SubjectState(2.0, 0.0, math.pi, standing=True)),
+                 (DroneState(0, 0, 1.0, 0.3, math.radians(12), math.radians(18)),
+                  SubjectState(1.5, 0.9, math.pi, standing=True))):
+        world.set_subject(s)
+        rows, cols = np.nonzero(world.render(d).mean(axis=2) < 60)
+        top = rows < rows.min() + 12  # the head: the topmost dark pixels
+        col, row, _ = project(d, world.head_position())
+        assert abs(cols[top].mean() - col) < 1.5 and abs(rows[top].mean() - row) < 2.5
+        assert world.visible(d)
+    world.set_subject(SubjectState(-2.0, 0.0, 0.0, standing=True))  # behind the camera
+    assert not world.visible(DroneState(0, 0, 1.2))
+    world.set_shades({})
+
+
+def test_synth_2_covers_what_a_flight_sees():
+    from branchguard.data.synth import FlightRanges, sample_flight_scene
+
+    r = FlightRanges()
+    scenes = [sample_flight_scene(0, i, r) for i in range(3000)]
+    dist = np.array([math.hypot(s["subject"].x - s["drone"].x, s["subject"].y - s["drone"].y)
+                     for s in scenes])
+    tilt = np.degrees([max(abs(s["drone"].pitch), abs(s["drone"].roll)) for s in scenes])
+    phi = np.array([wrap_angle(s["subject"].yaw - s["drone"].yaw - math.pi) for s in scenes])
+    assert dist.min() > 0.5 - 1e-9 and dist.max() < 3.5 + 1e-9 and (dist < 1.0).mean() > 0.05
+    assert 0.35 < ((dist > 1.2) & (dist < 1.8)).mean() < 0.75  # most mass near 1.5 m
+    assert tilt.max() <= 20.0 + 1e-9 and (tilt > 10).mean() > 0.1
+    assert (np.abs(phi) < math.radians(56)).mean() > 0.6 and (np.abs(phi) > 2.5).mean() > 0.03
+    _, poses, visible = (np.concatenate(x) for x in zip(*generate(48, seed=1, workers=1),
+                                                        strict=True))
+    assert 0.5 < visible.mean() < 0.95  # subjects cut at the edge, behind, too close
+    assert (poses[visible == 0, 0] < 1.0).mean() > 0.3 or (poses[visible == 0, 0] < 0).any()
+    assert metadata(48, 1)["generator"] == "synth-2"

@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from branchguard.errors import BranchguardError
-from branchguard.train.metrics import pose_metrics, r2_score
+from branchguard.train.metrics import pose_metrics, r2_score, wrapped_r2
 from branchguard.train.trainer import (
     TrainConfig,
     build_model,
@@ -28,8 +28,30 @@ def test_r2_matches_sklearn_definition():
     assert r2_score(y, y)[0] == 1.0
     assert r2_score(y, np.full(4, y.mean()))[0] == pytest.approx(0.0)
     m = pose_metrics(np.stack([y] * 4, 1), np.stack([p] * 4, 1))
-    assert m["r2"]["mean"] == pytest.approx(0.9486081370449679)
+    assert m["r2"]["x"] == m["r2"]["z"] == pytest.approx(0.9486081370449679)
     assert m["mae"]["x"] == pytest.approx(0.5) and m["n"] == 4
+
+
+def test_phi_errors_are_wrapped_onto_the_circle():
+    truth = np.array([[1.0, 0.0, 0.0, -3.1], [1.0, 0.0, 0.0, 3.1], [1.0, 0.0, 0.0, 0.5],
+                      [1.0, 0.0, 0.0, -0.5]])
+    pred = truth.copy()
+    pred[:, 3] = [3.1, -3.1, 0.6, -0.4]  # each 0.1 rad or 2pi - 6.2 = 0.083 rad off
+    m = pose_metrics(truth, pred)
+    assert m["mae"]["phi"] == pytest.approx((2 * (2 * np.pi - 6.2) + 0.2) / 4)
+    assert m["r2"]["phi"] > 0.99  # unwrapped: 6.2 rad residuals, R2 far below 0
+    assert wrapped_r2(truth[:, 3], truth[:, 3] + 2 * np.pi) == pytest.approx(1.0)
+    loss = summed_l1(torch.tensor(pred, dtype=torch.float32),
+                     torch.tensor(truth, dtype=torch.float32))
+    assert loss.item() == pytest.approx(m["mae"]["phi"], abs=1e-5)
+
+
+def test_frames_without_the_subject_add_nothing_to_the_pose_loss():
+    target = torch.zeros(4, 4)
+    pred = torch.tensor([[1.0, 0, 0, 0], [1.0, 0, 0, 0], [50.0, 9, 9, 3], [70.0, 9, 9, 3]])
+    visible = torch.tensor([1, 1, 0, 0], dtype=torch.uint8)
+    assert summed_l1(pred, target, visible).item() == pytest.approx(1.0)
+    assert summed_l1(pred, target, torch.zeros(4, dtype=torch.uint8)).item() == 0.0
 
 
 def test_flip_negates_y_and_phi_and_mirrors_the_image():

@@ -21,12 +21,18 @@ def synth(
     out: str = typer.Option("data/synth-train.h5", help="Output file (.h5 or .npz)."),
     workers: int = typer.Option(2, help="Rendering processes (1 = in this process)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
+    generator: str = typer.Option("synth-2", help="synth-2: the states a follow-me flight "
+                                  "visits (docs/data.md); synth-1: the first, uniform "
+                                  "generator, for files made before 2026-12-16."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""
     from tqdm import tqdm
 
     from branchguard.data.loaders import save_dataset
-    from branchguard.data.synth import generate, metadata
+    from branchguard.data.synth import GENERATOR_VERSIONS, generate, metadata
+
+    if generator not in GENERATOR_VERSIONS:
+        raise BranchguardError(f"--generator {generator}: one of {', '.join(GENERATOR_VERSIONS)}")
 
     if n < 1:
         raise BranchguardError(f"--n must be at least 1, got {n}")
@@ -38,14 +44,17 @@ def synth(
         raise BranchguardError(f"{out} exists; pass --force to overwrite it")
     images = np.empty((n, 96, 160), np.uint8)
     poses = np.empty((n, 4), np.float32)
+    visible = np.empty(n, np.uint8)
     done = 0
     with tqdm(total=n, unit="img", desc="rendering") as bar:
-        for im, po in generate(n, seed, workers):
-            images[done:done + len(im)], poses[done:done + len(po)] = im, po
-            done += len(im)
-            bar.update(len(im))
-    save_dataset(out, images, poses, metadata(n, seed))
-    console.print(f"wrote {out}: {n} frames, seed {seed}")
+        for im, po, vi in generate(n, seed, workers, version=generator):
+            k = len(im)
+            images[done:done + k], poses[done:done + k], visible[done:done + k] = im, po, vi
+            done += k
+            bar.update(k)
+    save_dataset(out, images, poses, metadata(n, seed, version=generator), visible)
+    console.print(f"wrote {out}: {n} frames, seed {seed}, generator {generator}, subject in "
+                  f"view in {visible.mean():.0%}")
 
 
 @app.command()
@@ -58,6 +67,8 @@ def info(path: str = typer.Argument(..., help="Dataset file.")) -> None:
     for i, name in enumerate(("x", "y", "z", "phi")):
         v = ds.poses[:, i]
         console.print(f"  {name:>3}: min {v.min():+.3f} mean {v.mean():+.3f} max {v.max():+.3f}")
+    console.print(f"  subject in view: {int(ds.visible.sum())} of {len(ds)} frames "
+                  f"({ds.visible.mean():.1%})")
     for key in ("generator", "seed"):
         if key in ds.meta:
             console.print(f"  {key}: {ds.meta[key]}")

@@ -67,7 +67,7 @@ def evaluate_command(
     """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
     from branchguard.data.loaders import load_dataset
     from branchguard.train.evaluate import predict_any, scatter_figure
-    from branchguard.train.metrics import pose_metrics
+    from branchguard.train.metrics import pose_metrics, visible_only
 
     if part not in ("split", "fallback"):
         raise BranchguardError(f"--part must be split or fallback, got {part!r}")
@@ -75,15 +75,21 @@ def evaluate_command(
     if not len(ds):
         raise BranchguardError(f"{data}: no frames to evaluate")
     pred = predict_any(model, ds, part)
-    metrics = pose_metrics(ds.poses, pred)
+    truth, pred = visible_only(ds, pred)
+    if not len(truth):
+        raise BranchguardError(f"{data}: no frame shows the subject (visible is 0 everywhere)")
+    metrics = pose_metrics(truth, pred)
+    metrics["frames_without_subject"] = int(len(ds) - len(truth))
     if json_out:
         os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
         with open(json_out, "w") as f:
             json.dump(metrics, f, indent=2)
     plot = plot or os.path.join(os.path.dirname(os.path.abspath(json_out or model)),
                                 "scatter.png")
-    scatter_figure(ds.poses, pred, plot, title=os.path.basename(model))
+    scatter_figure(truth, pred, plot, title=os.path.basename(model))
     for key in ("r2", "mae"):
         console.print(f"{key.upper():>3}: " + "  ".join(f"{k} {v:.3f}"
                                                        for k, v in metrics[key].items()))
-    console.print(f"n = {metrics['n']}; scatter figure: {plot}")
+    console.print(f"n = {metrics['n']} frames with the subject in view (phi's errors wrapped "
+                  f"onto the circle; {metrics['frames_without_subject']} frames without the "
+                  f"subject left out); scatter figure: {plot}")

@@ -25,15 +25,22 @@ class PoseDataset:
     images: np.ndarray  # uint8 (n, H, W)
     poses: np.ndarray  # float32 (n, 4): x, y, z, phi
     meta: dict = field(default_factory=dict)
+    visible: np.ndarray | None = None  # uint8 (n,): 1 where the subject's head is in view
+
+    def __post_init__(self) -> None:
+        if self.visible is None:  # files without the array: every frame shows the subject
+            self.visible = np.ones(len(self.poses), np.uint8)
 
     def __len__(self) -> int:
         return len(self.poses)
 
     def subset(self, indices: np.ndarray) -> PoseDataset:
-        return PoseDataset(self.images[indices], self.poses[indices], self.meta)
+        return PoseDataset(self.images[indices], self.poses[indices], self.meta,
+                           self.visible[indices])
 
 
-def _validate(images: np.ndarray, poses: np.ndarray, path: str) -> PoseDataset:
+def _validate(images: np.ndarray, poses: np.ndarray, path: str,
+              visible: np.ndarray | None = None) -> PoseDataset:
     if images.ndim == 4 and images.shape[-1] == 1:
         images = images[..., 0]
     if images.ndim == 4 and images.shape[1] == 1:
@@ -54,7 +61,15 @@ def _validate(images: np.ndarray, poses: np.ndarray, path: str) -> PoseDataset:
         images = np.rint(images).astype(np.uint8)
     if not np.all(np.isfinite(poses)):
         raise BranchguardError(f"{path}: poses contain NaN or infinite values")
-    return PoseDataset(np.ascontiguousarray(images), poses.astype(np.float32))
+    if visible is not None:
+        visible = np.asarray(visible)
+        if visible.shape != (len(poses),):
+            raise BranchguardError(f"{path}: visible must have shape ({len(poses)},), got "
+                                   f"{visible.shape}")
+        if not np.isin(visible, (0, 1)).all():
+            raise BranchguardError(f"{path}: visible must hold only 0 and 1")
+        visible = visible.astype(np.uint8)
+    return PoseDataset(np.ascontiguousarray(images), poses.astype(np.float32), {}, visible)
 
 
 def _meta(text, path: str) -> dict:
@@ -81,7 +96,8 @@ def _load_h5(path: str) -> PoseDataset:
                 if key not in f:
                     raise BranchguardError(f"{path}: missing dataset {key!r} "
                                            f"(found: {', '.join(f.keys()) or 'nothing'})")
-            ds = _validate(f["images"][()], f["poses"][()], path)
+            ds = _validate(f["images"][()], f["poses"][()], path,
+                           f["visible"][()] if "visible" in f else None)
             ds.meta = _meta(f.attrs.get("meta", "{}"), path)
     except OSError as exc:
         raise BranchguardError(f"{path}: not a readable HDF5 file ({exc})") from None
@@ -97,7 +113,8 @@ def _load_npz(path: str) -> PoseDataset:
                 if key not in f.files:
                     raise BranchguardError(f"{path}: missing array {key!r} "
                                            f"(found: {', '.join(f.files) or 'nothing'})")
-            ds = _validate(f["images"], f["poses"], path)
+            ds = _validate(f["images"], f["poses"], path,
+                           f["visible"] if "visible" in f.files else None)
             if "meta" in f.files:
                 ds.meta = _meta(str(f["meta"]), path)
     except BranchguardError:
@@ -156,8 +173,11 @@ def load_dataset(path: str, image_shape: tuple[int, int] | None = IMAGE_SHAPE) -
     return ds
 
 
-def save_dataset(path: str, images: np.ndarray, poses: np.ndarray, meta: dict) -> None:
-    """Write the branchguard poses format; the bytes depend only on the arrays and ``meta``."""
+def save_dataset(path: str, images: np.ndarray, poses: np.ndarray, meta: dict,
+                 visible: np.ndarray | None = None) -> None:
+    """Write the branchguard poses format; the bytes depend only on the arrays and ``meta``.
+    ``visible`` (0/1 per frame) is written when given; a file without it reads as all 1."""
+    extra = {} if visible is None else {"visible": np.asarray(visible, np.uint8)}
     ext = os.path.splitext(path)[1].lower()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".partial"
@@ -169,11 +189,13 @@ def save_dataset(path: str, images: np.ndarray, poses: np.ndarray, meta: dict) -
                              chunks=(min(64, len(images)), *images.shape[1:]),
                              compression="gzip", compression_opts=4, track_times=False)
             f.create_dataset("poses", data=poses.astype(np.float32), track_times=False)
+            for key, value in extra.items():
+                f.create_dataset(key, data=value, track_times=False)
             f.attrs["meta"] = json.dumps(meta, sort_keys=True)
     elif ext == ".npz":
         with open(tmp, "wb") as fh:
             np.savez_compressed(fh, images=images, poses=poses.astype(np.float32),
-                                meta=json.dumps(meta, sort_keys=True))
+                                meta=json.dumps(meta, sort_keys=True), **extra)
     else:
         raise BranchguardError(f"{path}: write .h5 or .npz, not {ext!r}")
     os.replace(tmp, path)  # never leave a half-written file under the real name

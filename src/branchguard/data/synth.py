@@ -21,9 +21,11 @@ from branchguard.data.world import (
     DroneState,
     SubjectState,
     World,
+    wrap_angle,
 )
 
-GENERATOR_VERSION = "synth-1"
+GENERATOR_VERSION = "synth-2"  # the default; "synth-1" still renders its old bytes
+GENERATOR_VERSIONS = ("synth-1", "synth-2")
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,36 @@ class SynthRanges:
     gamma: tuple[float, float] = (0.8, 1.25)
     noise_sd: tuple[float, float] = (0.0, 6.0)
     blur_probability: float = 0.3
+
+
+@dataclass(frozen=True)
+class FlightRanges:
+    """synth-2: the states a follow-me flight visits (docs/data.md gives each reason)."""
+
+    distance_m: tuple[float, float] = (0.5, 3.5)      # feet along the ground, hard limits
+    distance_mode_m: float = 1.5                       # the controller's operating point
+    distance_sd_m: float = 0.35
+    distance_mode_fraction: float = 0.65               # the rest uniform over distance_m
+    in_view_bearing_deg: float = 38.0                  # half the 85 deg view, less a margin
+    edge_bearing_deg: tuple[float, float] = (38.0, 70.0)   # subject cut at the image edge
+    edge_fraction: float = 0.14
+    behind_fraction: float = 0.08                      # subject behind the camera: absent
+    drone_altitude_m: tuple[float, float] = (0.9, 1.8)
+    altitude_mode_m: float = 1.4                       # follow-me holds 1.4 m (sim/followme)
+    altitude_sd_m: float = 0.1
+    altitude_mode_fraction: float = 0.75
+    drone_area_m: float = 3.0
+    tilt_sd_deg: float = 8.0                           # body-fixed camera: pitch, roll
+    tilt_limit_deg: float = 20.0                       # the controller's attitude limit
+    phi_facing_sd_rad: float = 0.6                     # subject mostly facing the drone
+    phi_facing_fraction: float = 0.65                  # the rest uniform on the circle
+    standing_fraction: float = 0.25
+    exposure_gain: tuple[float, float] = (0.6, 1.5)
+    gamma: tuple[float, float] = (0.8, 1.25)
+    noise_sd: tuple[float, float] = (0.0, 6.0)
+    blur_probability: float = 0.3
+    motion_blur_probability: float = 0.35
+    motion_blur_px: tuple[float, float] = (1.0, 5.0)   # yaw rates up to ~2 rad/s
 
 
 def _clipped_normal(rng: np.random.Generator, sd: float) -> float:
@@ -76,11 +108,16 @@ def sample_scene(seed: int, index: int, r: SynthRanges) -> dict:
     dist = float(rng.uniform(*r.distance_m))
     bearing = drone_yaw + math.radians(float(rng.uniform(*r.bearing_deg)))
     phi = float(rng.uniform(-math.pi, math.pi))
-    subject = SubjectState(drone.x + dist * math.cos(bearing), drone.y + dist * math.sin(bearing),
-                           drone_yaw + math.pi + phi, float(rng.uniform(0.0, 1.0)),
-                           bool(rng.random() < r.standing_fraction),
-                           int(rng.integers(len(SUBJECT_HEIGHTS_M))))
-    shades = sample_shades(rng)
+    subject, shades, clutter, light = _place_subject(rng, r, drone, dist, bearing, phi)
+    camera = {"gain": float(rng.uniform(*r.exposure_gain)), "gamma": float(rng.uniform(*r.gamma)),
+              "noise_sd": float(rng.uniform(*r.noise_sd)),
+              "blur": bool(rng.random() < r.blur_probability),
+              "noise_seed": int(rng.integers(2**31))}
+    return {"drone": drone, "subject": subject, "shades": shades, "clutter": clutter,
+            "light": light, "camera": camera}
+
+
+def _clutter(rng: np.random.Generator, subject: SubjectState, drone: DroneState) -> list:
     clutter = []
     for _ in range(int(rng.integers(0, N_CLUTTER + 1))):
         for _attempt in range(10):
@@ -90,14 +127,72 @@ def sample_scene(seed: int, index: int, r: SynthRanges) -> dict:
                 clutter.append((float(x), float(y), float(rng.uniform(0, math.pi)),
                                 float(rng.uniform(0.05, 0.95))))
                 break
+    return clutter
+
+
+def _light(rng: np.random.Generator) -> dict:
     az, el = rng.uniform(-math.pi, math.pi), rng.uniform(math.radians(30), math.radians(80))
-    light = {"lightDirection": (math.cos(az) * math.cos(el), math.sin(az) * math.cos(el),
-                                math.sin(el)),
-             "lightAmbientCoeff": float(rng.uniform(0.4, 0.8)),
-             "lightDiffuseCoeff": float(rng.uniform(0.2, 0.6)), "lightSpecularCoeff": 0.05}
+    return {"lightDirection": (math.cos(az) * math.cos(el), math.sin(az) * math.cos(el),
+                               math.sin(el)),
+            "lightAmbientCoeff": float(rng.uniform(0.4, 0.8)),
+            "lightDiffuseCoeff": float(rng.uniform(0.2, 0.6)), "lightSpecularCoeff": 0.05}
+
+
+def _place_subject(rng: np.random.Generator, r, drone: DroneState, dist: float,
+                   bearing: float, phi: float) -> tuple:
+    """The subject at ``dist`` along world ``bearing`` from the drone, turned so that the
+    label's phi is ``phi``; then shades, clutter and light (in this order of draws)."""
+    subject = SubjectState(drone.x + dist * math.cos(bearing), drone.y + dist * math.sin(bearing),
+                           drone.yaw + math.pi + phi, float(rng.uniform(0.0, 1.0)),
+                           bool(rng.random() < r.standing_fraction),
+                           int(rng.integers(len(SUBJECT_HEIGHTS_M))))
+    shades = sample_shades(rng)
+    return subject, shades, _clutter(rng, subject, drone), _light(rng)
+
+
+def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
+    """synth-2: all random choices of sample ``index``, drawn like a follow-me flight."""
+    rng = np.random.default_rng([seed, 2, index])
+    a = r.drone_area_m
+    drone_yaw = float(rng.uniform(-math.pi, math.pi))
+    lim = r.tilt_limit_deg
+
+    def tilt() -> float:
+        return math.radians(float(np.clip(rng.normal(0.0, r.tilt_sd_deg), -lim, lim)))
+
+    z_lo, z_hi = r.drone_altitude_m
+    if rng.random() < r.altitude_mode_fraction:
+        z = float(np.clip(rng.normal(r.altitude_mode_m, r.altitude_sd_m), z_lo, z_hi))
+    else:
+        z = float(rng.uniform(z_lo, z_hi))
+    drone = DroneState(float(rng.uniform(-a, a)), float(rng.uniform(-a, a)), z, drone_yaw,
+                       tilt(), tilt())
+    lo, hi = r.distance_m
+    if rng.random() < r.distance_mode_fraction:
+        dist = float(np.clip(rng.normal(r.distance_mode_m, r.distance_sd_m), lo, hi))
+    else:
+        dist = float(rng.uniform(lo, hi))
+    u = rng.random()
+    side = 1.0 if rng.random() < 0.5 else -1.0
+    if u < r.behind_fraction:
+        bearing_deg = float(rng.uniform(100.0, 260.0))
+    elif u < r.behind_fraction + r.edge_fraction:
+        bearing_deg = side * float(rng.uniform(*r.edge_bearing_deg))
+    else:
+        bearing_deg = float(rng.uniform(-r.in_view_bearing_deg, r.in_view_bearing_deg))
+    if rng.random() < r.phi_facing_fraction:
+        phi = float(wrap_angle(rng.normal(0.0, r.phi_facing_sd_rad)))
+    else:
+        phi = float(rng.uniform(-math.pi, math.pi))
+    bearing = drone_yaw + math.radians(bearing_deg)
+    subject, shades, clutter, light = _place_subject(rng, r, drone, dist, bearing, phi)
+    motion = rng.random() < r.motion_blur_probability
     camera = {"gain": float(rng.uniform(*r.exposure_gain)), "gamma": float(rng.uniform(*r.gamma)),
               "noise_sd": float(rng.uniform(*r.noise_sd)),
               "blur": bool(rng.random() < r.blur_probability),
+              "motion_px": float(rng.uniform(*r.motion_blur_px)) if motion else 0.0,
+              # mostly horizontal (yaw), sometimes vertical (pitch)
+              "motion_angle": float(rng.normal(0.0, 0.35)),
               "noise_seed": int(rng.integers(2**31))}
     return {"drone": drone, "subject": subject, "shades": shades, "clutter": clutter,
             "light": light, "camera": camera}
@@ -106,10 +201,33 @@ def sample_scene(seed: int, index: int, r: SynthRanges) -> dict:
 _BLUR = np.array([1.0, 2.0, 1.0]) / 4.0
 
 
+def motion_blur(gray: np.ndarray, length_px: float, angle: float) -> np.ndarray:
+    """Average along a line of ``length_px`` pixels at ``angle`` (0 = horizontal): the smear
+    of a rotation during the exposure. Shifts are bilinear, edges repeat."""
+    taps = max(2, int(math.ceil(length_px)) + 1)
+    h, w = gray.shape
+    pad = int(math.ceil(length_px / 2)) + 2
+    padded = np.pad(gray, pad, mode="edge")
+    out = np.zeros_like(gray)
+    for t in np.linspace(-length_px / 2, length_px / 2, taps):
+        dx, dy = t * math.cos(angle), t * math.sin(angle)
+        x0, y0 = math.floor(dx), math.floor(dy)
+        fx, fy = dx - x0, dy - y0
+        ys, xs = pad + y0, pad + x0
+        a = padded[ys:ys + h, xs:xs + w]
+        b = padded[ys:ys + h, xs + 1:xs + 1 + w]
+        c = padded[ys + 1:ys + 1 + h, xs:xs + w]
+        e = padded[ys + 1:ys + 1 + h, xs + 1:xs + 1 + w]
+        out += (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * e)
+    return out / taps
+
+
 def camera_effects(rgb: np.ndarray, camera: dict) -> np.ndarray:
     """Grayscale, exposure and gamma, optional 3x3 blur, sensor noise -> uint8 (96, 160)."""
     gray = rgb.astype(np.float64) @ np.array([0.299, 0.587, 0.114])
     gray = 255.0 * np.clip(gray * camera["gain"] / 255.0, 0.0, 1.0) ** camera["gamma"]
+    if camera.get("motion_px", 0.0) > 0.0:
+        gray = motion_blur(gray, camera["motion_px"], camera["motion_angle"])
     if camera["blur"]:
         padded = np.pad(gray, 1, mode="edge")
         gray = sum(w * padded[:, i:i + gray.shape[1]] for i, w in enumerate(_BLUR))
@@ -118,54 +236,74 @@ def camera_effects(rgb: np.ndarray, camera: dict) -> np.ndarray:
     return np.clip(np.rint(gray + noise), 0, 255).astype(np.uint8)
 
 
+def default_ranges(version: str) -> SynthRanges | FlightRanges:
+    if version not in GENERATOR_VERSIONS:
+        raise ValueError(f"unknown generator {version!r}; one of {', '.join(GENERATOR_VERSIONS)}")
+    return SynthRanges() if version == "synth-1" else FlightRanges()
+
+
 class SynthRenderer:
     """Renders samples by index in one process (one pybullet client)."""
 
-    def __init__(self, seed: int, ranges: SynthRanges | None = None):
-        self.seed, self.ranges = seed, ranges or SynthRanges()
+    def __init__(self, seed: int, ranges: SynthRanges | FlightRanges | None = None,
+                 version: str = GENERATOR_VERSION):
+        self.seed, self.version = seed, version
+        self.ranges = ranges or default_ranges(version)
         self.world = World()
 
-    def render(self, index: int) -> tuple[np.ndarray, np.ndarray]:
-        scene = sample_scene(self.seed, index, self.ranges)
+    def render(self, index: int) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(image, pose label, head in view) of sample ``index``."""
+        if self.version == "synth-1":
+            scene = sample_scene(self.seed, index, self.ranges)
+        else:
+            scene = sample_flight_scene(self.seed, index, self.ranges)
         w = self.world
         w.set_shades(scene["shades"])
         w.set_clutter(scene["clutter"])
         w.light = scene["light"]
         w.set_subject(scene["subject"])
         rgb = w.render(scene["drone"])
-        return camera_effects(rgb, scene["camera"]), w.label(scene["drone"])
+        return (camera_effects(rgb, scene["camera"]), w.label(scene["drone"]),
+                w.visible(scene["drone"]))
 
 
 _worker: SynthRenderer | None = None
 
 
-def _init_worker(seed: int, ranges: SynthRanges) -> None:
+def _init_worker(seed: int, ranges, version: str) -> None:
     global _worker
-    _worker = SynthRenderer(seed, ranges)
+    _worker = SynthRenderer(seed, ranges, version)
 
 
-def _render_chunk(indices: range) -> tuple[np.ndarray, np.ndarray]:
+def _render_chunk(indices: range) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     assert _worker is not None
     out = [_worker.render(i) for i in indices]
-    return np.stack([o[0] for o in out]), np.stack([o[1] for o in out])
+    return (np.stack([o[0] for o in out]), np.stack([o[1] for o in out]),
+            np.array([o[2] for o in out], np.uint8))
 
 
-def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | None = None,
-             chunk: int = 32) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """Yield (images, poses) chunks in index order; ``workers`` > 1 renders in processes."""
-    ranges = ranges or SynthRanges()
+def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRanges | None = None,
+             chunk: int = 32, version: str = GENERATOR_VERSION
+             ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Yield (images, poses, visible) chunks in index order; ``workers`` > 1 renders in
+    processes. ``version`` picks the generator: synth-1 (the first, uniform one) or synth-2
+    (the flight distribution)."""
+    ranges = ranges or default_ranges(version)
     chunks = [range(s, min(s + chunk, n)) for s in range(0, n, chunk)]
     if workers <= 1:
-        _init_worker(seed, ranges)
+        _init_worker(seed, ranges, version)
         for c in chunks:
             yield _render_chunk(c)
         return
     ctx = mp.get_context("spawn")
-    with ctx.Pool(workers, initializer=_init_worker, initargs=(seed, ranges)) as pool:
+    with ctx.Pool(workers, initializer=_init_worker, initargs=(seed, ranges, version)) as pool:
         yield from pool.imap(_render_chunk, chunks)
 
 
-def metadata(n: int, seed: int, ranges: SynthRanges | None = None) -> dict:
-    return {"format": "branchguard-poses", "generator": GENERATOR_VERSION, "seed": seed, "n": n,
-            "camera_intrinsics": INTRINSICS, "ranges": asdict(ranges or SynthRanges()),
-            "pose_units": "x, y, z in metres (drone horizontal frame, head centre), phi in rad"}
+def metadata(n: int, seed: int, ranges: SynthRanges | FlightRanges | None = None,
+             version: str = GENERATOR_VERSION) -> dict:
+    return {"format": "branchguard-poses", "generator": version, "seed": seed, "n": n,
+            "camera_intrinsics": INTRINSICS, "ranges": asdict(ranges or default_ranges(version)),
+            "pose_units": "x, y, z in metres (drone horizontal frame, head centre), phi in rad",
+            "visible": "1 where the head centre projects inside the image "
+                       "(data.world.head_in_view)"}

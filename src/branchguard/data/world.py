@@ -145,6 +145,38 @@ class DroneState:
     roll: float = 0.0
 
 
+def camera_axes(d: DroneState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The camera's forward, left and up unit vectors in the world (pitch up positive, then
+    roll about the forward axis), as World.render uses them."""
+    cyaw, syaw = math.cos(d.yaw), math.sin(d.yaw)
+    cp, sp = math.cos(d.pitch), math.sin(d.pitch)
+    fwd = np.array([cyaw * cp, syaw * cp, sp])
+    left = np.array([-syaw, cyaw, 0.0])
+    up = np.cross(fwd, left)
+    up = math.cos(d.roll) * up - math.sin(d.roll) * left
+    left = np.cross(up, fwd)
+    return fwd, left, up
+
+
+def project(d: DroneState, point: np.ndarray) -> tuple[float, float, float]:
+    """(column, row, depth) of a world point in the 160x96 image (pixel centres at +0.5);
+    depth <= 0: behind the camera."""
+    fwd, left, up = camera_axes(d)
+    v = np.asarray(point, np.float64) - np.array([d.x, d.y, d.z])
+    depth = float(fwd @ v)
+    if depth <= 1e-9:
+        return math.nan, math.nan, depth
+    return (INTRINSICS["cx"] - FOCAL_PX * float(left @ v) / depth,
+            INTRINSICS["cy"] - FOCAL_PX * float(up @ v) / depth, depth)
+
+
+def head_in_view(d: DroneState, head: np.ndarray, min_depth_m: float = 0.1) -> bool:
+    """The visibility label: the head centre projects inside the image, in front of the
+    camera (nearer than 0.1 m counts as not in view)."""
+    col, row, depth = project(d, head)
+    return depth > min_depth_m and 0.0 <= col < IMAGE_WIDTH and 0.0 <= row < IMAGE_HEIGHT
+
+
 class World:
     """One pybullet DIRECT client holding the room, clutter and subjects of three heights."""
 
@@ -272,15 +304,14 @@ class World:
         return np.array([cy * dx + sy * dy, -sy * dx + cy * dy, head[2] - d.z, phi],
                         dtype=np.float32)
 
+    def visible(self, d: DroneState) -> bool:
+        """Whether the subject's head centre (the labelled point) is in the camera's image."""
+        return head_in_view(d, self.head_position())
+
     def render(self, d: DroneState) -> np.ndarray:
         """RGB frame (96, 160, 3) uint8 from the drone camera (pitch up positive)."""
         p = self.p
-        cyaw, syaw = math.cos(d.yaw), math.sin(d.yaw)
-        cp, sp = math.cos(d.pitch), math.sin(d.pitch)
-        fwd = np.array([cyaw * cp, syaw * cp, sp])
-        left = np.array([-syaw, cyaw, 0.0])
-        up = np.cross(fwd, left)
-        up = math.cos(d.roll) * up - math.sin(d.roll) * left
+        fwd, _left, up = camera_axes(d)
         eye = np.array([d.x, d.y, d.z])
         view = p.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist())
         proj = p.computeProjectionMatrixFOV(VERTICAL_FOV_DEG, 1.0, 0.05, 30.0)

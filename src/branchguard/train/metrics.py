@@ -1,6 +1,8 @@
-"""Regression metrics with sklearn's definitions, in NumPy."""
+"""Regression metrics with sklearn's definitions, in NumPy; phi's on the circle."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -22,12 +24,51 @@ def r2_score(y_true: np.ndarray, y_pred: np.ndarray) -> np.ndarray:
     return np.where(ss_tot > 0, r2, np.where(ss_res == 0, 1.0, 0.0))
 
 
+PHI = OUTPUT_NAMES.index("phi")
+
+
+def wrap(a: np.ndarray) -> np.ndarray:
+    """Angles to [-pi, pi): the shortest signed difference on the circle."""
+    return np.mod(np.asarray(a, np.float64) + np.pi, 2 * np.pi) - np.pi
+
+
+def residuals(y_true: np.ndarray, y_pred: np.ndarray) -> np.ndarray:
+    """pred - true per column, phi's wrapped: +3.1 for a truth of -3.1 is off by 0.08 rad,
+    not 6.2."""
+    r = np.asarray(y_pred, np.float64) - np.asarray(y_true, np.float64)
+    r[:, PHI] = wrap(r[:, PHI])
+    return r
+
+
+def wrapped_r2(true_phi: np.ndarray, pred_phi: np.ndarray) -> float:
+    """R2 of an angle: 1 - SS_res / SS_tot with the residual wrapped and the spread taken
+    around the circular mean (wrapped too), so both sums live on the circle."""
+    t = np.asarray(true_phi, np.float64)
+    ss_res = float((wrap(np.asarray(pred_phi, np.float64) - t) ** 2).sum())
+    mean = math.atan2(np.sin(t).mean(), np.cos(t).mean()) if len(t) else 0.0
+    ss_tot = float((wrap(t - mean) ** 2).sum())
+    if ss_tot > 0:
+        return 1.0 - ss_res / ss_tot
+    return 1.0 if ss_res == 0 else 0.0
+
+
 def pose_metrics(y_true: np.ndarray, y_pred: np.ndarray) -> dict:
-    """{"r2": {x, y, z, phi, mean}, "mae": {...}, "n"}."""
+    """{"r2": {x, y, z, phi, mean}, "mae": {...}, "n"}; phi's errors are wrapped (R2 on the
+    wrapped residual around the circular mean, MAE of the wrapped difference)."""
+    y_true = np.asarray(y_true, np.float64)
+    y_pred = np.asarray(y_pred, np.float64)[:, :len(OUTPUT_NAMES)]
     r2 = r2_score(y_true, y_pred)
-    mae = np.abs(np.asarray(y_true, np.float64) - np.asarray(y_pred, np.float64)).mean(axis=0)
+    r2[PHI] = wrapped_r2(y_true[:, PHI], y_pred[:, PHI])
+    mae = np.abs(residuals(y_true, y_pred)).mean(axis=0)
     out = {"r2": {}, "mae": {}, "n": int(len(y_true))}
     for key, values in (("r2", r2), ("mae", mae)):
         out[key] = {name: float(v) for name, v in zip(OUTPUT_NAMES, values, strict=True)}
         out[key]["mean"] = float(np.mean(values))
     return out
+
+
+def visible_only(ds, pred: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(true poses, predictions) of the frames of ``ds`` whose subject is in view: a pose
+    error means nothing where there is no head to locate."""
+    keep = np.asarray(ds.visible, bool)
+    return ds.poses[keep], np.asarray(pred)[keep]

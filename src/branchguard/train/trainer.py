@@ -1,6 +1,7 @@
 """Train a pose model with the PULP-Frontnet recipe; resumable, logged, checkpointed.
 
-Recipe: Adam lr 1e-3, summed L1 loss over (x, y, z, phi), batch 64, ReduceLROnPlateau
+Recipe: Adam lr 1e-3, summed L1 loss over (x, y, z, phi) (phi's wrapped, frames without the
+subject in view left out), batch 64, ReduceLROnPlateau
 (factor sqrt(0.1), patience 5), early stopping (patience 10), horizontal flip p = 0.5
 negating y and phi, 90/10 train/validation split unless a validation file is given.
 """
@@ -21,7 +22,7 @@ from torch import nn
 from branchguard.data.loaders import PoseDataset, load_dataset
 from branchguard.errors import BranchguardError
 from branchguard.models.config import ModelConfig
-from branchguard.train.metrics import pose_metrics
+from branchguard.train.metrics import pose_metrics, residuals, visible_only
 
 
 @dataclass
@@ -78,8 +79,26 @@ def flip_batch(x: torch.Tensor, y: torch.Tensor, mask: torch.Tensor) -> tuple[to
     return x, y
 
 
-def summed_l1(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    return (pred - target).abs().mean(dim=0).sum()
+def summed_l1(pred: torch.Tensor, target: torch.Tensor,
+              visible: torch.Tensor | None = None) -> torch.Tensor:
+    """Sum over (x, y, z, phi) of the mean absolute error, phi's wrapped onto the circle (a
+    prediction of +3.1 for -3.1 costs 0.08 rad, not 6.2), over the frames whose subject is
+    in view (``visible``; all when None): a frame without a head has no pose to learn."""
+    d = pred[:, :4] - target
+    d = torch.cat([d[:, :3], torch.remainder(d[:, 3:4] + math.pi, 2 * math.pi) - math.pi], 1)
+    d = d.abs()
+    if visible is None:
+        return d.mean(dim=0).sum()
+    w = visible.to(d.dtype)[:, None]
+    return (d * w).sum(dim=0).sum() / w.sum().clamp(min=1.0)
+
+
+def summed_l1_np(pred: np.ndarray, target: np.ndarray, visible: np.ndarray) -> float:
+    """summed_l1 in NumPy, for validation."""
+    keep = np.asarray(visible, bool)
+    if not keep.any():
+        return 0.0
+    return float(np.abs(residuals(target[keep], pred[keep])).mean(axis=0).sum())
 
 
 def predict(model: nn.Module, images: np.ndarray, batch_size: int = 256) -> np.ndarray:
@@ -170,18 +189,19 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             idx = np.sort(order[s:s + cfg.batch_size])
             x = images_to_tensor(train_ds.images[idx])
             y = torch.from_numpy(train_ds.poses[idx])
+            seen_subject = torch.from_numpy(train_ds.visible[idx])
             flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
             x, y = flip_batch(x, y, flip)
             x = x.contiguous(memory_format=torch.channels_last)
-            loss = summed_l1(model(x), y)
+            loss = summed_l1(model(x), y, seen_subject)
             opt.zero_grad()
             loss.backward()
             opt.step()
             total, seen = total + loss.item() * len(idx), seen + len(idx)
             bar.set_postfix(loss=f"{total / seen:.4f}")
         pred = predict(model, x_val)
-        val_loss = float(np.abs(pred - val_ds.poses).mean(axis=0).sum())
-        metrics = pose_metrics(val_ds.poses, pred)
+        val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible)
+        metrics = pose_metrics(*visible_only(val_ds, pred))
         sched.step(val_loss)
         improved = val_loss < state["best_val"]
         state.update(epoch=epoch, best_val=min(val_loss, state["best_val"]),
@@ -208,7 +228,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
                   f"R2 {metrics['r2']['mean']:.3f} lr {row['lr']:.2g} ({row['seconds']:.0f} s)",
                   flush=True)
     best, _ = load_checkpoint(best_path)
-    return pose_metrics(val_ds.poses, predict(best, x_val))
+    return pose_metrics(*visible_only(val_ds, predict(best, x_val)))
 
 
 def _warm_start(model: nn.Module, cfg: TrainConfig) -> None:
