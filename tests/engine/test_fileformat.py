@@ -36,9 +36,9 @@ def test_truncated(model_file):
 
 def test_wrong_version_and_magic(model_file):
     blob = bytearray(model_file.read_bytes())
-    v2 = bytes(blob[:8]) + struct.pack("<I", 2) + bytes(blob[12:])
-    with pytest.raises(BranchguardError, match="version 2 is not supported"):
-        parse_model(v2, "v2.bgm")
+    v3 = bytes(blob[:8]) + struct.pack("<I", 3) + bytes(blob[12:])
+    with pytest.raises(BranchguardError, match="version 3 is not supported"):
+        parse_model(v3, "v3.bgm")
     with pytest.raises(BranchguardError, match="bad magic"):
         parse_model(b"PK\x03\x04" + bytes(blob[4:]), "zip.bgm")
 
@@ -77,7 +77,8 @@ def first_conv(header):
 
 
 def test_reader_refuses_what_the_spec_forbids(model_file):
-    """integer-spec s.10: weights -127..127, tensors that tile the data, header version 1,
+    """integer-spec s.10: weights -127..127, tensors that tile the data, header version 1 (or
+    2 with 5 outputs),
     exactly the specified keys; each refused with a message naming the problem."""
     blob = model_file.read_bytes()
     assert load_model(str(model_file)).fingerprint  # the unedited file loads
@@ -89,7 +90,10 @@ def test_reader_refuses_what_the_spec_forbids(model_file):
     cases = {
         "weight -128 found": rebuild(blob, edit_data=weight_minus_128),
         "tensors overlap": rebuild(blob, overlapping),
-        "header version 2 is not supported": rebuild(blob, lambda h: h.update(version=2)),
+        "header version 3 is not supported": rebuild(blob, lambda h: h.update(version=3)),
+        "the file says version 1, its header 2": rebuild(blob, lambda h: h.update(version=2)),
+        "a version 2 model's head and fallback have 5 outputs": bytes(blob[:8]) + struct.pack(
+            "<I", 2) + rebuild(blob, lambda h: h.update(version=2))[12:],
         "trailing bytes": rebuild(blob, edit_data=lambda h, d: d.extend(b"\0" * 8)),
         "unknown keys ['colour']": rebuild(blob, lambda h: first_conv(h).update(colour=1)),
         "missing keys ['extra']": rebuild(blob, lambda h: h.pop("extra")),

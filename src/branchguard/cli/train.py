@@ -33,7 +33,12 @@ def train_command(
     resume: bool = typer.Option(False, help="Continue from OUT/last.pt."),
     init: str | None = typer.Option(None, help="Warm start: begin from this checkpoint's "
                                                "weights (same architecture) with a fresh "
-                                               "optimizer, schedule and early stopping."),
+                                               "optimizer, schedule and early stopping; "
+                                               "a 4-output checkpoint can start a "
+                                               "--visibility model)."),
+    visibility: bool = typer.Option(False, help="A fifth output, 'subject in view' (a logit, "
+                                                "logistic loss); the pose loss leaves out "
+                                                "frames without the subject (docs/models.md)."),
 ) -> None:
     """Train with the PULP-Frontnet recipe (docs/models.md)."""
     from branchguard.train.trainer import TrainConfig, train
@@ -41,7 +46,7 @@ def train_command(
     cfg = TrainConfig(arch=arch, branches=branches, trunk_cut=trunk_cut, head_cut=head_cut,
                       branch_width=branch_width, frontnet_config=config, data=data, val=val,
                       max_train=max_train, epochs=epochs, batch_size=batch_size, lr=lr,
-                      seed=seed, threads=threads, out=out, init=init)
+                      seed=seed, threads=threads, out=out, init=init, visibility=visibility)
     if resume and os.path.exists(os.path.join(out, "config.json")):
         with open(os.path.join(out, "config.json")) as f:
             saved = json.load(f)
@@ -52,7 +57,10 @@ def train_command(
             saved["threads"] = threads
         cfg = TrainConfig(**saved)
     metrics = train(cfg, resume=resume)
-    console.print(f"best validation R2: {metrics['r2']} -> {out}/best.pt")
+    seen = metrics.get("visibility")
+    console.print(f"best validation R2: {metrics['r2']}"
+                  + (f", visibility accuracy {seen['accuracy']:.3f}" if seen else "")
+                  + f" -> {out}/best.pt")
 
 
 def evaluate_command(

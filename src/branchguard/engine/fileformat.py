@@ -27,7 +27,14 @@ from branchguard.engine.shapes import stage_output
 from branchguard.errors import BranchguardError
 
 MAGIC = b"BGMODEL\0"
-VERSION = 1
+VERSION = 1          # heads of 4 outputs (x, y, z, phi), and every test-vector file
+VISIBILITY_VERSION = 2  # the same format; the head's 5th output is "subject in view"
+VERSIONS = (VERSION, VISIBILITY_VERSION)
+
+
+def version_of(model: IntegerModel) -> int:
+    """The version a model is written with: 2 exactly when its head has 5 outputs."""
+    return VISIBILITY_VERSION if tuple(model.head.out_shape) == (5,) else VERSION
 MAX_HEADER = 16 * 2**20
 _DTYPES = {"int8": np.int8, "int32": np.int32, "int64": np.int64, "float64": np.float64}
 _OPS = {"conv": Conv, "residual": Residual, "maxpool": MaxPool, "gap": GlobalAvgPool,
@@ -85,7 +92,7 @@ def encode(model: IntegerModel) -> tuple[bytes, bytes, str]:
     """(header bytes, tensor data, fingerprint hex) in canonical form."""
     w = _Writer()
     header = {
-        "format": "branchguard-model", "version": VERSION, "config": model.config,
+        "format": "branchguard-model", "version": version_of(model), "config": model.config,
         "trunk": _encode_stage(model.trunk, w),
         "branches": [_encode_stage(b, w) for b in model.branches],
         "head": _encode_stage(model.head, w), "head_scale": w.tensor(model.head_scale),
@@ -105,7 +112,8 @@ def save_model(model: IntegerModel, path: str) -> str:
     hbytes, data, fp = encode(model)
     tmp = path + ".partial"
     with open(tmp, "wb") as f:
-        f.write(MAGIC + struct.pack("<II", VERSION, len(hbytes)) + hbytes + bytes.fromhex(fp))
+        f.write(MAGIC + struct.pack("<II", version_of(model), len(hbytes)) + hbytes
+                + bytes.fromhex(fp))
         f.write(data)
     os.replace(tmp, path)
     model.fingerprint = fp
@@ -130,9 +138,9 @@ def parse_model(blob: bytes, path: str = "<bytes>") -> IntegerModel:
     if len(blob) < 16 or blob[:8] != MAGIC:
         raise _fail(path, "not a branchguard model file (bad magic; expected a .bgm file)")
     version, hlen = struct.unpack_from("<II", blob, 8)
-    if version != VERSION:
+    if version not in VERSIONS:
         raise _fail(path, f"model file version {version} is not supported (this branchguard "
-                          f"reads version {VERSION})")
+                          f"reads versions {VERSION} and {VISIBILITY_VERSION})")
     if hlen > MAX_HEADER or 16 + hlen + 32 > len(blob):
         raise _fail(path, f"truncated model file: header of {hlen} bytes does not fit in "
                           f"{len(blob)} bytes")
@@ -150,6 +158,10 @@ def parse_model(blob: bytes, path: str = "<bytes>") -> IntegerModel:
             raise _fail(path, f"truncated or padded model file: {len(data)} bytes of tensor "
                               f"data, header describes {expected}")
         raise _fail(path, "corrupted model file: SHA-256 fingerprint does not match contents")
+    if isinstance(header, dict) and header.get("version") in VERSIONS \
+            and header["version"] != version:
+        raise _fail(path, f"malformed model file: the file says version {version}, its header "
+                          f"{header['version']}")
     try:
         model = _decode(header, data)
     except (KeyError, TypeError, ValueError, IndexError) as exc:
@@ -316,9 +328,10 @@ def _decode(h: dict, data: bytes) -> IntegerModel:
     if not isinstance(h, dict) or h.get("format") != "branchguard-model":
         raise ValueError("header is not a branchguard model header (format "
                          "'branchguard-model')")
-    if h.get("version") != VERSION:
+    if h.get("version") not in VERSIONS or isinstance(h.get("version"), bool):
         raise BranchguardError(f"model header version {h.get('version')!r} is not supported "
-                               f"(this branchguard reads version {VERSION})")
+                               f"(this branchguard reads versions {VERSION} and "
+                               f"{VISIBILITY_VERSION})")
     _keys(h, _TOP_KEYS, "header")
     if not isinstance(h["branches"], list) or not h["branches"]:
         raise ValueError("model has no branches")
@@ -337,4 +350,9 @@ def _decode(h: dict, data: bytes) -> IntegerModel:
         if h["fallback"] else None,
         extra=h["extra"])
     tensors.check_tiling()  # before any value is trusted
+    if h["version"] == VISIBILITY_VERSION and (
+            tuple(parts["head"].out_shape) != (5,)
+            or (parts["fallback"] is not None and tuple(parts["fallback"].out_shape) != (5,))):
+        raise ValueError("a version 2 model's head and fallback have 5 outputs (x, y, z, phi, "
+                         "subject in view)")
     return IntegerModel(**parts)

@@ -34,7 +34,7 @@ class IntegerModel:
     trunk: Stage
     branches: list[Stage]
     head: Stage
-    head_scale: np.ndarray        # float64 (4,): pose = head int32 output * head_scale
+    head_scale: np.ndarray        # float64 (4,) or (5,): value = head int32 output * scale
     fallback: Stage | None = None
     fallback_scale: np.ndarray | None = None
     fingerprint: str = ""
@@ -75,6 +75,13 @@ class IntegerModel:
                 problems.append(f"the {name} must end in a final linear layer (int32 vector)")
             elif scale is None or tuple(scale.shape) != tuple(stage.out_shape):
                 problems.append(f"{name}_scale must have one value per {name} output")
+            elif tuple(stage.out_shape) not in ((4,), (5,)):
+                problems.append(f"the {name} outputs (x, y, z, phi) or (x, y, z, phi, subject "
+                                f"in view), not {stage.out_shape[0]} values")
+        if self.fallback is not None and tuple(self.fallback.out_shape) != tuple(
+                self.head.out_shape):
+            problems.append(f"the head has {self.head.out_shape[0]} outputs and the fallback "
+                            f"{self.fallback.out_shape[0]}: both say the same things")
         if self.fallback is not None and tuple(self.fallback.in_shape) != t_in:
             problems.append(f"the fallback reads {tuple(self.fallback.in_shape)}, the trunk "
                             f"{t_in}: both read the same image")
@@ -88,12 +95,29 @@ class IntegerModel:
     def num_branches(self) -> int:
         return len(self.branches)
 
+    @property
+    def visibility(self) -> bool:
+        """The head's fifth output says whether the subject is in view (.bgm version 2)."""
+        return tuple(self.head.out_shape) == (5,)
+
     def pose(self, head_out: np.ndarray) -> np.ndarray:
-        """Dequantise the head's int32 output to (x, y, z, phi): the only float step."""
+        """Dequantise the head's int32 output to (x, y, z, phi[, visibility logit]): the only
+        float step."""
         return head_out.astype(np.float64) * self.head_scale
 
     def fallback_pose(self, out: np.ndarray) -> np.ndarray:
         return out.astype(np.float64) * self.fallback_scale
+
+    def read(self, out: np.ndarray, fallback: bool = False) -> tuple[np.ndarray | None, bool]:
+        """One frame's int32 output (head or fallback) -> (pose (x, y, z, phi) or None,
+        subject in view). The decision is on the integer, acc[4] > 0 (its scale is
+        positive), so every backend and the C edge decide alike; a 4-output model always
+        sees the subject."""
+        out = np.asarray(out).reshape(-1)
+        values = self.fallback_pose(out) if fallback else self.pose(out)
+        if len(out) == 5 and not int(out[4]) > 0:
+            return None, False
+        return values[:4], True
 
 
 def stage_runner(plan: StagePlan, backend: str, device: str = "cpu", threads: int = 1):

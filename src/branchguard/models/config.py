@@ -23,6 +23,7 @@ class ModelConfig:
     head_cut: int = 8
     branch_width: BranchWidth = "budget"  # mbv2: budget (~1/N of the MACs each) or split (C/N)
     frontnet: str = "160x32"            # frontnet: input and width configuration
+    visibility: bool = False            # a fifth output: the "subject in view" logit
 
     def __post_init__(self) -> None:
         if self.arch not in ARCHS:
@@ -34,22 +35,38 @@ class ModelConfig:
     def as_dict(self) -> dict:
         """What a checkpoint and a model file store: only the fields of this architecture."""
         if self.arch == "mbv2":
-            return {"arch": "mbv2", "branches": self.branches, "trunk_cut": self.trunk_cut,
-                    "head_cut": self.head_cut, "branch_width": self.branch_width}
-        return {"arch": "frontnet", "config": self.frontnet}
+            d = {"arch": "mbv2", "branches": self.branches, "trunk_cut": self.trunk_cut,
+                 "head_cut": self.head_cut, "branch_width": self.branch_width}
+        else:
+            d = {"arch": "frontnet", "config": self.frontnet}
+        if self.visibility:  # only then: a 4-output model's dict (and fingerprint) is as before
+            d["visibility"] = True
+        return d
+
+    @property
+    def outputs(self) -> int:
+        """x, y, z, phi, and the visibility logit where the model has it."""
+        return 5 if self.visibility else 4
 
     @classmethod
     def from_dict(cls, d: dict) -> ModelConfig:
         d = dict(d)
         arch = d.pop("arch", None)
+        visibility = d.pop("visibility", False)
+        if not isinstance(visibility, bool):
+            raise BranchguardError(f"model config visibility must be true or false, got "
+                                   f"{visibility!r}")
         if arch == "frontnet":
-            return cls("frontnet", frontnet=d.pop("config", "160x32"))
+            unknown = set(d) - {"config"}
+            if unknown:
+                raise BranchguardError(f"unknown model config keys {sorted(unknown)}")
+            return cls("frontnet", frontnet=d.pop("config", "160x32"), visibility=visibility)
         if arch != "mbv2":
             raise BranchguardError(f"unknown arch {arch!r}: choose mbv2 or frontnet")
         unknown = set(d) - {"branches", "trunk_cut", "head_cut", "branch_width"}
         if unknown:
             raise BranchguardError(f"unknown model config keys {sorted(unknown)}")
-        return cls("mbv2", **d)
+        return cls("mbv2", **d, visibility=visibility)
 
     def build(self):
         """The float model (imports torch)."""
@@ -58,5 +75,5 @@ class ModelConfig:
 
         if self.arch == "mbv2":
             return MultiBranchMobileNetV2(self.branches, self.trunk_cut, self.head_cut,
-                                          self.branch_width)
-        return Frontnet(self.frontnet)
+                                          self.branch_width, visibility=self.visibility)
+        return Frontnet(self.frontnet, visibility=self.visibility)

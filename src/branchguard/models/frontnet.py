@@ -22,15 +22,17 @@ def _conv_bn_relu(in_c: int, out_c: int, stride: int) -> list[nn.Module]:
 
 
 class Frontnet(nn.Module):
-    """Conv5x5/2 + pool, then three (conv3x3/2, conv3x3/1) blocks, dropout, linear -> 4."""
+    """Conv5x5/2 + pool, then three (conv3x3/2, conv3x3/1) blocks, dropout, linear -> 4
+    (x, y, z, phi), or 5 with ``visibility`` (the "subject in view" logit last)."""
 
-    def __init__(self, config: str = "160x32", dropout: float = 0.5):
+    def __init__(self, config: str = "160x32", dropout: float = 0.5, visibility: bool = False):
         super().__init__()
         if config not in FRONTNET_CONFIGS:
             raise BranchguardError(
                 f"unknown Frontnet config {config!r}: choose one of {', '.join(FRONTNET_CONFIGS)}")
         h, w, c, fc = FRONTNET_CONFIGS[config]
-        self.config = ModelConfig("frontnet", frontnet=config).as_dict()
+        mc = ModelConfig("frontnet", frontnet=config, visibility=visibility)
+        self.config = mc.as_dict()
         self.input_shape = (1, h, w)
         self.features = nn.Sequential(
             nn.Conv2d(1, c, 5, 2, 2, bias=False), nn.BatchNorm2d(c), nn.ReLU(inplace=True),
@@ -40,7 +42,7 @@ class Frontnet(nn.Module):
             *_conv_bn_relu(2 * c, 4 * c, 2), *_conv_bn_relu(4 * c, 4 * c, 1),
         )
         self.dropout = nn.Dropout(dropout)
-        self.linear = nn.Linear(fc, 4)
+        self.linear = nn.Linear(fc, mc.outputs)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.linear(self.dropout(self.features(x).flatten(1)))

@@ -102,13 +102,13 @@ def _build_features(first: int, last: int, in_c: int, scale: Callable[[int], int
 class Head(nn.Module):
     """Full-width features after the head cut, global average pooling, dropout, linear."""
 
-    def __init__(self, first: int, in_c: int, dropout: float = 0.2):
+    def __init__(self, first: int, in_c: int, dropout: float = 0.2, outputs: int = OUTPUTS):
         super().__init__()
         self.features = _build_features(first, len(FEATURES) - 1, in_c, lambda c: c)
         out_c = LAST_CHANNELS if first < len(FEATURES) else in_c
         self.pool = nn.AdaptiveAvgPool2d(1)
         self.dropout = nn.Dropout(dropout)
-        self.linear = nn.Linear(out_c, OUTPUTS)
+        self.linear = nn.Linear(out_c, outputs)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         x = self.pool(self.features(x)).flatten(1)
@@ -205,16 +205,19 @@ class MultiBranchMobileNetV2(nn.Module):
     """MobileNetV2 whose backbone between two cut points is N independent branches.
 
     Shapes: x (B, 1, 96, 160) -> trunk T (B, C_T, H_T, W_T) -> each branch (B, C_B, H_B, W_B)
-    -> head reads (B, N*C_B, H_B, W_B) -> (B, 4) as (x, y, z, phi).
+    -> head reads (B, N*C_B, H_B, W_B) -> (B, 4) as (x, y, z, phi); with ``visibility``
+    (B, 5), the "subject in view" logit last.
     branch_width "budget" (default) narrows each branch to ~1/N of the backbone's MACs;
     "split" divides every channel count by N (the paper's example).
     """
 
     def __init__(self, branches: int = 8, trunk_cut: int = 3, head_cut: int = 8,
-                 branch_width: str = "budget", dropout: float = 0.2):
+                 branch_width: str = "budget", dropout: float = 0.2, visibility: bool = False):
         super().__init__()
         _check_config(branches, trunk_cut, head_cut, branch_width)
-        self.config = ModelConfig("mbv2", branches, trunk_cut, head_cut, branch_width).as_dict()
+        mc = ModelConfig("mbv2", branches, trunk_cut, head_cut, branch_width,
+                         visibility=visibility)
+        self.config = mc.as_dict()
         self.num_branches, self.trunk_cut, self.head_cut = branches, trunk_cut, head_cut
         self.branch_width = branch_width
         k_trunk, k_head = CUT_FEATURE_INDEX[trunk_cut], CUT_FEATURE_INDEX[head_cut]
@@ -227,7 +230,7 @@ class MultiBranchMobileNetV2(nn.Module):
         self.branches = nn.ModuleList(
             _build_features(k_trunk + 1, k_head, trunk_c, scale) for _ in range(branches))
         self.branch_channels = scale(FEATURES[k_head][2])
-        self.head = Head(k_head + 1, branches * self.branch_channels, dropout)
+        self.head = Head(k_head + 1, branches * self.branch_channels, dropout, mc.outputs)
 
     def run_branches(self, t: torch.Tensor) -> torch.Tensor:
         """Channel concatenation of every branch's output on the same trunk tensor."""

@@ -300,7 +300,7 @@ def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32) -> dict
     q_head, _, extra = _quantize_ops(head, s_b, in_channels=head_in[0])
     return {"trunk": _stage(q_trunk, in_shape, t_shape),
             "branches": [_stage(b, t_shape, b_shape) for b in q_branches],
-            "head": _stage(q_head, head_in, (4,), "int32"),
+            "head": _stage(q_head, head_in, (model.head.linear.out_features,), "int32"),
             "head_scale": extra["out_scale"]}
 
 
@@ -311,7 +311,7 @@ def quantize_frontnet(model: nn.Module, images: np.ndarray, batch: int = 64) -> 
         for s in range(0, len(images), batch):
             _fforward(ops, _calibration_input(images[s:s + batch]), record=True)
     q, _, extra = _quantize_ops(ops, INPUT_SCALE)
-    return {"fallback": _stage(q, (1, *images.shape[1:]), (4,), "int32"),
+    return {"fallback": _stage(q, (1, *images.shape[1:]), (model.linear.out_features,), "int32"),
             "fallback_scale": extra["out_scale"]}
 
 

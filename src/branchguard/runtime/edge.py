@@ -127,6 +127,8 @@ class FrameRecord:
     truth: list[float] | None = None
     ms: dict = field(default_factory=dict)  # trunk, tx, verify, wait, fog, head, fallback, e2e
     error: str = ""                 # why there was no usable reply, when there was none
+    subject: bool | None = None     # the model saw the subject (None: hover, nothing ran);
+                                    # False: no pose, the drone's filter predicts
 
 
 @dataclass
@@ -281,21 +283,21 @@ class EdgeRuntime:
         if not link:
             self.stats.errors[error.split(":")[0]] += 1
         state = self.monitor.update(link, match)
-        pose, source = None, self.cfg.on_alarm.value
+        pose, source, subject = None, self.cfg.on_alarm.value, None
         t_out = time.perf_counter()
         if state is TrustState.TRUSTED:
             b = fog_branches.reshape(1, -1, *self.branch_shape[1:])
-            pose, source = self.model.pose(self.engine.head(b))[0], "fog"
+            (pose, subject), source = self.model.read(self.engine.head(b)[0]), "fog"
             ms["head"] = _ms(t_out)
         elif self.cfg.on_alarm is OnAlarm.FALLBACK:
-            pose = self.model.fallback_pose(self.engine.fallback(image[None]))[0]
+            pose, subject = self.model.read(self.engine.fallback(image[None])[0], fallback=True)
             ms["fallback"] = _ms(t_out)
         ms["e2e"] = _ms(t_start)
         return FrameRecord(self.frames, time.perf_counter() - self._t0, state.value, source,
                            verified, match, link,
                            None if pose is None else [float(v) for v in pose],
                            None if truth is None else [float(v) for v in truth], ms,
-                           "" if link else error)
+                           "" if link else error, subject)
 
     def _exchange(self, t: np.ndarray, ms: dict):
         """(link, match, verified branches, fog branches, error, keep the session)."""

@@ -227,6 +227,7 @@ def run_flight(cfg: FlightConfig) -> dict:
                 next_capture = t + p.latency_s
                 frames.append({"t_capture": round(t, 4), "t_deliver": None, "source": p.source,
                                "trust": p.trust, "pose": _r(p.pose), "truth": _r(truth),
+                               "visible": world.visible(cam),
                                "verified": p.verified, "latency_ms": round(1000 * p.latency_s, 3),
                                "error": p.error})
             if k % per_control == 0:

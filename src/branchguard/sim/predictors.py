@@ -92,10 +92,11 @@ class Frontnet:
 
     def predict(self, image, truth, t) -> Prediction:
         t0 = time.perf_counter()
-        pose = self.model.fallback_pose(self.engine.fallback(image[None]))[0]
+        pose, _ = self.model.read(self.engine.fallback(image[None])[0], fallback=True)
         host = time.perf_counter() - t0
         latency = host if self.timing == "host" else self.onboard_s
-        return Prediction(np.asarray(pose, dtype=np.float64), "fallback", "", latency,
+        return Prediction(None if pose is None else np.asarray(pose, dtype=np.float64),
+                          "fallback", "", latency,
                           host_ms=1000 * host)
 
     def set_attack(self, on: bool) -> None:

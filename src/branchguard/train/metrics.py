@@ -72,3 +72,17 @@ def visible_only(ds, pred: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     error means nothing where there is no head to locate."""
     keep = np.asarray(ds.visible, bool)
     return ds.poses[keep], np.asarray(pred)[keep]
+
+
+def visibility_metrics(visible: np.ndarray, logit: np.ndarray) -> dict:
+    """Accuracy of "subject in view" (logit > 0), the rates of both errors and the mean
+    logistic loss."""
+    v = np.asarray(visible, bool)
+    z = np.asarray(logit, np.float64)
+    said = z > 0
+    # log(1 + exp(-z)) for visible frames, log(1 + exp(z)) for the others, stably
+    log_loss = float(np.mean(np.logaddexp(0.0, np.where(v, -z, z)))) if len(z) else 0.0
+    return {"accuracy": float((said == v).mean()) if len(v) else 1.0,
+            "missed": float((~said & v).sum() / max(1, v.sum())),        # in view, said not
+            "false_subject": float((said & ~v).sum() / max(1, (~v).sum())),  # not, said in view
+            "log_loss": log_loss, "n": int(len(v)), "in_view": int(v.sum())}

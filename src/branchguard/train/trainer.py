@@ -22,7 +22,7 @@ from torch import nn
 from branchguard.data.loaders import PoseDataset, load_dataset
 from branchguard.errors import BranchguardError
 from branchguard.models.config import ModelConfig
-from branchguard.train.metrics import pose_metrics, residuals, visible_only
+from branchguard.train.metrics import pose_metrics, residuals, visibility_metrics, visible_only
 
 
 @dataclass
@@ -48,6 +48,8 @@ class TrainConfig:
     threads: int | None = None      # torch intra-op threads; None = torch's default
     out: str = "runs/default"
     init: str | None = None         # warm start: weights from this checkpoint, fresh optimizer
+    visibility: bool = False        # a fifth output, "subject in view", with a logistic loss
+    visibility_weight: float = 1.0  # its loss's weight beside the summed L1
 
 
 def build_model(model_config: dict) -> nn.Module:
@@ -57,7 +59,7 @@ def build_model(model_config: dict) -> nn.Module:
 
 def model_config_of(cfg: TrainConfig) -> dict:
     return ModelConfig(cfg.arch, cfg.branches, cfg.trunk_cut, cfg.head_cut, cfg.branch_width,
-                       cfg.frontnet_config).as_dict()
+                       cfg.frontnet_config, cfg.visibility).as_dict()
 
 
 def images_to_tensor(images: np.ndarray) -> torch.Tensor:
@@ -91,6 +93,21 @@ def summed_l1(pred: torch.Tensor, target: torch.Tensor,
         return d.mean(dim=0).sum()
     w = visible.to(d.dtype)[:, None]
     return (d * w).sum(dim=0).sum() / w.sum().clamp(min=1.0)
+
+
+def visibility_loss(pred: torch.Tensor, visible: torch.Tensor) -> torch.Tensor:
+    """Logistic loss of the fifth output (a logit) against the "subject in view" label."""
+    return nn.functional.binary_cross_entropy_with_logits(pred[:, 4], visible.to(pred.dtype))
+
+
+def training_loss(pred: torch.Tensor, target: torch.Tensor, visible: torch.Tensor,
+                  visibility_weight: float = 1.0) -> torch.Tensor:
+    """summed_l1 on the frames with the subject in view, plus the visibility loss where the
+    model has a fifth output."""
+    loss = summed_l1(pred, target, visible)
+    if pred.shape[1] == 5:
+        loss = loss + visibility_weight * visibility_loss(pred, visible)
+    return loss
 
 
 def summed_l1_np(pred: np.ndarray, target: np.ndarray, visible: np.ndarray) -> float:
@@ -193,7 +210,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
             x, y = flip_batch(x, y, flip)
             x = x.contiguous(memory_format=torch.channels_last)
-            loss = summed_l1(model(x), y, seen_subject)
+            loss = training_loss(model(x), y, seen_subject, cfg.visibility_weight)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -202,6 +219,9 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
         pred = predict(model, x_val)
         val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible)
         metrics = pose_metrics(*visible_only(val_ds, pred))
+        if cfg.visibility:
+            metrics["visibility"] = visibility_metrics(val_ds.visible, pred[:, 4])
+            val_loss += cfg.visibility_weight * metrics["visibility"]["log_loss"]
         sched.step(val_loss)
         improved = val_loss < state["best_val"]
         state.update(epoch=epoch, best_val=min(val_loss, state["best_val"]),
@@ -228,17 +248,31 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
                   f"R2 {metrics['r2']['mean']:.3f} lr {row['lr']:.2g} ({row['seconds']:.0f} s)",
                   flush=True)
     best, _ = load_checkpoint(best_path)
-    return pose_metrics(*visible_only(val_ds, predict(best, x_val)))
+    pred = predict(best, x_val)
+    metrics = pose_metrics(*visible_only(val_ds, pred))
+    if cfg.visibility:
+        metrics["visibility"] = visibility_metrics(val_ds.visible, pred[:, 4])
+    return metrics
 
 
 def _warm_start(model: nn.Module, cfg: TrainConfig) -> None:
     """Load ``cfg.init``'s weights into ``model``; the optimizer, learning-rate schedule and
     early stopping start afresh (a new stage of training, e.g. on more data)."""
     _, ckpt = load_checkpoint(cfg.init)
-    if ckpt["model_config"] != model_config_of(cfg):
+    mine = model_config_of(cfg)
+    theirs = dict(ckpt["model_config"])
+    grow = cfg.visibility and not theirs.pop("visibility", False)
+    if (theirs | {"visibility": True} if grow else ckpt["model_config"]) != mine:
         raise BranchguardError(f"--init {cfg.init}: its model {ckpt['model_config']} is not "
-                               f"the one being trained {model_config_of(cfg)}")
-    model.load_state_dict(ckpt["model"])
+                               f"the one being trained {mine}")
+    weights = dict(ckpt["model"])
+    if grow:  # a 4-output checkpoint: its pose rows, and a fresh visibility row
+        own = model.state_dict()
+        for key in [k for k, v in weights.items() if own[k].shape != v.shape]:
+            grown = own[key].clone()
+            grown[:4] = weights[key]
+            weights[key] = grown
+    model.load_state_dict(weights)
 
 
 def _atomic_save(obj: dict, path: str) -> None:

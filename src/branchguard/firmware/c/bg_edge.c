@@ -310,13 +310,21 @@ int main(int argc, char **argv) {
         for (int i = 0; i < k_used && link; i++) fprintf(out, "%s%d", i ? ", " : "", idx[i]);
         fprintf(out, "], \"acc\": ");
         if (scale) {
+            /* a 5-output model (.bgm version 2): acc[4] > 0 says the subject is in view; where
+               it is not there is no pose (docs/integer-spec.md section 9) */
+            int subject = BG_POSE_N < 5 || acc[BG_POSE_N - 1] > 0;
             fprintf(out, "[");
             for (int i = 0; i < BG_POSE_N; i++) fprintf(out, "%s%d", i ? ", " : "", (int)acc[i]);
-            fprintf(out, "], \"pose\": [");
-            for (int i = 0; i < BG_POSE_N; i++) fprintf(out, "%s%.17g", i ? ", " : "", acc[i] * scale[i]);
-            fprintf(out, "]}");
+            fprintf(out, "], \"subject\": %s, \"pose\": ", subject ? "true" : "false");
+            if (subject) {
+                fprintf(out, "[");
+                for (int i = 0; i < 4; i++) fprintf(out, "%s%.17g", i ? ", " : "", acc[i] * scale[i]);
+                fprintf(out, "]}");
+            } else {
+                fprintf(out, "null}");
+            }
         } else {
-            fprintf(out, "null, \"pose\": null}");
+            fprintf(out, "null, \"subject\": null, \"pose\": null}");
         }
     }
     if (fd >= 0) {
