@@ -163,3 +163,22 @@ def test_the_c_edge_and_library_on_a_five_output_model(vis_model, tmp_path):
     assert len(recs) == 3
     assert all(rec["source"] == "fog" and rec["subject"] is False and rec["pose"] is None
                and rec["acc"][4] == -2**29 for rec in recs)
+
+
+def test_evaluate_reports_visibility_and_wrapped_phi(vis_model, tmp_path):
+    import sys
+
+    from branchguard.data.loaders import save_dataset
+
+    save_model(vis_model, str(tmp_path / "v.bgm"))
+    rng = np.random.default_rng(0)
+    save_dataset(str(tmp_path / "d.npz"), rng.integers(0, 256, (6, 96, 160), dtype=np.uint8),
+                 rng.normal(size=(6, 4)).astype(np.float32), {}, np.array([1, 1, 1, 1, 0, 0]))
+    r = subprocess.run([sys.executable, "-m", "branchguard", "evaluate", "--model",
+                        str(tmp_path / "v.bgm"), "--data", str(tmp_path / "d.npz"), "--json",
+                        str(tmp_path / "m.json")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "m.json").read_text())
+    assert m["n"] == 4 and m["frames_without_subject"] == 2
+    assert m["visibility"]["n"] == 6 and m["visibility"]["in_view"] == 4
+    assert "visibility: accuracy" in r.stdout and "wrapped" in r.stdout

@@ -75,7 +75,7 @@ def evaluate_command(
     """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
     from branchguard.data.loaders import load_dataset
     from branchguard.train.evaluate import predict_any, scatter_figure
-    from branchguard.train.metrics import pose_metrics, visible_only
+    from branchguard.train.metrics import pose_metrics, visibility_metrics, visible_only
 
     if part not in ("split", "fallback"):
         raise BranchguardError(f"--part must be split or fallback, got {part!r}")
@@ -83,11 +83,14 @@ def evaluate_command(
     if not len(ds):
         raise BranchguardError(f"{data}: no frames to evaluate")
     pred = predict_any(model, ds, part)
+    seen = visibility_metrics(ds.visible, pred[:, 4]) if pred.shape[1] == 5 else None
     truth, pred = visible_only(ds, pred)
     if not len(truth):
         raise BranchguardError(f"{data}: no frame shows the subject (visible is 0 everywhere)")
     metrics = pose_metrics(truth, pred)
     metrics["frames_without_subject"] = int(len(ds) - len(truth))
+    if seen is not None:
+        metrics["visibility"] = seen
     if json_out:
         os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
         with open(json_out, "w") as f:
@@ -98,6 +101,10 @@ def evaluate_command(
     for key in ("r2", "mae"):
         console.print(f"{key.upper():>3}: " + "  ".join(f"{k} {v:.3f}"
                                                        for k, v in metrics[key].items()))
+    if seen is not None:
+        console.print(f"visibility: accuracy {seen['accuracy']:.3f} on {seen['n']} frames "
+                      f"({seen['missed']:.1%} of those in view missed, "
+                      f"{seen['false_subject']:.1%} of the others said in view)")
     console.print(f"n = {metrics['n']} frames with the subject in view (phi's errors wrapped "
                   f"onto the circle; {metrics['frames_without_subject']} frames without the "
                   f"subject left out); scatter figure: {plot}")
