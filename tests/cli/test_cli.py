@@ -69,3 +69,31 @@ def test_train_resume_takes_epochs_and_threads_but_keeps_the_recipe(tmp_path, no
     assert again.returncode == 0, again.stderr
     cfg = json.loads((out / "config.json").read_text())
     assert (cfg["epochs"], cfg["threads"], cfg["batch_size"]) == (2, 1, 16)
+
+
+def test_dataset_flights_writes_labelled_frames_from_flown_trajectories(tmp_path):
+    out = tmp_path / "f.h5"
+    r = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "flights",
+                        "--predictor", "mocap", "--seeds", "40-41", "--duration", "1.5",
+                        "--every", "25", "--out", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    import numpy as np
+
+    from branchguard.data.loaders import load_dataset
+
+    ds = load_dataset(str(out))
+    # mocap captures at 100 Hz: ~150 captures per 1.5 s flight, every 25th kept
+    assert len(ds) == sum(f["frames"] for f in ds.meta["flights"]) and 10 <= len(ds) <= 14
+    assert ds.meta["generator"] == "flights-1" and ds.meta["seeds"] == [40, 41]
+    assert 0.8 < float(np.median(ds.poses[:, 0])) < 2.5 and ds.visible.dtype == np.uint8
+    info = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "info", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert "subject in view" in info.stdout and "flights-1" in info.stdout
+    for bad, why in ((["--seeds", "2"], "seeds 0-9 are the control experiment"),
+                     (["--seeds", "40-x"], "write a seed, a list"),
+                     (["--seeds", "40", "--every", "0"], "--every must be at least 1")):
+        r = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "flights", *bad,
+                            "--out", str(tmp_path / "x.h5")], capture_output=True, text=True,
+                           timeout=120)
+        assert r.returncode == 2 and why in r.stderr and "Traceback" not in r.stderr

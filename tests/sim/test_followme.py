@@ -89,3 +89,19 @@ def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     est = c.estimate()
     assert est[:2] == pytest.approx([1.5, 1.0])
     assert est[4:] == pytest.approx([0.0, 0.0])
+
+
+def test_a_target_offset_moves_the_target_along_the_subjects_axes():
+    """Data collection's offset (distance, lateral, altitude, yaw) in the subject's frame."""
+    import math
+
+    from branchguard.sim.followme import TARGET_ALTITUDE_M, TARGET_DISTANCE_M, target_of
+
+    base = target_of((0.0, 0.0), math.pi / 2, (0.0, 3.0))  # subject faces +y
+    moved = target_of((0.0, 0.0), math.pi / 2, (0.0, 3.0), (0.5, 0.2, -0.1, 0.3))
+    assert base[0] == pytest.approx(0.0, abs=1e-12) and base[1] == pytest.approx(
+        TARGET_DISTANCE_M)
+    assert moved[1] == pytest.approx(TARGET_DISTANCE_M + 0.5)   # further along its facing
+    assert moved[0] == pytest.approx(-0.2)                       # to the subject's left
+    assert moved[2] == pytest.approx(TARGET_ALTITUDE_M - 0.1)
+    assert moved[3] == pytest.approx(base[3] + 0.3)

@@ -69,6 +69,106 @@ def info(path: str = typer.Argument(..., help="Dataset file.")) -> None:
         console.print(f"  {name:>3}: min {v.min():+.3f} mean {v.mean():+.3f} max {v.max():+.3f}")
     console.print(f"  subject in view: {int(ds.visible.sum())} of {len(ds)} frames "
                   f"({ds.visible.mean():.1%})")
-    for key in ("generator", "seed"):
+    for key in ("generator", "seed", "seeds", "predictor"):
         if key in ds.meta:
             console.print(f"  {key}: {ds.meta[key]}")
+
+
+RESERVED_SEEDS = range(10)  # the control experiment's flights (docs/flight.md): never data
+
+
+def parse_seeds(spec: str) -> list[int]:
+    """'40', '40,41,45' or '40-49' -> seeds; one line naming the problem otherwise."""
+    seeds: list[int] = []
+    try:
+        for part in spec.split(","):
+            lo, sep, hi = part.strip().partition("-")
+            a = int(lo)
+            b = int(hi) if sep else a
+            if b < a:
+                raise ValueError
+            seeds += range(a, b + 1)
+    except ValueError:
+        raise BranchguardError(f"--seeds {spec!r}: write a seed, a list (40,41) or a range "
+                               f"(40-49)") from None
+    if len(seeds) != len(set(seeds)):
+        raise BranchguardError(f"--seeds {spec!r}: a seed appears twice")
+    taken = [s for s in seeds if s in RESERVED_SEEDS]
+    if taken:
+        raise BranchguardError(f"--seeds {spec!r}: seeds 0-9 are the control experiment's "
+                               f"flights ({taken[0]} is one); data flights use 10 and above")
+    return seeds
+
+
+@app.command()
+def flights(
+    predictor: str = typer.Option("mocap", help="Who flies: mocap (round 0: the truth, with "
+                                                "a perturbed target), frontnet or mbv2 "
+                                                "(rounds 1+: the learned predictor, the truth "
+                                                "taking over when the drone is far off)."),
+    model: str = typer.Option("models/mbv2-8.bgm", help="frontnet / mbv2: the model file."),
+    seeds: str = typer.Option(..., help="Flight seeds: 40, 40,41 or 40-49 (10 and above)."),
+    duration: float = typer.Option(30.0, help="Simulated seconds per flight."),
+    path: str = typer.Option("follow", help="The subject's path: follow or stand."),
+    every: int = typer.Option(5, help="Keep every N-th captured frame (mocap captures at "
+                                      "100 Hz: 5 keeps 20 frames per second)."),
+    perturb_every: float = typer.Option(3.0, help="Redraw the target offset (distance, "
+                                                  "lateral, altitude, yaw) every this many "
+                                                  "seconds; 0: the nominal target."),
+    expert_takeover: float = typer.Option(1.5, help="frontnet / mbv2: the truth steers while "
+                                                    "the drone is more than this many metres "
+                                                    "off its nominal target (0: never)."),
+    out: str = typer.Option(..., help="Output file (.h5 or .npz)."),
+    force: bool = typer.Option(False, help="Overwrite an existing output file."),
+) -> None:
+    """Frames rendered along flown trajectories, labelled with the true pose and whether the
+    head is in view (docs/data.md: on-policy data)."""
+    import tempfile
+
+    from branchguard.data.loaders import save_dataset
+    from branchguard.sim.flight import PREDICTORS, FlightConfig, run_flight
+
+    seed_list = parse_seeds(seeds)
+    if predictor not in PREDICTORS:
+        raise BranchguardError(f"--predictor must be one of {', '.join(PREDICTORS)}, got "
+                               f"{predictor!r}")
+    if every < 1:
+        raise BranchguardError(f"--every must be at least 1, got {every}")
+    if perturb_every < 0 or expert_takeover < 0:
+        raise BranchguardError("--perturb-every and --expert-takeover must be >= 0")
+    if not out.endswith((".h5", ".hdf5", ".npz")):
+        raise BranchguardError(f"--out {out}: use a .h5 or .npz file name")
+    if os.path.exists(out) and not force:
+        raise BranchguardError(f"{out} exists; pass --force to overwrite it")
+    takeover = 0.0 if predictor == "mocap" else expert_takeover
+    images, poses, visible, per_seed = [], [], [], []
+    with tempfile.TemporaryDirectory(prefix="bg-flights-") as tmp:
+        cfgs = [FlightConfig(predictor, model, s, duration, out=os.path.join(tmp, str(s)),
+                             video=False, path=path, perturb_every_s=perturb_every,
+                             expert_takeover_m=takeover) for s in seed_list]
+        for cfg in cfgs:
+            cfg.check()  # every flight's options before the first one flies
+        def keep(image, truth, seen):
+            images.append(image)
+            poses.append(truth)
+            visible.append(seen)
+
+        for cfg in cfgs:
+            before = len(images)
+            summary = run_flight(cfg, on_frame=keep, frame_every=every)
+            per_seed.append({"seed": cfg.seed, "frames": len(images) - before,
+                             "crashed": summary.get("crashed"),
+                             "expert_frames": summary.get("expert_frames")})
+            console.print(f"seed {cfg.seed}: {len(images) - before} frames"
+                          + (f", crashed at {summary['crashed']['t']} s"
+                             if summary.get("crashed") else ""))
+    if not images:
+        raise BranchguardError("no frame was captured (every flight crashed at once?)")
+    meta = {"format": "branchguard-poses", "generator": "flights-1", "predictor": predictor,
+            "seeds": seed_list, "duration_s": duration, "path": path, "every": every,
+            "perturb_every_s": perturb_every, "expert_takeover_m": takeover,
+            "flights": per_seed, "n": len(images)}
+    vis = np.array(visible, np.uint8)
+    save_dataset(out, np.stack(images), np.stack(poses).astype(np.float32), meta, vis)
+    console.print(f"wrote {out}: {len(images)} frames from {len(seed_list)} flights, subject "
+                  f"in view in {vis.mean():.0%}")

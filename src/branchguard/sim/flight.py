@@ -41,6 +41,10 @@ class FlightConfig:
     video: bool = True
     progress: bool = True
     path: str = "follow"                     # sim/path.py: follow (the path) or stand
+    # data collection (branchguard dataset flights), off in every reported flight:
+    perturb_every_s: float = 0.0             # redraw a target offset this often (0: never)
+    expert_takeover_m: float = 0.0           # the truth steers while the drone is this far
+                                             # off its target (0: never; DAgger's expert)
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -139,8 +143,21 @@ def _r(v, nd=4):
     return None if v is None else [round(float(x), nd) for x in v]
 
 
-def run_flight(cfg: FlightConfig) -> dict:
-    """Fly; write flight.json, summary.json, the plots and the video into cfg.out."""
+PERTURB_TAG = 0xDA7A
+
+
+def target_offset(rng: np.random.Generator) -> tuple[float, float, float, float]:
+    """A data-collection target offset: distance -0.9..+1.2 m (the drone 0.6-2.7 m from the
+    subject), lateral +-0.8 m, altitude -0.4..+0.3 m, yaw +-35 deg (the subject towards the
+    image's edge) (docs/data.md)."""
+    return (float(rng.uniform(-0.9, 1.2)), float(rng.uniform(-0.8, 0.8)),
+            float(rng.uniform(-0.4, 0.3)), math.radians(float(rng.uniform(-35.0, 35.0))))
+
+
+def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
+    """Fly; write flight.json, summary.json, the plots and the video into cfg.out.
+    ``on_frame(image, truth, visible)`` (data collection) is called with every
+    ``frame_every``-th captured frame, rendered for every predictor."""
     from branchguard.data.synth import camera_effects
     from branchguard.data.world import DroneState, SubjectState, World
 
@@ -159,6 +176,9 @@ def run_flight(cfg: FlightConfig) -> dict:
     drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M), s0["yaw"] + math.pi)
     ctl = VelocityController(drone.state)
     fm = followme.FollowMe()
+    perturb = np.random.default_rng([PERTURB_TAG, cfg.seed]) if cfg.perturb_every_s else None
+    next_perturb = 0.0
+    takeovers = 0
     pred = make_predictor(cfg.predictor, cfg.model, cfg.seed, cfg.timing, cfg.split)
     attack = cfg.split.attack is not None
     rows, frames, video = [], [], []
@@ -193,8 +213,12 @@ def run_flight(cfg: FlightConfig) -> dict:
                     crashed = (t, why)
                     pending = None
             if pending is not None and t >= pending[0] - 1e-9:
-                _, p, cap_pos, cap_yaw = pending
-                if p.pose is not None:
+                _, p, cap_pos, cap_yaw, cap_truth = pending
+                far = cfg.expert_takeover_m and rows and rows[-1]["e_xy"] > cfg.expert_takeover_m
+                if far:  # the expert steers; the frame was still recorded as flown
+                    takeovers += 1
+                    fm.measure(t, cap_truth, cap_pos, cap_yaw)
+                elif p.pose is not None:
                     fm.measure(t, p.pose, cap_pos, cap_yaw)
                 elif p.source == "hover":
                     fm.last_measurement = None   # the edge says hover: hover now
@@ -218,18 +242,24 @@ def run_flight(cfg: FlightConfig) -> dict:
                                  -pitch, roll)
                 truth = world.label(cam)
                 image = None
-                if pred.needs_image or (video_every and t >= next_video):
+                record = on_frame is not None and len(frames) % frame_every == 0
+                if pred.needs_image or record or (video_every and t >= next_video):
                     camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
                     image = camera_effects(world.render(cam), camera)
                     last_image = image
+                if record:
+                    on_frame(image, truth, world.visible(cam))
                 p = pred.predict(image, truth, t)
-                pending = (t + p.latency_s, p, s.pos.copy(), yaw)
+                pending = (t + p.latency_s, p, s.pos.copy(), yaw, truth)
                 next_capture = t + p.latency_s
                 frames.append({"t_capture": round(t, 4), "t_deliver": None, "source": p.source,
                                "trust": p.trust, "pose": _r(p.pose), "truth": _r(truth),
                                "visible": world.visible(cam),
                                "verified": p.verified, "latency_ms": round(1000 * p.latency_s, 3),
                                "error": p.error})
+            if perturb is not None and t >= next_perturb:
+                fm.offset = target_offset(perturb)
+                next_perturb += cfg.perturb_every_s
             if k % per_control == 0:
                 sp = fm.control(t, s.pos, yaw)
                 if sp.hover:
@@ -267,6 +297,8 @@ def run_flight(cfg: FlightConfig) -> dict:
     summary = summarize(cfg, rows, frames, wall, pred, None if crashed is None else crashed[0])
     summary["crashed"] = None if crashed is None else {"t": round(crashed[0], 3),
                                                        "why": crashed[1]}
+    if cfg.expert_takeover_m:
+        summary["expert_frames"] = takeovers
     with open(os.path.join(cfg.out, "flight.json"), "w") as f:
         json.dump({"config": _config_dict(cfg), "timing": summary["timing"], "rows": rows,
                    "frames": frames}, f, separators=(",", ":"))

@@ -103,6 +103,9 @@ class FollowMe:
                         enumerate(zip(MEASUREMENT_NOISE, PROCESS_NOISE, strict=True))]
         self.t = None                    # time the filters are at
         self.last_measurement: float | None = None
+        # data collection only (dataset flights): (distance, lateral, altitude [m], yaw
+        # [rad]) added to the target; None in every reported flight
+        self.offset: tuple[float, float, float, float] | None = None
 
     def _advance(self, t: float) -> None:
         if self.t is not None:
@@ -138,22 +141,26 @@ class FollowMe:
         if est is None or self.last_measurement is None or \
                 t - self.last_measurement > HOVER_AFTER_S:
             return Setpoint(np.zeros(3), 0.0, True, None)
-        return setpoint(est, drone_pos, drone_yaw)
+        return setpoint(est, drone_pos, drone_yaw, self.offset)
 
 
-def target_of(subject_xy, subject_yaw: float, drone_xy) -> np.ndarray:
+def target_of(subject_xy, subject_yaw: float, drone_xy, offset=None) -> np.ndarray:
     """(x, y, z, yaw): 1.5 m in front of the subject along its facing, at the fixed altitude,
-    yaw pointing from the drone at the subject."""
-    tx = subject_xy[0] + TARGET_DISTANCE_M * math.cos(subject_yaw)
-    ty = subject_xy[1] + TARGET_DISTANCE_M * math.sin(subject_yaw)
-    yaw = math.atan2(subject_xy[1] - drone_xy[1], subject_xy[0] - drone_xy[0])
-    return np.array([tx, ty, TARGET_ALTITUDE_M, yaw])
+    yaw pointing from the drone at the subject. ``offset`` (distance, lateral, altitude,
+    yaw), for collecting data off the nominal states: moves the target and turns the drone
+    away from the subject."""
+    dist, side, up, turn = offset if offset is not None else (0.0, 0.0, 0.0, 0.0)
+    c, s = math.cos(subject_yaw), math.sin(subject_yaw)
+    tx = subject_xy[0] + (TARGET_DISTANCE_M + dist) * c - side * s
+    ty = subject_xy[1] + (TARGET_DISTANCE_M + dist) * s + side * c
+    yaw = math.atan2(subject_xy[1] - drone_xy[1], subject_xy[0] - drone_xy[0]) + turn
+    return np.array([tx, ty, TARGET_ALTITUDE_M + up, yaw])
 
 
-def setpoint(est: np.ndarray, drone_pos, drone_yaw: float) -> Setpoint:
+def setpoint(est: np.ndarray, drone_pos, drone_yaw: float, offset=None) -> Setpoint:
     """Velocity = (target - position) / tau + k * subject velocity, capped (4.8 m/s
     horizontal, 0.8 m/s vertical, by norm); yaw rate = wrap(yaw error) / 0.5 s, capped 2 rad/s."""
-    target = target_of(est[:2], est[3], drone_pos[:2])
+    target = target_of(est[:2], est[3], drone_pos[:2], offset)
     v = (target[:3] - np.asarray(drone_pos, dtype=np.float64)) / TAU_S
     v[:2] += K_FEEDFORWARD * est[4:6]
     speed = math.hypot(v[0], v[1])
