@@ -67,22 +67,24 @@ def test_attack_config_errors():
 
 
 @pytest.mark.slow
-def test_every_mode_is_handled(model_file, tmp_path):
-    """Plain MITM, authenticated MITM and malicious fog, every mode, on real processes."""
+@pytest.mark.parametrize("where", ["plain proxy", "authenticated proxy", "malicious fog"])
+def test_every_mode_is_handled(model_file, tmp_path, where):
+    """Plain MITM, authenticated MITM and malicious fog, every mode, on real processes (one
+    test each, so that parallel workers share them)."""
     from branchguard.attacks.transforms import MODES
     from branchguard.protocol.crypto import write_key
 
-    key = tmp_path / "k.key"
-    write_key(str(key))
+    key = None
+    if where == "authenticated proxy":
+        key = tmp_path / "k.key"
+        write_key(str(key))
     # K = N: every altered branch is caught on its first frame, so the test cannot be flaky
     # the NumPy backend: its fog starts in half the time of int8's (torch, Numba)
     run = dict(frames=8, verify=8, fog_args=("--backend", "fast"))
-    rows = attack_matrix(str(model_file), str(tmp_path), key_file=None, modes=list(MODES),
-                         where="proxy", **run)
-    rows += attack_matrix(str(model_file), str(tmp_path), key_file=str(key), modes=list(MODES),
-                          where="proxy", **run)
-    rows += attack_matrix(str(model_file), str(tmp_path), key_file=None,
-                          modes=[m for m in MODES if m != "reorder"], where="fog", **run)
+    modes = [m for m in MODES if m != "reorder"] if where == "malicious fog" else list(MODES)
+    rows = attack_matrix(str(model_file), str(tmp_path), key_file=key and str(key),
+                         modes=modes, where="fog" if where == "malicious fog" else "proxy",
+                         **run)
     for r in rows:
         reacted = r["detected"] + r["link_lost"]
         assert reacted > 0, r  # detected by verification, rejected, or link loss

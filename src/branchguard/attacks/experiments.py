@@ -231,7 +231,9 @@ def _attack_one(model_path, workdir, qm, key, auth, images, mode, where, real, f
                 verify, progress) -> dict:
     extra = ["--set", "delay_ms=400"] if mode == "delay" else []
     if mode == "replay" and frames <= 10:  # the default lag (10) would replay nothing
-        extra = ["--set", f"replay_lag={max(1, frames // 2)}"]
+        # authenticated: a late frame ends the session and the proxy's history with it, so
+        # replay the previous reply, which needs the least history to exist
+        extra = ["--set", f"replay_lag={1 if key else max(1, frames // 2)}"]
     if where == "fog":
         servers = [fog(model_path, workdir, *auth, "--malicious", mode, "--from-frame", "1",
                        *extra)]
