@@ -126,3 +126,26 @@ def test_warm_start_takes_the_weights_and_checks_the_architecture(tmp_path, nois
                         out=str(tmp_path / "d"), init=str(tmp_path / "a" / "best.pt"))
     with pytest.raises(BranchguardError, match="is not the one being trained"):
         train(wrong, progress=False)
+
+
+@pytest.mark.slow
+def test_a_visibility_model_trains_from_a_four_output_run(tmp_path):
+    """train() end to end with the fifth output, warm-started from a 4-output run, on a file
+    with frames without the subject: validation, checkpoints and metrics carry visibility."""
+    from branchguard.data.loaders import save_dataset
+
+    rng = np.random.default_rng(0)
+    path = tmp_path / "v.npz"
+    save_dataset(str(path), rng.integers(0, 256, (40, 96, 160), dtype=np.uint8),
+                 rng.normal(size=(40, 4)).astype(np.float32), {}, np.arange(40) % 3 > 0)
+    four = TrainConfig(arch="frontnet", data=str(path), epochs=1, batch_size=16,
+                       out=str(tmp_path / "four"))
+    train(four, progress=False)
+    five = TrainConfig(arch="frontnet", data=str(path), epochs=2, batch_size=16,
+                       out=str(tmp_path / "five"), visibility=True,
+                       init=str(tmp_path / "four" / "best.pt"))
+    metrics = train(five, progress=False)
+    assert 0.0 <= metrics["visibility"]["accuracy"] <= 1.0 and metrics["visibility"]["n"] == 4
+    model, ckpt = load_checkpoint(str(tmp_path / "five" / "best.pt"))
+    assert ckpt["model_config"]["visibility"] is True and model.linear.out_features == 5
+    assert "visibility" in ckpt["val_metrics"]

@@ -35,7 +35,8 @@ def wrap(a: np.ndarray) -> np.ndarray:
 def residuals(y_true: np.ndarray, y_pred: np.ndarray) -> np.ndarray:
     """pred - true per column, phi's wrapped: +3.1 for a truth of -3.1 is off by 0.08 rad,
     not 6.2."""
-    r = np.asarray(y_pred, np.float64) - np.asarray(y_true, np.float64)
+    y_true = np.asarray(y_true, np.float64)
+    r = np.asarray(y_pred, np.float64)[:, :y_true.shape[1]] - y_true
     r[:, PHI] = wrap(r[:, PHI])
     return r
 
