@@ -44,7 +44,7 @@ def flight_labels(paths: list[str]) -> dict:
         for fr in flight["frames"]:
             poses.append(fr["truth"])
             visible.append(bool(fr.get("visible", True)))
-        tilt += [(r["drone"][4], r["drone"][5]) for r in flight["rows"]]
+        tilt += [(r["drone"][4], r["drone"][5]) for r in flight["rows"] if not r["crashed"]]
     return {"poses": np.array(poses), "visible": np.array(visible, bool),
             "tilt": np.degrees(np.array(tilt))}
 
