@@ -21,7 +21,8 @@ def train_command(
     head_cut: int = options.HEAD_CUT,
     branch_width: str = options.BRANCH_WIDTH,
     config: str = options.FRONTNET_CONFIG,
-    data: str = typer.Option(..., help="Training dataset file."),
+    data: str | None = typer.Option(None, help="Training dataset file (with --resume: the "
+                                               "run's own)."),
     val: str | None = typer.Option(None, help="Validation file (default: 10 % of --data)."),
     max_train: int | None = typer.Option(None, help="Use only the first N training frames."),
     epochs: int = typer.Option(100, help="Maximum epochs (early stopping may end sooner)."),
@@ -43,12 +44,16 @@ def train_command(
     """Train with the PULP-Frontnet recipe (docs/models.md)."""
     from branchguard.train.trainer import TrainConfig, train
 
+    saved_config = os.path.join(out, "config.json")
+    if data is None and not (resume and os.path.exists(saved_config)):
+        raise BranchguardError("--data is required (only --resume of a run folder with a "
+                               "config.json may leave it out)")
     cfg = TrainConfig(arch=arch, branches=branches, trunk_cut=trunk_cut, head_cut=head_cut,
                       branch_width=branch_width, frontnet_config=config, data=data, val=val,
                       max_train=max_train, epochs=epochs, batch_size=batch_size, lr=lr,
                       seed=seed, threads=threads, out=out, init=init, visibility=visibility)
-    if resume and os.path.exists(os.path.join(out, "config.json")):
-        with open(os.path.join(out, "config.json")) as f:
+    if resume and os.path.exists(saved_config):
+        with open(saved_config) as f:
             saved = json.load(f)
         # the run's recipe is what it was; only the epoch budget and the CPU threads (which
         # change speed, not the recipe) come from this command line

@@ -53,6 +53,10 @@ def cases() -> dict[str, tuple[tuple, np.ndarray]]:
         "gap_linear_final": ((GlobalAvgPool(*_rq(rng, 8)), lin), x),
         "maxpool_flatten_linear": ((MaxPool(2, 2), Flatten(), hidden), x),
         "rounding_ties": ((ties,), np.arange(-128, 128, dtype=np.int8).reshape(1, 1, 16, 16)),
+        # a 3 x 3 depthwise layer of 64 + 8 channels after a ReLU: the kernels that pair taps
+        # (spec section 9), a whole block of 64 channels and a partial one
+        "depthwise_wide_relu": ((_conv(rng, 8, 72, 1, lo=0),
+                                 _conv(rng, 72, 72, 3, groups=72, lo=0)), x),
     }
 
 

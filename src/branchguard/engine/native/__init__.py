@@ -60,13 +60,25 @@ SPINCOUNT = 3000  # GOMP_SPINCOUNT unless the user sets it or OMP_WAIT_POLICY (l
 SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 past a row
 
 
+def _interleaved_taps(wd: np.ndarray) -> np.ndarray:
+    """A 3 x 3 depthwise layer's weights (C, 9) in the order of bg_x512.inc's dw_row_ubs:
+    [C/64][group of four taps][vector i][lane k][tap in the group], where lane k of vector i
+    is channel 16 (k // 4) + 4 i + k % 4 of its 64; taps 9-11 and channels past C are 0."""
+    chunks = -(-wd.shape[0] // 64)
+    w = np.zeros((chunks * 64, 12), np.int8)
+    w[:wd.shape[0], :9] = wd
+    ch, q, i, k, t = np.indices((chunks, 3, 4, 16, 4))
+    return w[64 * ch + 16 * (k // 4) + 4 * i + k % 4, 4 * q + t]
+
+
 class _Op(ctypes.Structure):
     _fields_ = [(n, ctypes.c_int32) for n in (
         "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
         "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "kw4",
         "nonneg", "rq32")] + \
         [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
-                                        "rnd2", "shift2", "mx", "mb", "wp16", "bias_v")]
+                                        "rnd2", "shift2", "mx", "mb", "wp16", "bias_v",
+                                        "wd4")]
 
 
 _LIB = {}
@@ -334,6 +346,10 @@ class NativeStage:
                 # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
                 op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
                                             np.int32), np.int32)
+                if op.nonneg and wd.shape[1] == 9 and o[0] >= 64:  # VPMADDUBSW (bg_x512.inc)
+                    op.wd4 = self._arr(_interleaved_taps(wd), np.int8)
+                    op.bias_v = self._arr(_padded(np.asarray(c.bias, np.int32), o[0],
+                                                  np.int32), np.int32)
             else:
                 op.kind = OP_GEMM
                 self._gemm(op, c.weight, c.groups, c.bias, where)

@@ -66,8 +66,10 @@ typedef struct {
     const int64_t *mult2, *rnd2, *shift2; /* the same, even/odd order per 16 (rqv) */
     const int64_t *mx, *mb;           /* residual */
     const int16_t *wp16;              /* GEMM for AVX2 / AVX-512BW: [g][nblk][kpad/2][16][2] */
-    const int32_t *bias_v;            /* GEMM (cout): the layer's own bias, for the paths
-                                       * that multiply v = u - 128 (ARM) */
+    const int32_t *bias_v;            /* (cout): the layer's own bias, for the paths that
+                                       * multiply v = u - 128 (ARM, VPMADDUBSW) */
+    const int8_t *wd4;                /* depthwise 3 x 3 after a ReLU, for VPMADDUBSW
+                                       * (bg_x512.inc): [C/64][3][4][16][4] */
 } bg_op;
 
 /* instruction-set paths; the numbers are the Python side's (native/__init__.py) */

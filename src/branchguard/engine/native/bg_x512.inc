@@ -208,7 +208,74 @@ BG_TGT static inline __m512i BGX(dw_tap)(__m512i acc, const uint8_t *p, __mmask1
     return BGX_DOTW(acc, _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, p)), w);
 }
 
+#if BG_WIDE
+/* Depthwise 3 x 3 with 64 or more channels after a ReLU (op->nonneg, spec section 9): v = u - 128 is 0..127 and the
+ * weights -127..127, so VPMADDUBSW's pairs of taps are at most 32,258 and cannot saturate.
+ * 64 channels at a time: the taps' bytes are interleaved four to a 32-bit lane (VPUNPCK*BW,
+ * VPUNPCK*WD) so that one VPMADDUBSW + VPMADDWD by ones + VPADDD adds four taps of 16
+ * channels, where the widening form needs four of each. Taps 0-3, 4-7 and 8 (with three zero
+ * taps) make three groups; the weights are packed to the interleaved order (wd4: [C/64]
+ * [3][4][16][4] int8: vector i, lane k holds channel 16 (k / 4) + 4 i + k % 4), and the four
+ * accumulators are put back in channel order (a 4 x 4 transpose of 128-bit blocks) before
+ * the layer's own bias and the requantization. */
+BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p, int n,
+                                         long c0, __mmask64 m, const int8_t *w) {
+    const __m512i flip = _mm512_set1_epi8((char)0x80), ones = _mm512_set1_epi16(1);
+    __m512i t[4];
+    for (int i = 0; i < 4; i++)
+        t[i] = i < n ? _mm512_xor_si512(_mm512_maskz_loadu_epi8(m, p[i] + c0), flip)
+                     : _mm512_setzero_si512();
+    __m512i abl = _mm512_unpacklo_epi8(t[0], t[1]), abh = _mm512_unpackhi_epi8(t[0], t[1]);
+    __m512i cdl = _mm512_unpacklo_epi8(t[2], t[3]), cdh = _mm512_unpackhi_epi8(t[2], t[3]);
+    __m512i v[4] = {_mm512_unpacklo_epi16(abl, cdl), _mm512_unpackhi_epi16(abl, cdl),
+                    _mm512_unpacklo_epi16(abh, cdh), _mm512_unpackhi_epi16(abh, cdh)};
+    for (int i = 0; i < 4; i++)
+        acc[i] = _mm512_add_epi32(acc[i], _mm512_madd_epi16(
+            _mm512_maddubs_epi16(v[i], _mm512_loadu_si512(w + 64 * i)), ones));
+}
+
+BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int oi,
+                                   uint8_t *y) {
+    long c_n = op->cout;
+    uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
+    const uint8_t *tap[9];
+    for (int oj = 0; oj < op->wo; oj++) {
+        dw_taps(op, x, b, oi, oj, tap);
+        for (long c0 = 0, chunk = 0; c0 < c_n; c0 += 64, chunk++) {
+            long nlane = c_n - c0;
+            __mmask64 m = nlane >= 64 ? ~0ULL : ((1ULL << nlane) - 1);
+            const int8_t *w = op->wd4 + chunk * 3 * 256;
+            __m512i acc[4] = {_mm512_setzero_si512(), _mm512_setzero_si512(),
+                              _mm512_setzero_si512(), _mm512_setzero_si512()};
+            BGX(dw4_group)(acc, tap, 4, c0, m, w);
+            BGX(dw4_group)(acc, tap + 4, 4, c0, m, w + 256);
+            BGX(dw4_group)(acc, tap + 8, 1, c0, m, w + 512);
+            __m512i t0 = _mm512_shuffle_i32x4(acc[0], acc[1], 0x44);
+            __m512i t1 = _mm512_shuffle_i32x4(acc[0], acc[1], 0xEE);
+            __m512i t2 = _mm512_shuffle_i32x4(acc[2], acc[3], 0x44);
+            __m512i t3 = _mm512_shuffle_i32x4(acc[2], acc[3], 0xEE);
+            __m512i o[4] = {_mm512_shuffle_i32x4(t0, t2, 0x88), _mm512_shuffle_i32x4(t0, t2, 0xDD),
+                            _mm512_shuffle_i32x4(t1, t3, 0x88), _mm512_shuffle_i32x4(t1, t3, 0xDD)};
+            for (int s = 0; s < 4 && 16 * s < nlane; s++) {
+                long c = c0 + 16 * s;
+                __mmask16 mk = nlane - 16 * s >= 16 ? 0xFFFF
+                               : (__mmask16)((1u << (nlane - 16 * s)) - 1);
+                BGX(rqv) q = BGX(rq_load)(op, c);
+                __m512i a = _mm512_add_epi32(o[s], _mm512_maskz_loadu_epi32(mk, op->bias_v + c));
+                _mm_mask_storeu_epi8(yo + oj * c_n + c, mk, BGX(rq16)(a, &q));
+            }
+        }
+    }
+}
+#endif
+
 BG_TGT static void BGX(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
+#if BG_WIDE
+    if (op->nonneg && op->wd4 && op->kh * op->kw == 9) {
+        BGX(dw_row_ubs)(op, x, b, oi, y);
+        return;
+    }
+#endif
     long c_n = op->cout;
     int taps = op->kh * op->kw, st = op->stride;
     uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
