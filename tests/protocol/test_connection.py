@@ -128,9 +128,27 @@ def test_truncated_stream_and_trailing_garbage():
     fog.receive_data(b"")
     ev = fog.next_event()
     assert isinstance(ev, ProtocolViolation) and "truncated" in ev.reason
+
+
+
+def test_nothing_after_close_is_interpreted_or_answered():
+    """Sections 1 and 7: after CLOSE or ERROR a side discards what still arrives (no ERROR 6)
+    and reports the stream's end."""
+    for tail in (b"junk-after-close" + b"\0" * 10, header(4, 1, 24) + b"\0" * 24,
+                 header(4, 1, 24) + b"\0" * 5):  # a TRUNK, a truncated one
+        edge, fog = handshake()
+        fog.receive_data(edge.send(Close()) + tail)
+        assert isinstance(fog.next_event(), Close)
+        assert fog.next_event() is NEED_DATA
+        fog.receive_data(tail)
+        fog.receive_data(b"")
+        assert isinstance(fog.next_event(), ConnectionClosed)
     edge, fog = handshake()
-    expect_violation(fog, edge.send(Close()) + b"junk-after-close" + b"\0" * 10,
-                     "after the connection was closed")
+    edge_error = edge.send(Error(9, "edge broke"))
+    fog.receive_data(edge_error + header(4, 1, 24) + b"\0" * 24)
+    assert isinstance(fog.next_event(), Error)
+    fog.receive_data(b"")
+    assert isinstance(fog.next_event(), ConnectionClosed)
 
 
 def test_hello_out_of_range_is_refused_not_an_error():

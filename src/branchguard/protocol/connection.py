@@ -152,6 +152,8 @@ class Connection:
             return
         if self._violation is not None:
             return
+        if self.state is State.CLOSED:  # section 7: nothing more is interpreted, or kept
+            return
         self._buf += data
         # Events are drained after every receive, so more than one message plus one read
         # means the caller is not reading events: refuse to grow without bound.
@@ -162,17 +164,20 @@ class Connection:
         """The next event, or NEED_DATA. Call until NEED_DATA after every receive_data."""
         if self._violation is not None:
             return self._violation
+        if self.state is State.CLOSED:
+            # after CLOSE, REFUSE or ERROR (sent or received) a side reads nothing more
+            # (sections 1 and 7): what still arrives is discarded, unanswered, until the end
+            # of the stream
+            self._buf.clear()
+            return ConnectionClosed() if self._eof else NEED_DATA
         if len(self._buf) < HEADER_BYTES:
             if self._eof:
                 if self._buf:
                     return self._fail(Code.MALFORMED, f"truncated message: stream ended after "
                                                       f"{len(self._buf)} header bytes")
-                if self.state is not State.CLOSED:
-                    self.state = State.CLOSED
+                self.state = State.CLOSED
                 return ConnectionClosed()
             return NEED_DATA
-        if self.state is State.CLOSED:
-            return self._fail(Code.MALFORMED, "data after the connection was closed")
         magic, version, mtype, flags, reserved, seq, length = HEADER.unpack_from(self._buf)
         problem = self._check_header(magic, version, mtype, flags, reserved, length)
         if problem:

@@ -33,7 +33,7 @@ from branchguard.protocol.events import (
 )
 from branchguard.protocol.handshake import Offer, refusal
 
-REVISION = 2
+REVISION = 3
 FP = bytes(range(32))
 OTHER_FP = bytes(range(1, 33))
 N, T_SHAPE, B_SHAPE = 3, (4, 2, 3), (2, 1, 2)
@@ -159,9 +159,18 @@ def vectors() -> list[dict]:
     fog("trunk_wrong_length", hello() + msg(4, 1, b"\0" * (T_BYTES - 1)), acc + ["error 6"])
     fog("close_wrong_length", hello() + msg(7, 1, b"\0"), acc + ["error 6"])
     fog("error_from_the_edge", hello() + msg(6, 1, code_reason(9, b"edge broke")),
-        acc + ["peer-error 9"])
-    fog("data_after_close", hello() + msg(7, 1, b"\0\0") + trunk(1), acc + ["close 0",
-                                                                             "error 6"])
+        acc + ["peer-error 9", "closed"])
+    # after CLOSE, REFUSE or ERROR nothing more is interpreted or answered (sections 1, 7)
+    fog("data_after_close", hello() + msg(7, 1, b"\0\0") + trunk(1),
+        acc + ["close 0", "closed"], note="a TRUNK after CLOSE is discarded, not answered")
+    fog("bytes_after_close", hello() + msg(7, 1, b"\0\0") + b"not a message",
+        acc + ["close 0", "closed"], note="not even a header is checked after CLOSE")
+    fog("trunk_after_error_from_the_edge", hello() + msg(6, 1, code_reason(9, b"edge broke"))
+        + trunk(1), acc + ["peer-error 9", "closed"])
+    fog("authenticated_sealed_trunk_after_close",
+        auth_hello + t1s + sealed(s, E2F, 7, 2, b"\0\0") + sealed(s, E2F, 4, 3, b"\3" * T_BYTES),
+        acc + ["trunk 1", "close 0", "closed"], auth=True,
+        note="a well-sealed TRUNK after CLOSE is discarded too")
     fog("unsealed_trunk_in_authenticated_mode", auth_hello + trunk(1), acc + ["error 7"],
         auth=True)
     fog("unsealed_hello_in_authenticated_session", auth_hello + t1s + hello(auth=1),
@@ -187,7 +196,9 @@ def vectors() -> list[dict]:
     edge("accept_other_fingerprint", msg(2, 0, accept_payload(fp=OTHER_FP)), ["error 1"])
     edge("accept_seq_1", msg(2, 1, accept_payload()), ["error 8"])
     edge("accept_wrong_length", msg(2, 0, accept_payload()[:-1]), ["error 6"])
-    edge("refuse_busy", msg(3, 0, code_reason(5, b"server busy")), ["refuse 5"])
+    edge("refuse_busy", msg(3, 0, code_reason(5, b"server busy")), ["refuse 5", "closed"])
+    edge("bytes_after_refuse", msg(3, 0, code_reason(5, b"server busy")) + b"\0" * 7,
+         ["refuse 5", "closed"])
     edge("refuse_seq_3", msg(3, 3, code_reason(5, b"server busy")), ["error 8"])
     edge("refuse_reason_not_utf8", msg(3, 0, code_reason(1, b"\xff")), ["error 6"])
     edge("refuse_after_accept", a + msg(3, 0, code_reason(1, b"late")), acc + ["error 6"])
@@ -198,12 +209,14 @@ def vectors() -> list[dict]:
     edge("decline_wrong_seq", a + msg(8, 2, b"\5\0\0\0"), acc + ["error 8"], sent=2)
     edge("close_from_the_fog", a + branches(1) + msg(7, 2, b"\0\0"),
          acc + ["branches 1", "close 0", "closed"], sent=2)
+    edge("branches_after_close_from_the_fog", a + msg(7, 1, b"\0\0") + branches(1),
+         acc + ["close 0", "closed"], sent=1)
     edge("authenticated_branches", msg(2, 0, ap) + sealed(s, F2E, 5, 1, b1),
          acc + ["branches 1", "closed"], sent=1, auth=True)
     edge("authenticated_unsealed_branches", msg(2, 0, ap) + branches(1), acc + ["error 7"],
          sent=1, auth=True)
     edge("authenticated_unsealed_error_7", msg(2, 0, ap) + msg(6, 2, code_reason(7, b"bad")),
-         acc + ["peer-error 7"], sent=1, auth=True,
+         acc + ["peer-error 7", "closed"], sent=1, auth=True,
          note="ERROR 7 is sent unsealed: its sender could not authenticate its peer")
     edge("authenticated_branches_sealed_edge_to_fog", msg(2, 0, ap) + sealed(s, E2F, 5, 1, b1),
          acc + ["error 7"], sent=1, auth=True, note="the direction byte is part of the nonce")
@@ -282,7 +295,7 @@ def run_vector(doc: dict, vec: dict, chunk: int = 0) -> list[str]:
                 for _ in range(vec.get("edge_sent_trunks", 0)):
                     conn.send(Trunk(conn.next_trunk_seq, bytes(conn.trunk_bytes)))
             out.append(_OUTCOMES[type(ev)](ev))
-            if isinstance(ev, (ProtocolViolation, ConnectionClosed, Refuse, Error)):
+            if isinstance(ev, (ProtocolViolation, ConnectionClosed)):
                 return out
     return out
 

@@ -95,6 +95,10 @@ static void consume(bgp_edge *e) {
 
 size_t bgp_receive(bgp_edge *e, const uint8_t *data, size_t n) {
     consume(e);
+    if (e->state == BGP_CLOSED) {             /* section 7: read nothing more, keep nothing */
+        e->len = 0;
+        return n;
+    }
     size_t room = e->cap - e->len;
     if (e->len >= BGP_HEADER) {               /* never buffer past the current message */
         size_t want = BGP_HEADER + get32(e->buf + 12);
@@ -154,6 +158,12 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
     memset(ev, 0, sizeof *ev);
     consume(e);
     if (e->finished) return ev->kind = BGP_NEED_DATA;
+    if (e->state == BGP_CLOSED) {  /* after CLOSE, REFUSE or ERROR: discard until the end */
+        e->len = 0;
+        if (!e->eof) return ev->kind = BGP_NEED_DATA;
+        e->finished = 1;
+        return ev->kind = BGP_END;
+    }
     if (e->len < BGP_HEADER) {
         if (!e->eof) return ev->kind = BGP_NEED_DATA;
         e->finished = 1;
@@ -161,7 +171,6 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
         return violation(e, ev, 6, "truncated message");
     }
     const uint8_t *h = e->buf;
-    if (e->state == BGP_CLOSED) return violation(e, ev, 6, "bytes after the session ended");
     if (h[0] != 'B' || h[1] != 'G') return violation(e, ev, 6, "bad magic");
     if (h[2] != 1) return violation(e, ev, 3, "unsupported protocol version");
     int type = h[3];
@@ -200,8 +209,7 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
         ev->code = (uint16_t)get16(p);
         ev->reason = (const char *)(p + 4);
         ev->reason_len = (uint16_t)get16(p + 2);
-        e->finished = 1;
-        e->state = BGP_CLOSED;
+        e->state = BGP_CLOSED;          /* then the stream's end (BGP_END), bytes discarded */
         return ev->kind = type == BGP_REFUSE_T ? BGP_REFUSE : BGP_PEER_ERROR;
     case BGP_BRANCHES_T:
     case BGP_DECLINE_T:
@@ -225,7 +233,7 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
     default: /* BGP_CLOSE_T */
         if (len != 2) return violation(e, ev, 6, "CLOSE payload is not 2 bytes");
         ev->code = (uint16_t)get16(p);
-        e->state = BGP_CLOSED;          /* then the stream's end (BGP_END); bytes: ERROR 6 */
+        e->state = BGP_CLOSED;          /* then the stream's end (BGP_END), bytes discarded */
         return ev->kind = BGP_CLOSE;
     }
 }
