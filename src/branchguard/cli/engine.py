@@ -32,6 +32,10 @@ def info_command(
            "native": None, "native_paths": [], "forced": os.environ.get(
                "BRANCHGUARD_NATIVE_ISA") or None}
     if native.available():
+        libs = native.cached_libraries()
+        out["native_library"] = str(native.library_path())
+        out["cache"] = {"dir": str(native.library_path().parent), "libraries": len(libs),
+                        "bytes": sum(p.stat().st_size for p in libs if p.exists())}
         out["native"] = native.isa()
         out["native_paths"] = native.supported_isas()
         out["native_lacks"] = {n: native.ISA_NEEDS[n] for n in native.ISA_IDS
@@ -55,6 +59,10 @@ def info_command(
         typer.echo(f"native paths this CPU runs: {', '.join(out['native_paths'])}")
         for n, need in out["native_lacks"].items():
             typer.echo(f"  {n}: not here (needs {need})")
+        c = out["cache"]
+        typer.echo(f"native library: {out['native_library']} (cache {c['dir']}, set by "
+                   f"BRANCHGUARD_CACHE: {c['libraries']} libraries, {c['bytes'] // 1024} KiB; "
+                   "those unused for a week are removed)")
     else:
         typer.echo(f"native: unavailable ({out.get('native_error', '?')})")
     typer.echo(f"exact CPU backends installed: {', '.join(out['backends'])}")

@@ -24,12 +24,14 @@ compiler; no torch, no Numba.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
 import os
 import shutil
 import subprocess
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -98,6 +100,70 @@ def _cache_dir() -> Path:
         return Path(tempfile.gettempdir())
 
 
+STALE_S = 7 * 86400  # a library no process has loaded for a week is removed (prune)
+KEEP_NEWEST = 4  # ... and of more than this many, those unused for an hour
+TMP_STALE_S = 3600  # a half-written build older than an hour is a crashed one
+
+
+def _build(cc: str, flags: list[str], so: Path) -> None:
+    tmp = so.with_name(f"{so.name}.{os.getpid()}.tmp")
+    r = subprocess.run([cc, *flags, "-o", str(tmp), str(SOURCE)], capture_output=True,
+                       text=True)
+    if r.returncode:
+        raise BranchguardError(f"the native backend did not compile with {cc}: "
+                               f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
+    os.replace(tmp, so)  # atomic: a concurrent build leaves one complete file
+
+
+CACHED = ("bg_native-*.so", "bg_native_main-*")  # libraries; qemu runners (crossrun.py)
+BUILDING = ("bg_native-*.so.*.tmp", "bg_native_main-*.tmp")  # half-written builds
+
+
+def cached_libraries(cache: Path | None = None) -> list[Path]:
+    """The native libraries (and cross-built runners) in the cache directory, the most
+    recently used first."""
+    d = cache or _cache_dir()
+    found = []
+    for p in (q for pattern in CACHED for q in d.glob(pattern) if not q.name.endswith(".tmp")):
+        with contextlib.suppress(FileNotFoundError):
+            found.append((p.stat().st_mtime, p))
+    return [p for _, p in sorted(found, reverse=True)]
+
+
+def prune(keep: Path | None = None, cache: Path | None = None,
+          now: float | None = None) -> list[Path]:
+    """Remove stale native libraries and runners (one is built per source version, compiler
+    and flags, so they pile up): those no process loaded for STALE_S, and past the
+    KEEP_NEWEST most recently used, those unused for an hour; plus crashed half-written
+    builds. ``keep``
+    (the library this process uses) always stays. Safe beside other processes: a library
+    already loaded stays mapped after its file is removed (POSIX unlink), every load marks
+    its file as used first, and a process that loses the race builds it again (library()).
+    Returns what was removed."""
+    d = cache or _cache_dir()
+    now = time.time() if now is None else now
+    removed = []
+    others = [p for p in cached_libraries(d) if p != keep]
+    room = KEEP_NEWEST - (keep is not None)  # the one in use counts among the newest
+    for i, p in enumerate(others):
+        try:
+            idle = now - p.stat().st_mtime
+        except FileNotFoundError:
+            continue
+        if idle > STALE_S or (i >= room and idle > 3600):
+            removed.append(p)
+    for p in (q for pattern in BUILDING for q in d.glob(pattern)):
+        try:
+            if now - p.stat().st_mtime > TMP_STALE_S:
+                removed.append(p)
+        except FileNotFoundError:
+            pass
+    for p in removed:
+        with contextlib.suppress(OSError):  # gone already, or not ours to remove
+            p.unlink()
+    return removed
+
+
 def library() -> ctypes.CDLL:
     """The compiled backend, built once per source, compiler and flags (see module doc)."""
     if "lib" in _LIB:
@@ -111,13 +177,7 @@ def library() -> ctypes.CDLL:
     tag = hashlib.sha256(src + " ".join([cc, *flags]).encode()).hexdigest()[:16]
     so = _cache_dir() / f"bg_native-{tag}.so"
     if not so.exists():
-        tmp = so.with_name(f"{so.name}.{os.getpid()}.tmp")
-        r = subprocess.run([cc, *flags, "-o", str(tmp), str(SOURCE)], capture_output=True,
-                           text=True)
-        if r.returncode:
-            raise BranchguardError(f"the native backend did not compile with {cc}: "
-                                   f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
-        os.replace(tmp, so)  # atomic: a concurrent build leaves one complete file
+        _build(cc, flags, so)
     if "OMP_WAIT_POLICY" not in os.environ:
         # libgomp reads this when it loads (with this library, below): a thread that waits at
         # a barrier spins this many rounds, then sleeps. Its default (300,000) spins for
@@ -125,7 +185,14 @@ def library() -> ctypes.CDLL:
         # another process, needs: 13x slower at two threads beside a CPU burner, measured;
         # 3,000 costs little when idle (docs/benchmarks.md, "Every CPU")
         os.environ.setdefault("GOMP_SPINCOUNT", str(SPINCOUNT))
-    lib = ctypes.CDLL(str(so))
+    with contextlib.suppress(OSError):  # a read-only cache: nothing will prune it either
+        os.utime(so)  # "used now": prune() keeps what any process loaded recently
+    try:
+        lib = ctypes.CDLL(str(so))
+    except OSError:  # another process pruned it between the check and the load: build again
+        _build(cc, flags, so)
+        lib = ctypes.CDLL(str(so))
+    prune(keep=so)
     for f in ("bg_native_init", "bg_native_supported"):
         getattr(lib, f).restype = ctypes.c_int
         getattr(lib, f).argtypes = [ctypes.c_int]
@@ -145,8 +212,13 @@ def library() -> ctypes.CDLL:
     if os.environ.get("BRANCHGUARD_NATIVE_SIMD") == "0" and want is None:
         want = "portable"  # the older switch
     _select(lib, want, "BRANCHGUARD_NATIVE_ISA=")
-    _LIB["lib"] = lib
+    _LIB["lib"], _LIB["path"] = lib, so
     return lib
+
+
+def library_path() -> Path | None:
+    """The file of the library this process loaded (None before library())."""
+    return _LIB.get("path")
 
 
 def _select(lib, name: str | None, where: str = "") -> str:

@@ -13,8 +13,10 @@ that CPU. Speed under emulation means nothing.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
+import os
 import shutil
 import struct
 import subprocess
@@ -77,13 +79,15 @@ class CrossRunner:
         tag = hashlib.sha256(src + " ".join([cc, *flags]).encode()).hexdigest()[:16]
         binary = _cache_dir() / f"bg_native_main-{arch}-{tag}"
         if not binary.exists():
-            tmp = binary.with_name(f"{binary.name}.tmp")
+            tmp = binary.with_name(f"{binary.name}.{os.getpid()}.tmp")
             r = subprocess.run([cc, *flags, "-I", str(SOURCE.parent), "-o", str(tmp),
                                 str(MAIN)], capture_output=True, text=True)
             if r.returncode:
                 raise BranchguardError(f"{cc} did not build the native runner: "
                                        f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
             tmp.replace(binary)
+        with contextlib.suppress(OSError):
+            os.utime(binary)  # "used now" for prune()
         return cls(arch, binary, qemu)
 
     def __call__(self, stage: NativeStage, x: np.ndarray, isa: str | None = None,
