@@ -19,6 +19,7 @@ from branchguard.cli import models as models_cli
 from branchguard.cli import plan as plan_cli
 from branchguard.cli import quantize as quantize_cli
 from branchguard.cli import runtime as runtime_cli
+from branchguard.cli import top as top_cli
 from branchguard.cli import train as train_cli
 from branchguard.errors import BranchguardError
 
@@ -41,7 +42,8 @@ app.add_typer(attack_cli.experiment_app, name="experiment",
 attack_cli.experiment_app.command("control")(fly_cli.control_command)
 attack_cli.experiment_app.command("flight-attack")(fly_cli.flight_attack_command)
 app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cut points, N, K.")
-app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server.")
+app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server; watch one (top).")
+runtime_cli.fog_app.command("top")(top_cli.top_command)
 app.add_typer(runtime_cli.edge_app, name="edge", help="Run the edge (drone) runtime.")
 app.command("quantize")(quantize_cli.quantize_command)
 app.add_typer(export_cli.app, name="export", help="Export a model for the drone (C99).")

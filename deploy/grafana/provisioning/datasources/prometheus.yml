@@ -1,0 +1,9 @@
+# Grafana provisioning: the Prometheus of deploy/compose.yml as the default data source.
+apiVersion: 1
+datasources:
+  - name: Prometheus
+    type: prometheus
+    uid: prometheus
+    access: proxy
+    url: http://prometheus:9090
+    isDefault: true
