@@ -47,7 +47,10 @@ def fly_command(
                                              "(this machine's wall clock)."),
     device: str = typer.Option("gap8", help="--timing model: the drone's device profile."),
     link: str = typer.Option("aideck-wifi", help="--timing model: the link profile."),
-    video: bool = typer.Option(True, help="Write flight.gif (onboard camera + top view)."),
+    video: bool = typer.Option(True, help="Write flight.gif and flight.mp4 (onboard camera + "
+                                          "top view)."),
+    record: str | None = typer.Option(None, help="Also write an MCAP recording here (for "
+                                                 "Foxglove; the record extra; docs/flight.md)."),
     out: str | None = typer.Option(None, help="Output folder (default runs/fly-<predictor>-"
                                               "<timestamp>)."),
 ) -> None:
@@ -58,7 +61,7 @@ def fly_command(
     cfg = FlightConfig(predictor, model, seed, duration, timing,
                        _split(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
                               attack_via, set_, device, link), attack_from, attack_to, out, video,
-                       path=path)
+                       path=path, record=record)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 
@@ -70,7 +73,8 @@ def fly_command(
     s = run_flight(cfg)
     _print_flight(s)
     typer.echo(f"wrote {out}/flight.json, summary.json, trajectory.png, errors.png"
-               + (", flight.gif" if s.get("video") else ""))
+               + (", flight.gif" if s.get("video") else "")
+               + (", flight.mp4" if s.get("mp4") else "") + (f", {record}" if record else ""))
 
 
 def _print_flight(s: dict) -> None:

@@ -255,6 +255,8 @@ def edge_run(
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
     transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
                                               "AI-deck sends them (docs/protocol.md s. 11)."),
+    record: str | None = typer.Option(None, help="Also write an MCAP recording here (camera, "
+                                                 "poses, trust; the record extra)."),
 ) -> None:
     """Run the edge: verify the fog on random branches, fall back on mismatch or link loss.
 
@@ -292,6 +294,12 @@ def edge_run(
                      load_key(key_file) if key_file else None, backend, max_payload=max_payload,
                      threads=threads, transport=transport)
     cfg.check(qm)
+    recorder = None
+    if record is not None:
+        from branchguard.sim.record import Recorder, check_path
+
+        check_path(record)
+        recorder = Recorder(record)
     report = RunReport(json_out)  # opens the file now: a bad path fails before any frame
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
                         format="branchguard edge: %(message)s")
@@ -315,6 +323,10 @@ def edge_run(
                 time.sleep(max(0.0, next_frame - time.perf_counter()))
                 next_frame = max(next_frame + 1 / fps, time.perf_counter() - 1 / fps)
             rec = report.add(edge.step(image, truth))
+            if recorder is not None:
+                recorder.frame(image, {"t_capture": rec["t"], "trust": rec["state"],
+                                       "source": rec["source"], "pose": rec["pose"],
+                                       "truth": rec["truth"], "error": rec["error"]})
             if jsonl:
                 print(json.dumps(rec), flush=True)
     except (_Stop, KeyboardInterrupt):
@@ -322,6 +334,8 @@ def edge_run(
     finally:
         signal.signal(signal.SIGTERM, previous)
         edge.close()
+        if recorder is not None:
+            recorder.close()
         summary = report.summary(edge.stats, time.perf_counter() - t0)
         report.close(summary)
     if not jsonl:

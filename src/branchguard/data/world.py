@@ -47,6 +47,13 @@ ROOM_HALF_SIZE_M = 7.0
 _FAR_AWAY = (0.0, 0.0, -50.0)
 
 
+def room_boxes() -> list[tuple[tuple, tuple]]:
+    """The four walls of the room: (center, half extents) in metres, world frame."""
+    h = ROOM_HALF_SIZE_M
+    return [((h, 0, 1.5), (0.05, h, 1.5)), ((-h, 0, 1.5), (0.05, h, 1.5)),
+            ((0, h, 1.5), (h, 0.05, 1.5)), ((0, -h, 1.5), (h, 0.05, 1.5))]
+
+
 @contextlib.contextmanager
 def quiet_native_output():
     """pybullet's C code prints URDF warnings and a banner on fds 1 and 2: silence them."""
@@ -195,9 +202,7 @@ class World:
         c = self.client
         self.plane = p.loadURDF("plane.urdf", physicsClientId=c)
         self.walls = []
-        h = ROOM_HALF_SIZE_M
-        for pos, half in (((h, 0, 1.5), (0.05, h, 1.5)), ((-h, 0, 1.5), (0.05, h, 1.5)),
-                          ((0, h, 1.5), (h, 0.05, 1.5)), ((0, -h, 1.5), (h, 0.05, 1.5))):
+        for pos, half in room_boxes():
             vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
             self.walls.append(p.createMultiBody(0, -1, vis, pos, physicsClientId=c))
         self.clutter = []

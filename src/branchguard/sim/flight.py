@@ -45,6 +45,7 @@ class FlightConfig:
     perturb_every_s: float = 0.0             # redraw a target offset this often (0: never)
     expert_takeover_m: float = 0.0           # the truth steers while the drone is this far
                                              # off its target (0: never; DAgger's expert)
+    record: str | None = None                # an MCAP recording for Foxglove (sim/record.py)
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -60,6 +61,10 @@ class FlightConfig:
                                                 0 < self.duration_s <= 600):
             raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
                                    f"{self.duration_s}")
+        if self.record is not None:
+            from branchguard.sim.record import check_path
+
+            check_path(self.record)
         if self.predictor != "mocap" and not os.path.exists(self.model):
             raise BranchguardError(f"{self.model}: model file not found (the shipped models "
                                    f"live in models/; see docs/models.md)")
@@ -159,7 +164,7 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
     ``on_frame(image, truth, visible)`` (data collection) is called with every
     ``frame_every``-th captured frame, rendered for every predictor."""
     from branchguard.data.synth import camera_effects
-    from branchguard.data.world import DroneState, SubjectState, World
+    from branchguard.data.world import DroneState, SubjectState, World, room_boxes
 
     cfg.check()
     os.makedirs(cfg.out, exist_ok=True)
@@ -180,8 +185,14 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
     next_perturb = 0.0
     takeovers = 0
     pred = make_predictor(cfg.predictor, cfg.model, cfg.seed, cfg.timing, cfg.split)
+    rec = None
+    if cfg.record:
+        from branchguard.sim.record import Recorder
+
+        rec = Recorder(cfg.record)
+        rec.scene(room_boxes(), look["clutter"])
     attack = cfg.split.attack is not None
-    rows, frames, video = [], [], []
+    rows, frames, video, clip = [], [], [], []
     pending = None            # (deliver at, Prediction, drone pos, drone yaw at capture)
     next_capture = 0.0
     attack_on = False
@@ -243,7 +254,7 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
                 truth = world.label(cam)
                 image = None
                 record = on_frame is not None and len(frames) % frame_every == 0
-                if pred.needs_image or record or (video_every and t >= next_video):
+                if pred.needs_image or record or rec or cfg.video:
                     camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
                     image = camera_effects(world.render(cam), camera)
                     last_image = image
@@ -257,6 +268,10 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
                                "visible": world.visible(cam),
                                "verified": p.verified, "latency_ms": round(1000 * p.latency_s, 3),
                                "error": p.error})
+                if rec:
+                    rec.frame(image, frames[-1])
+                if cfg.video:  # every captured frame, for the MP4
+                    clip.append((t, image, rows[-1] if rows else None, frames[-1]))
             if perturb is not None and t >= next_perturb:
                 fm.offset = target_offset(perturb)
                 next_perturb += cfg.perturb_every_s
@@ -280,6 +295,8 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
                              "attack": attack_on, "crashed": crashed is not None,
                              "e_xy": round(e_xy, 4),
                              "e_theta": round(e_th, 4)})
+                if rec:
+                    rec.row(rows[-1])
                 if video_every and t >= next_video and last_image is not None:
                     video.append((t, last_image, rows[-1], frames[-1]))
                     next_video += video_every
@@ -293,6 +310,8 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
         pred.close()
         world.close()
         drone.close()
+        if rec:
+            rec.close()
     wall = time.perf_counter() - wall0
     summary = summarize(cfg, rows, frames, wall, pred, None if crashed is None else crashed[0])
     summary["crashed"] = None if crashed is None else {"t": round(crashed[0], 3),
@@ -304,12 +323,17 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
                    "frames": frames}, f, separators=(",", ":"))
     with open(os.path.join(cfg.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
-    from branchguard.sim.flightplots import error_plot, flight_video, topview_plot
+    from branchguard.sim.flightplots import error_plot, flight_mp4, flight_video, topview_plot
 
     topview_plot(rows, os.path.join(cfg.out, "trajectory.png"), summary)
     error_plot(rows, os.path.join(cfg.out, "errors.png"), summary)
     if cfg.video and video:
-        summary["video"] = flight_video(video, rows, os.path.join(cfg.out, "flight"))
+        summary["video"] = flight_video(video, rows, os.path.join(cfg.out, "flight"))["gif"]
+        clip = [(t, im, r or rows[0], f) for t, im, r, f in clip]  # frame 0 precedes row 0
+        mp4 = flight_mp4(clip, rows, os.path.join(cfg.out, "flight.mp4"),
+                         len(clip) / max(rows[-1]["t"], 1e-9))
+        if mp4:
+            summary["mp4"] = mp4
         with open(os.path.join(cfg.out, "summary.json"), "w") as f:
             json.dump(summary, f, indent=2)
     return summary

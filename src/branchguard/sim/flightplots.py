@@ -102,10 +102,10 @@ def error_plot(rows: list[dict], out: str, summary: dict, ax=None, label=None) -
         plt.close(fig)
 
 
-def flight_video(video: list, rows: list[dict], base: str, fps: int = 5) -> str:
+def flight_video(video: list, rows: list[dict], base: str, fps: int = 5) -> dict:
     """Onboard camera (predicted pose: red cross, true pose: green circle, projected with a
-    level camera) beside the top view; an animated GIF (Pillow), 5 frames per simulated
-    second, played in real time."""
+    level camera) beside the top view: an animated GIF (Pillow) of ``video``, 5 frames per
+    simulated second, played in real time."""
     plt = _plt()
     from matplotlib.animation import FuncAnimation, PillowWriter
 
@@ -159,7 +159,86 @@ def flight_video(video: list, rows: list[dict], base: str, fps: int = 5) -> str:
         return im, true_dot, pred_dot, text, s_dot, d_dot, trail
 
     anim = FuncAnimation(fig, draw, frames=len(video), blit=False)
-    out = base + ".gif"
-    anim.save(out, writer=PillowWriter(fps=fps), dpi=80)
+    out = {"gif": base + ".gif", "mp4": None}
+    anim.save(out["gif"], writer=PillowWriter(fps=fps), dpi=80)
     plt.close(fig)
     return out
+
+
+MP4_MAX_FPS = 30  # a faster camera (mocap's 100 Hz) is subsampled to this
+
+
+def _project(pose, scale: float):
+    from branchguard.data.world import INTRINSICS
+
+    if pose is None or pose[0] <= 0.05:
+        return None
+    fx, cx, cy = INTRINSICS["fx"], INTRINSICS["cx"], INTRINSICS["cy"]
+    return (scale * (cx - fx * pose[1] / pose[0]), scale * (cy - fx * pose[2] / pose[0]))
+
+
+def flight_mp4(clip: list, rows: list[dict], path: str, fps: float) -> dict | None:
+    """Every captured frame (subsampled to at most MP4_MAX_FPS) as H.264: the onboard camera
+    with the predicted (red cross) and true (green circle) subject, the top view with the
+    drone's trail, and the source and trust state; drawn with Pillow, encoded by the ffmpeg
+    that imageio-ffmpeg ships (the record extra). None without imageio-ffmpeg. Returns the
+    path, frame count and rate."""
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    from PIL import Image, ImageDraw
+
+    step = max(1, int(np.ceil(fps / MP4_MAX_FPS)))
+    clip = clip[::step]
+    rate = round(fps / step, 3)
+    k, cam_w, cam_h, top = 3, 480, 288, 288
+    subj = np.array([r["subject"] for r in rows])
+    drone = np.array([r["drone"] for r in rows])
+    pts = np.concatenate([subj[:, :2], drone[:, :2]])
+    lo, hi = pts.min(0) - 1.0, pts.max(0) + 1.0
+    span = float(max(hi - lo))
+
+    def to_top(x, y):
+        return (cam_w + 8 + (x - lo[0]) / span * (top - 16),
+                top - 8 - (y - lo[1]) / span * (top - 16))
+
+    path_xy = [to_top(x, y) for x, y in subj[:, :2]]
+    times = np.array([r["t"] for r in rows])
+    writer = imageio_ffmpeg.write_frames(path, (cam_w + top, cam_h), fps=rate, codec="libx264",
+                                         macro_block_size=16, ffmpeg_log_level="error")
+    writer.send(None)
+    try:
+        for t, image, row, frame in clip:
+            canvas = Image.new("RGB", (cam_w + top, cam_h), "white")
+            if image is not None:
+                canvas.paste(Image.fromarray(image).resize((cam_w, cam_h), Image.NEAREST)
+                             .convert("RGB"))
+            d = ImageDraw.Draw(canvas)
+            p = _project(frame["truth"], k)
+            if p:
+                d.ellipse((p[0] - 10, p[1] - 10, p[0] + 10, p[1] + 10), outline=(0, 255, 0),
+                          width=3)
+            p = _project(frame["pose"], k)
+            if p:
+                d.line((p[0] - 9, p[1] - 9, p[0] + 9, p[1] + 9), fill=(255, 0, 0), width=3)
+                d.line((p[0] - 9, p[1] + 9, p[0] + 9, p[1] - 9), fill=(255, 0, 0), width=3)
+            d.line(path_xy, fill=(150, 180, 230), width=1)
+            i = min(len(rows) - 1, int(np.searchsorted(times, t)))
+            trail = [to_top(x, y) for x, y in drone[max(0, i - 60):i + 1, :2]]
+            if len(trail) > 1:
+                d.line(trail, fill=(0, 0, 0), width=2)
+            sx, sy = to_top(*subj[i, :2])
+            d.ellipse((sx - 5, sy - 5, sx + 5, sy + 5), fill=(31, 119, 180))
+            qx, qy = to_top(*drone[i, :2])
+            d.rectangle((qx - 4, qy - 4, qx + 4, qy + 4), fill=(0, 0, 0))
+            state = f"{row['source']} {row['trust']}".strip()
+            alarm = row["trust"] in ("ALARM", "LINK_LOST") or row["hover"] or row["attack"]
+            d.rectangle((0, 0, cam_w, 16), fill=(200, 30, 30) if alarm else (40, 40, 40))
+            d.text((4, 2), f"t {t:5.1f} s  {state}{'  HOVER' if row['hover'] else ''}"
+                           f"{'  ATTACK' if row['attack'] else ''}  e_xy {row['e_xy']:.2f} m",
+                   fill="white")
+            writer.send(np.asarray(canvas))
+    finally:
+        writer.close()
+    return {"path": path, "frames": len(clip), "fps": rate}
