@@ -57,13 +57,15 @@ def test_kalman_predict_and_update_by_hand():
     assert kf.x == pytest.approx([1.0, 0.0])
     np.testing.assert_allclose(kf.P, np.diag([0.5, 1.0]))
     kf.predict(0.5)
-    # F P F^T + Q: P00 = 0.5 + 0.25 * 1 + 2 * 0.125/3, P01 = 0.5 * 1 + 2 * 0.125,
-    # P11 = 1 + 2 * 0.5
-    np.testing.assert_allclose(kf.P, [[0.75 + 1 / 12, 0.75], [0.75, 2.0]])
+    # nanocockpit's kfD1Update: F P F^T, and q dt^2 on the velocity variance only:
+    # P00 = 0.5 + 0.25 * 1, P01 = 0.5 * 1, P11 = 1 + 2 * 0.25
+    np.testing.assert_allclose(kf.P, [[0.75, 0.5], [0.5, 1.5]])
     kf.update(2.0)
-    s = 0.75 + 1 / 12 + 0.5
-    k = np.array([0.75 + 1 / 12, 0.75]) / s
+    s = 0.75 + 0.5
+    k = np.array([0.75, 0.5]) / s
     assert kf.x == pytest.approx(np.array([1.0, 0.0]) + k * 1.0)
+    np.testing.assert_allclose(kf.P, [[0.75 - 0.75 * 0.75 / s, 0.5 - 0.5 * 0.75 / s],
+                                      [0.5 - 0.5 * 0.75 / s, 1.5 - 0.5 * 0.5 / s]])
 
 
 def test_kalman_tracks_a_constant_velocity_and_wraps_angles():
@@ -78,6 +80,21 @@ def test_kalman_tracks_a_constant_velocity_and_wraps_angles():
     assert abs(fm.wrap(ang.x[0] - math.pi)) < 0.1
 
 
+def test_filter_runs_once_per_inference_and_the_control_extrapolates_between():
+    """nanocockpit predicts and updates when an inference arrives, with dt since the last
+    one; at 100 Hz in between only the mean moves (at the estimated velocity)."""
+    c = fm.FollowMe()
+    for i in range(20):  # the subject walks along x at 1 m/s, a pose every 0.1 s
+        c.measure(0.1 * i, (1.5 + 0.1 * i, 0.0, 0.2, 0.0), (0, 0, 1.4), 0.0)
+    P = c.filters[0].P.copy()
+    vx = c.estimate()[4]
+    assert vx == pytest.approx(1.0, abs=0.05)
+    for k in range(1, 10):
+        c.control(1.9 + 0.01 * k, (0, 0, 1.4), 0.0)
+    np.testing.assert_array_equal(c.filters[0].P, P)  # nothing ran but the extrapolation
+    assert c.estimate(1.95)[0] == pytest.approx(c.estimate()[0] + 0.05 * vx)
+
+
 def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     c = fm.FollowMe()
     assert c.control(0.0, (0, 0, 1.4), 0.0).hover       # nothing seen yet
@@ -88,7 +105,7 @@ def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     c.measure(2.0, (1.5, 1.0, 0.2, 0.0), (0, 0, 1.4), 0.0)
     est = c.estimate()
     assert est[:2] == pytest.approx([1.5, 1.0])
-    assert est[4:] == pytest.approx([0.0, 0.0])
+    assert est[4:] == pytest.approx([0.0, 0.0, 0.0])
 
 
 def test_a_target_offset_moves_the_target_along_the_subjects_axes():
@@ -105,3 +122,16 @@ def test_a_target_offset_moves_the_target_along_the_subjects_axes():
     assert moved[0] == pytest.approx(-0.2)                       # to the subject's left
     assert moved[2] == pytest.approx(TARGET_ALTITUDE_M - 0.1)
     assert moved[3] == pytest.approx(base[3] + 0.3)
+
+
+def test_target_feedforward_adds_the_turn_of_the_arm():
+    """A subject at the origin facing +x and turning at 0.5 rad/s: the target 1.5 m ahead
+    moves at 0.75 m/s along +y; nanocockpit's feed-forward (the subject's own velocity, 0)
+    leaves that to the position loop, the "target" one feeds it forward."""
+    est = np.array([0.0, 0.0, 1.4, 0.0, 0.0, 0.0, 0.5])
+    on_target = (1.5, 0.0, 1.4)
+    assert fm.setpoint(est, on_target, math.pi).velocity[:2] == pytest.approx([0.0, 0.0])
+    v = fm.setpoint(est, on_target, math.pi, feedforward="target").velocity
+    assert v[:2] == pytest.approx([0.0, 0.75])
+    with pytest.raises(ValueError):
+        fm.FollowMe(feedforward="drone")

@@ -20,6 +20,9 @@ def _split(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack, att
                         attack_via, tuple(set_), device, link)
 
 
+FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's velocity) or "
+                    "target (the target's own, with the turn of the 1.5 m arm; docs/flight.md).")
+
 def fly_command(
     predictor: str = typer.Option("mbv2", help=PREDICTOR_HELP),
     model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm): the split "
@@ -53,6 +56,7 @@ def fly_command(
                                                  "Foxglove; the record extra; docs/flight.md)."),
     out: str | None = typer.Option(None, help="Output folder (default runs/fly-<predictor>-"
                                               "<timestamp>)."),
+    feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
     from branchguard.sim.flight import FlightConfig, run_flight
@@ -61,7 +65,7 @@ def fly_command(
     cfg = FlightConfig(predictor, model, seed, duration, timing,
                        _split(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
                               attack_via, set_, device, link), attack_from, attack_to, out, video,
-                       path=path, record=record)
+                       path=path, record=record, feedforward=feedforward)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 
@@ -117,6 +121,7 @@ def control_command(
     plot: str = typer.Option("runs/control.png", help="Bar chart of e_xy and e_theta."),
     out: str | None = typer.Option(None, help="Folder for the flights (default: beside "
                                               "--json)."),
+    feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
     from branchguard.sim.experiments import control_experiment
@@ -129,8 +134,13 @@ def control_command(
     _check_folder(json_out, "--json")
     _check_folder(plot, "--plot")
     work = out or os.path.splitext(json_out)[0] + "-flights"
+    from branchguard.sim.followme import FEEDFORWARDS
+
+    if feedforward not in FEEDFORWARDS:
+        raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
+                               f"{feedforward!r}")
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot)
+                                plot, feedforward)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "

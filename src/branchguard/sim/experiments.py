@@ -16,14 +16,16 @@ PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}
 
 
 def control_experiment(predictors: list[str], flights: int, duration: float | None, model: str,
-                       verify: int, timing: str, work: str, json_out: str, plot: str) -> dict:
+                       verify: int, timing: str, work: str, json_out: str, plot: str,
+                       feedforward: str = "subject") -> dict:
     os.makedirs(work, exist_ok=True)
     results = []
     for name in predictors:
         runs = []
         for seed in range(flights):
             cfg = FlightConfig(name, model, seed, duration, timing, SplitOptions(verify=verify),
-                               out=os.path.join(work, f"{name}-seed{seed}"), video=False)
+                               out=os.path.join(work, f"{name}-seed{seed}"), video=False,
+                               feedforward=feedforward)
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
@@ -42,7 +44,7 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
     out = {"results": results,
            "path": {"seconds": duration or path.duration(),
                     "segments": [s.name for s in path.PATH]},
-           "timing": timing, "verify": verify, "model": model}
+           "timing": timing, "verify": verify, "model": model, "feedforward": feedforward}
     with open(json_out, "w") as f:
         json.dump(out, f, indent=2)
     with open(os.path.splitext(json_out)[0] + ".md", "w") as f:

@@ -46,6 +46,8 @@ class FlightConfig:
     expert_takeover_m: float = 0.0           # the truth steers while the drone is this far
                                              # off its target (0: never; DAgger's expert)
     record: str | None = None                # an MCAP recording for Foxglove (sim/record.py)
+    feedforward: str = "subject"             # followme.FEEDFORWARDS: nanocockpit's, or the
+                                             # target's own velocity
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -61,6 +63,10 @@ class FlightConfig:
                                                 0 < self.duration_s <= 600):
             raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
                                    f"{self.duration_s}")
+        if self.feedforward not in followme.FEEDFORWARDS:
+            raise BranchguardError(f"--feedforward must be one of "
+                                   f"{', '.join(followme.FEEDFORWARDS)}, got "
+                                   f"{self.feedforward!r}")
         if self.record is not None:
             from branchguard.sim.record import check_path
 
@@ -180,7 +186,7 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
     start = followme.target_of((s0["x"], s0["y"]), s0["yaw"], (s0["x"] + 2.0, s0["y"]))
     drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M), s0["yaw"] + math.pi)
     ctl = VelocityController(drone.state)
-    fm = followme.FollowMe()
+    fm = followme.FollowMe(cfg.feedforward)
     perturb = np.random.default_rng([PERTURB_TAG, cfg.seed]) if cfg.perturb_every_s else None
     next_perturb = 0.0
     takeovers = 0
@@ -285,7 +291,7 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
                 desired = followme.target_of((subj["x"], subj["y"]), subj["yaw"], s.pos[:2])
                 e_xy = math.hypot(desired[0] - s.pos[0], desired[1] - s.pos[1])
                 e_th = abs(followme.wrap(desired[3] - yaw))
-                est = fm.estimate()
+                est = fm.estimate(t)
                 rows.append({"t": round(t, 3),
                              "drone": _r([*s.pos, yaw, pitch, roll]),
                              "subject": _r([subj["x"], subj["y"], subj["yaw"]]),

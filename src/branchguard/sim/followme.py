@@ -2,11 +2,14 @@
 
 A predicted pose (x, y, z, phi) of the subject's head, in the drone's horizontal frame at the
 time the image was captured, becomes a world-frame measurement with the drone's state *at
-that time*; a constant-velocity Kalman filter per axis (x, y, z, subject yaw) smooths it; the
-target is 1.5 m in front of the subject along its facing, at a fixed altitude, looking at the
-subject; a velocity and yaw-rate setpoint goes to the drone's controller at 100 Hz; with no
-estimate for 750 ms the drone hovers. Pure NumPy, no simulator: tested against hand-worked
-cases (tests/sim/test_followme.py).
+that time*; a constant-velocity Kalman filter per axis (x, y, z, subject yaw) smooths it, run
+as nanocockpit's `frontnet_kf.c` runs it (`kfD1Update`): once per new inference, with dt the
+time since the previous one, and process noise q * dt^2 added to the velocity variance only;
+between inferences the estimate is extrapolated at its velocity (the covariance is not
+touched); the target is 1.5 m in front of the subject along its facing, at a fixed altitude,
+looking at the subject; a velocity and yaw-rate setpoint goes to the drone's controller at
+100 Hz; with no estimate for 750 ms the drone hovers. Pure NumPy, no simulator: tested
+against hand-worked cases (tests/sim/test_followme.py).
 """
 
 from __future__ import annotations
@@ -29,6 +32,11 @@ YAW_TAU_S = 0.5
 MAX_YAW_RATE = 2.0
 HOVER_AFTER_S = 0.75
 CONTROL_HZ = 100
+# What the velocity feed-forward follows: "subject" (nanocockpit: the subject's translation)
+# or "target" (the target's own velocity: the subject's plus the turn of the 1.5 m arm,
+# omega x arm, which a subject turning at omega otherwise leaves as a lag of
+# tau * omega * 1.5 m; docs/flight.md, "Why mocap trails")
+FEEDFORWARDS = ("subject", "target")
 
 
 def wrap(a: float) -> float:
@@ -49,9 +57,11 @@ def to_world(pose, drone_pos, drone_yaw: float) -> np.ndarray:
 class AxisKalman:
     """Constant-velocity Kalman filter of one axis: state (p, v), measurement p.
 
-    Process noise: white acceleration of spectral density q, Q = q [[dt^3/3, dt^2/2],
-    [dt^2/2, dt]]; measurement variance r. ``angular``: innovations and the state wrap to
-    [-pi, pi)."""
+    nanocockpit's form (frontnet_kf.c, kfD1Update): predict p_ = p + v dt, P_ = F P F^T
+    with q * dt^2 added to the velocity variance only (no dt^3/3 or dt^2/2 terms: the
+    white-acceleration Q of a textbook filter passes ~4x more measurement noise into the
+    velocity at 50 Hz); measurement variance r; ``angular``: innovations and the state wrap
+    to [-pi, pi)."""
 
     def __init__(self, r: float, q: float, angular: bool = False):
         self.r, self.q, self.angular = r, q, angular
@@ -66,7 +76,7 @@ class AxisKalman:
         if self.x is None or dt <= 0:
             return
         F = np.array([[1.0, dt], [0.0, 1.0]])
-        Q = self.q * np.array([[dt ** 3 / 3, dt ** 2 / 2], [dt ** 2 / 2, dt]])
+        Q = np.array([[0.0, 0.0], [0.0, self.q * dt * dt]])
         self.x = F @ self.x
         self.P = F @ self.P @ F.T + Q
         if self.angular:
@@ -98,20 +108,17 @@ class Setpoint:
 class FollowMe:
     """Estimates -> setpoints. Call ``measure`` when a pose arrives and ``control`` at 100 Hz."""
 
-    def __init__(self):
+    def __init__(self, feedforward: str = "subject"):
+        if feedforward not in FEEDFORWARDS:
+            raise ValueError(f"feedforward must be one of {FEEDFORWARDS}, got {feedforward!r}")
+        self.feedforward = feedforward
         self.filters = [AxisKalman(r, q, angular=(i == 3)) for i, (r, q) in
                         enumerate(zip(MEASUREMENT_NOISE, PROCESS_NOISE, strict=True))]
-        self.t = None                    # time the filters are at
-        self.last_measurement: float | None = None
+        self.last_measurement: float | None = None  # None: hover now (no estimate to follow)
+        self.t_filters: float | None = None         # the time the filters are at
         # data collection only (dataset flights): (distance, lateral, altitude [m], yaw
         # [rad]) added to the target; None in every reported flight
         self.offset: tuple[float, float, float, float] | None = None
-
-    def _advance(self, t: float) -> None:
-        if self.t is not None:
-            for f in self.filters:
-                f.predict(t - self.t)
-        self.t = t
 
     def measure(self, t: float, pose, drone_pos, drone_yaw: float) -> np.ndarray:
         """A pose that arrived at time ``t``, predicted from an image taken when the drone was
@@ -119,29 +126,32 @@ class FollowMe:
         it. Returns the world-frame measurement."""
         z = to_world(pose, drone_pos, drone_yaw)
         stale = self.last_measurement is None or t - self.last_measurement > HOVER_AFTER_S
-        self._advance(t)
         for f, v in zip(self.filters, z, strict=True):
             if stale:
                 f.reset(float(v))
             else:
+                f.predict(t - self.t_filters)
                 f.update(float(v))
+        self.t_filters = t
         self.last_measurement = t
         return z
 
-    def estimate(self) -> np.ndarray | None:
-        """(x, y, z, yaw, vx, vy) of the subject, or None before the first measurement."""
+    def estimate(self, t: float | None = None) -> np.ndarray | None:
+        """(x, y, z, yaw, vx, vy, yaw rate) of the subject, extrapolated at its velocity to
+        time ``t`` (default: the last measurement's), or None before the first one."""
         if self.filters[0].x is None:
             return None
-        f = self.filters
-        return np.array([f[0].x[0], f[1].x[0], f[2].x[0], f[3].x[0], f[0].x[1], f[1].x[1]])
+        dt = 0.0 if t is None else max(0.0, t - self.t_filters)
+        p = [f.x[0] + f.x[1] * dt for f in self.filters]
+        v = self.filters
+        return np.array([p[0], p[1], p[2], wrap(p[3]), v[0].x[1], v[1].x[1], v[3].x[1]])
 
     def control(self, t: float, drone_pos, drone_yaw: float) -> Setpoint:
-        self._advance(t)
-        est = self.estimate()
+        est = self.estimate(t)
         if est is None or self.last_measurement is None or \
                 t - self.last_measurement > HOVER_AFTER_S:
             return Setpoint(np.zeros(3), 0.0, True, None)
-        return setpoint(est, drone_pos, drone_yaw, self.offset)
+        return setpoint(est, drone_pos, drone_yaw, self.offset, self.feedforward)
 
 
 def target_of(subject_xy, subject_yaw: float, drone_xy, offset=None) -> np.ndarray:
@@ -157,12 +167,19 @@ def target_of(subject_xy, subject_yaw: float, drone_xy, offset=None) -> np.ndarr
     return np.array([tx, ty, TARGET_ALTITUDE_M + up, yaw])
 
 
-def setpoint(est: np.ndarray, drone_pos, drone_yaw: float, offset=None) -> Setpoint:
-    """Velocity = (target - position) / tau + k * subject velocity, capped (4.8 m/s
-    horizontal, 0.8 m/s vertical, by norm); yaw rate = wrap(yaw error) / 0.5 s, capped 2 rad/s."""
+def setpoint(est: np.ndarray, drone_pos, drone_yaw: float, offset=None,
+             feedforward: str = "subject") -> Setpoint:
+    """Velocity = (target - position) / tau + k * feed-forward, capped (4.8 m/s horizontal,
+    0.8 m/s vertical, by norm); yaw rate = wrap(yaw error) / 0.5 s, capped 2 rad/s. The
+    feed-forward is the subject's velocity, or with "target" the target's: the subject's
+    plus omega x (the arm from the subject to the target)."""
     target = target_of(est[:2], est[3], drone_pos[:2], offset)
     v = (target[:3] - np.asarray(drone_pos, dtype=np.float64)) / TAU_S
-    v[:2] += K_FEEDFORWARD * est[4:6]
+    ff = np.array(est[4:6], dtype=np.float64)
+    if feedforward == "target" and len(est) > 6:
+        arm = target[:2] - np.asarray(est[:2], dtype=np.float64)
+        ff += est[6] * np.array([-arm[1], arm[0]])  # omega x arm, in the plane
+    v[:2] += K_FEEDFORWARD * ff
     speed = math.hypot(v[0], v[1])
     if speed > MAX_SPEED_XY:
         v[:2] *= MAX_SPEED_XY / speed
