@@ -135,3 +135,19 @@ def test_target_feedforward_adds_the_turn_of_the_arm():
     assert v[:2] == pytest.approx([0.0, 0.75])
     with pytest.raises(ValueError):
         fm.FollowMe(feedforward="drone")
+
+
+def test_control_table_flags_a_split_flight_that_flew_on_the_fallback():
+    from branchguard.sim.experiments import control_table
+
+    def result(shares):
+        flights = [{"seed": i, "e_xy": 0.5, "e_theta": 0.3, "fog_share": s}
+                   for i, s in enumerate(shares)]
+        return {"results": [{"predictor": "mbv2", "fps": 9.0, "e_xy_mean": 0.5,
+                             "e_xy_std": 0.0, "e_theta_mean": 0.3, "e_theta_std": 0.0,
+                             "crashes": 0, "flights": flights}]}
+
+    ok = control_table(result([0.97, 0.95]))
+    assert "95 %" in ok and "(!)" not in ok
+    bad = control_table(result([0.97, 0.05]))
+    assert "5 % (!)" in bad and "not a split flight" in bad

@@ -76,9 +76,18 @@ def fly_command(
     cfg.check()
     s = run_flight(cfg)
     _print_flight(s)
+    _warn_fog_share(s.get("fog_share"), "this split flight")
     typer.echo(f"wrote {out}/flight.json, summary.json, trajectory.png, errors.png"
                + (", flight.gif" if s.get("video") else "")
                + (", flight.mp4" if s.get("mp4") else "") + (f", {record}" if record else ""))
+
+
+def _warn_fog_share(share: float | None, what: str) -> None:
+    from branchguard.sim.experiments import FOG_SHARE_MIN
+
+    if share is not None and share < FOG_SHARE_MIN:
+        typer.echo(f"warning: only {100 * share:.0f} % of {what}'s poses came from the fog; it "
+                   "flew mostly on the fallback or hovered: not a split flight", err=True)
 
 
 def _print_flight(s: dict) -> None:
@@ -145,6 +154,8 @@ def control_command(
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
                    f"({len(r['flights'])} flights, {r['crashes']} crashed)")
+        for f in r["flights"]:
+            _warn_fog_share(f.get("fog_share"), f"{r['predictor']} seed {f['seed']}")
     typer.echo(f"wrote {json_out}, {os.path.splitext(json_out)[0]}.md and {plot}")
 
 

@@ -29,6 +29,7 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
+                         "fog_share": s.get("fog_share"),
                          "sim_per_wall": s["sim_per_wall"], "wall_s": s["wall_s"]})
         quality = prediction_quality([os.path.join(work, f"{name}-seed{seed}")
                                       for seed in range(flights)])
@@ -90,14 +91,31 @@ def prediction_quality(folders: list[str]) -> dict:
             "x_bias_by_distance": bias}
 
 
+FOG_SHARE_MIN = 0.9  # a split flight with fewer fog poses than this is flagged
+
+
+def fog_share_note(r: dict) -> str:
+    """'' or, for split flights, the lowest share of poses from the fog, flagged below 90 %."""
+    shares = [f["fog_share"] for f in r["flights"] if f.get("fog_share") is not None]
+    if not shares:
+        return "-"
+    low = min(shares)
+    return f"{100 * low:.0f} %" + (" (!)" if low < FOG_SHARE_MIN else "")
+
+
 def control_table(result: dict) -> str:
-    rows = ["| predictor | frames/s | e_xy (m) | e_theta (rad) | crashed | paper e_xy | "
-            "paper e_theta |", "|---|---|---|---|---|---|---|"]
+    rows = ["| predictor | frames/s | e_xy (m) | e_theta (rad) | crashed | fog poses (min) | "
+            "paper e_xy | paper e_theta | per flight e_xy |", "|---" * 9 + "|"]
     for r in result["results"]:
         p = PAPER.get(r["predictor"], ("-", "-"))
+        per = ", ".join(f"{f['e_xy']:.2f}" for f in r["flights"])
         rows.append(f"| {r['predictor']} | {r['fps']:.1f} | {r['e_xy_mean']:.2f} +- "
                     f"{r['e_xy_std']:.2f} | {r['e_theta_mean']:.2f} +- {r['e_theta_std']:.2f} | "
-                    f"{r['crashes']}/{len(r['flights'])} | {p[0]} | {p[1]} |")
+                    f"{r['crashes']}/{len(r['flights'])} | {fog_share_note(r)} | {p[0]} | "
+                    f"{p[1]} | {per} |")
+    if any(fog_share_note(r).endswith("(!)") for r in result["results"]):
+        rows.append(f"\n(!) a split flight with under {100 * FOG_SHARE_MIN:.0f} % of its poses "
+                    "from the fog flew mostly on the fallback: it is not a split flight.")
     return "\n".join(rows) + "\n"
 
 

@@ -378,6 +378,8 @@ def summarize(cfg: FlightConfig, rows: list[dict], frames: list[dict], wall: flo
     if cfg.predictor == "mbv2":
         out["edge"] = pred.report()
         out["authenticated"] = bool(cfg.split.key_file)
+        # a split flight that mostly flew on the fallback is not a split flight
+        out["fog_share"] = round(sources.get("fog", 0) / max(len(frames), 1), 4)
     if cfg.split.attack:
         a, b = cfg.attack_from_s, cfg.attack_to_s
         detected = next((fr["t_deliver"] for fr in frames
