@@ -230,3 +230,20 @@ def test_auth_rejects_unsealed_data_and_cross_session_replay():
     events(fog2, edge2.send(Hello(FP, N, T_SHAPE, B_SHAPE, True, b"\2" * 16)))
     events(edge2, fog2.send(Accept(FP, N, b"\3" * 16)))
     expect_violation(fog2, old, "authentication failed")
+
+
+def test_a_long_name_is_cut_on_a_character_boundary():
+    """A 70-byte name of two-byte characters: the HELLO carries 64 bytes, valid UTF-8 (cut
+    at byte 64 of 'é' * 35 it would be 32 whole characters; 'a' + 'é' * 35 would split one)."""
+    from branchguard.protocol.connection import MAX_NAME, utf8_prefix
+
+    for name in ("é" * 35, "a" + "é" * 35, "x" * 70, "ok"):
+        b = utf8_prefix(name, MAX_NAME)
+        assert len(b) <= MAX_NAME and name.startswith(b.decode())
+        assert len(b) >= MAX_NAME - 3 or b == name.encode()
+    edge = Connection(Role.EDGE, 4096)
+    data = edge.send(Hello(FP, N, T_SHAPE, B_SHAPE, 0, bytes(16), "a" + "é" * 35))
+    fog = Connection(Role.FOG, 4096)
+    fog.receive_data(data)
+    ev = fog.next_event()
+    assert isinstance(ev, Hello) and ev.name == "a" + "é" * 31

@@ -369,7 +369,7 @@ class Connection:
             raise LocalProtocolError(f"HELLO auth must be 0 or 1, got {h.auth}")
         if h.auth and self.key is None:
             raise LocalProtocolError("authenticated HELLO needs a key")
-        name = h.name.encode()[:MAX_NAME]
+        name = utf8_prefix(h.name, MAX_NAME)
         payload = _HELLO_FIXED.pack(h.fingerprint, h.branches, *h.trunk_shape, *h.branch_shape,
                                     int(h.auth), h.nonce, len(name)) + name
         self.hello, self._hello_payload = h, payload
@@ -435,12 +435,15 @@ _BUILDERS = {T.HELLO: Connection._build_hello, T.ACCEPT: Connection._build_accep
              T.CLOSE: Connection._build_close, T.DECLINE: Connection._build_decline}
 
 
+def utf8_prefix(text: str, limit: int) -> bytes:
+    """``text`` as UTF-8, cut to at most ``limit`` bytes on a character boundary (a sequence
+    cut in two is not UTF-8, which the peer answers with ERROR 6)."""
+    b = text.encode()
+    if len(b) <= limit:
+        return b
+    return b[:limit].decode("utf-8", "ignore").encode()
+
+
 def _code_reason(code: int, reason: str) -> bytes:
-    r = reason.encode()[:MAX_REASON]
-    while True:  # never cut a UTF-8 sequence in two
-        try:
-            r.decode()
-            break
-        except UnicodeDecodeError:
-            r = r[:-1]
+    r = utf8_prefix(reason, MAX_REASON)
     return _CODE_REASON.pack(code, len(r)) + r

@@ -133,6 +133,10 @@ def vectors() -> list[dict]:
     fog("truncated_header", hello()[:5], ["error 6"], note="stream ends mid-header")
     fog("truncated_payload", hello()[:30], ["error 6"], note="stream ends mid-payload")
     fog("hello_seq_1", msg(1, 1, hello_payload()), ["error 8"])
+    fog("hello_name_64_bytes_utf8", hello(name="é".encode() * 32) + trunk(1),
+        acc + ["trunk 1", "closed"], note="32 two-byte characters: the longest name")
+    fog("hello_name_cut_mid_character", hello(name="é".encode() * 31 + b"\xc3"), ["error 6"],
+        note="a sender that cuts a name in the middle of a character makes it not UTF-8")
     fog("hello_too_short", msg(1, 0, hello_payload()[:40]), ["error 6"])
     fog("hello_name_length_mismatch", msg(1, 0, hello_payload()[:-1]), ["error 6"])
     fog("hello_name_not_utf8", hello(name=b"\xff\xfe"), ["error 6"])
