@@ -148,3 +148,36 @@ def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
     assert alarms and all(30 <= s < 60 for s in alarms)        # caught, never falsely
     assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
     assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"
+
+
+@pytest.mark.parametrize("args, why", [
+    (["--on-alarm", "hoover"], "--on-alarm must be fallback or hover"),
+    (["--verify", "9"], "--verify must be a whole number in 0..8"),
+    (["--verify", "1x"], "--verify must be a whole number"),
+    (["--recovery-frames", "0"], "--recovery-frames must be a whole number in 1.."),
+    (["--deadline-ms", "-5"], "--deadline-ms must be a number of milliseconds"),
+    (["--count"], "option --count has no value"),
+])
+def test_c_edge_bad_options_are_one_line_and_exit_2(built, tmp_path, args, why):
+    _frames(tmp_path / "frames.u8", 1)
+    r = subprocess.run([str(built / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
+                        str(tmp_path / "frames.u8"), *args], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 2 and why in r.stderr, r.stderr
+    assert r.stderr.strip().count("\n") == 0
+
+
+def test_c_edge_refuses_model_tables_with_an_unknown_step_kind(built, tmp_path):
+    """bg_run_stage used to skip a step of unknown kind silently (default: break)."""
+    broken = tmp_path / "broken"
+    shutil.copytree(built, broken)
+    data = (broken / "bg_model_data.c").read_text()
+    assert ".kind = BG_CONV" in data
+    (broken / "bg_model_data.c").write_text(data.replace(".kind = BG_CONV", ".kind = 42", 1))
+    for f in broken.glob("*.o"):
+        f.unlink()
+    subprocess.run(["make", "-s", "-B", "-C", str(broken), "CFLAGS=-std=c99 -O2"], check=True)
+    _frames(tmp_path / "frames.u8", 1)
+    r = subprocess.run([str(broken / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
+                        str(tmp_path / "frames.u8")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "not runnable (stage 0)" in r.stderr, r.stderr

@@ -9,6 +9,8 @@ offsets come from a liveness-based memory plan, the model fingerprint, and the e
     void bg_branch_run(int k, const int8_t *t, int8_t *b);       T -> B_k
     void bg_head_run(const int8_t *b_all, int32_t *acc);         B_1..B_N -> int32 (pose)
     void bg_fallback_run(const uint8_t *image, int32_t *acc);    image -> int32 (pose)
+    int bg_model_check(void);    0, or which stage's tables hold a step bg_run_stage cannot
+                                 run (call once at start; every main here does)
 
 pose = acc * bg_head_scale (or bg_fallback_scale), the only float step, off the verified path.
 """
@@ -251,11 +253,16 @@ void bg_trunk_run(const uint8_t *image, int8_t *t);
 void bg_branch_run(int k, const int8_t *t, int8_t *b);
 void bg_head_run(const int8_t *b_all, int32_t *acc);
 void bg_fallback_run(const uint8_t *image, int32_t *acc);
+/* 0 when every stage's tables are runnable; else 1 + the trunk (0), branch k (1 + k), head
+ * (1 + N) or fallback (2 + N) that is not: call once at start */
+int bg_model_check(void);
 
 #endif
 """
     fb_scale = model.fallback_scale if model.fallback_scale is not None else \
         np.zeros(len(model.head_scale))
+    fb_check = ("    if (bg_check_stage(&bg_fallback)) return 3 + BG_N_BRANCHES;"
+                if model.fallback is not None else "")
     api = f"""
 static int8_t bg_arena[BG_ARENA_BYTES] __attribute__((aligned({ALIGN})));
 const double bg_head_scale[BG_POSE_N] = {{{", ".join(repr(float(v)) for v in model.head_scale)}}};
@@ -284,6 +291,15 @@ void bg_head_run(const int8_t *b_all, int32_t *acc) {{
     bg_copy(bg_arena + bg_head.in, b_all, bg_head.in_bytes);
     bg_run_stage(&bg_head, bg_arena);
     bg_copy(acc, bg_arena + bg_head.out, bg_head.out_bytes);
+}}
+
+int bg_model_check(void) {{
+    if (bg_check_stage(&bg_trunk)) return 1;
+    for (int k = 0; k < BG_N_BRANCHES; k++)
+        if (bg_check_stage(bg_branches[k])) return 2 + k;
+    if (bg_check_stage(&bg_head)) return 2 + BG_N_BRANCHES;
+{fb_check}
+    return 0;
 }}
 """
     if model.fallback is not None:

@@ -183,20 +183,51 @@ static int connect_fog(const char *host, const char *port, bgp_edge *e, double t
 static int8_t t_buf[BG_T_BYTES], fog_b[BG_N_BRANCHES * BG_B_BYTES], mine[BG_B_BYTES];
 static int32_t acc[BG_POSE_N];
 
+/* a whole decimal number in [lo, hi], or exit 2 naming the option */
+static long int_arg(const char *opt, const char *v, long lo, long hi) {
+    char *end;
+    errno = 0;
+    long n = strtol(v, &end, 10);
+    if (errno || end == v || *end || n < lo || n > hi) {
+        fprintf(stderr, "error: %s must be a whole number in %ld..%ld, got '%s'\n", opt, lo, hi, v);
+        exit(2);
+    }
+    return n;
+}
+
+static double ms_arg(const char *opt, const char *v) {
+    char *end;
+    errno = 0;
+    double ms = strtod(v, &end);
+    if (errno || end == v || *end || !(ms > 0 && ms <= 60000)) {
+        fprintf(stderr, "error: %s must be a number of milliseconds in (0, 60000], got '%s'\n",
+                opt, v);
+        exit(2);
+    }
+    return ms;
+}
+
 int main(int argc, char **argv) {
     const char *fog = "127.0.0.1:5005", *frames_path = NULL, *json_path = NULL;
     long count = -1;
     int verify = 1, recovery = 30, hover = 0;
     double deadline_s = 0.25;
+    if (argc % 2 == 0) { fprintf(stderr, "error: option %s has no value\n", argv[argc - 1]); return 2; }
     for (int i = 1; i + 1 < argc; i += 2) {
         const char *k = argv[i], *v = argv[i + 1];
         if (!strcmp(k, "--fog")) fog = v;
         else if (!strcmp(k, "--frames")) frames_path = v;
-        else if (!strcmp(k, "--count")) count = atol(v);
-        else if (!strcmp(k, "--verify")) verify = atoi(v);
-        else if (!strcmp(k, "--deadline-ms")) deadline_s = atof(v) / 1000;
-        else if (!strcmp(k, "--recovery-frames")) recovery = atoi(v);
-        else if (!strcmp(k, "--on-alarm")) hover = !strcmp(v, "hover");
+        else if (!strcmp(k, "--count")) count = int_arg(k, v, 1, 1L << 30);
+        else if (!strcmp(k, "--verify")) verify = (int)int_arg(k, v, 0, BG_N_BRANCHES);
+        else if (!strcmp(k, "--deadline-ms")) deadline_s = ms_arg(k, v) / 1000;
+        else if (!strcmp(k, "--recovery-frames")) recovery = (int)int_arg(k, v, 1, 1 << 20);
+        else if (!strcmp(k, "--on-alarm")) {
+            if (strcmp(v, "hover") && strcmp(v, "fallback")) {
+                fprintf(stderr, "error: --on-alarm must be fallback or hover, got '%s'\n", v);
+                return 2;
+            }
+            hover = !strcmp(v, "hover");
+        }
         else if (!strcmp(k, "--json")) json_path = v;
         else if (!strcmp(k, "--transport")) {
             if (strcmp(v, "tcp") && strcmp(v, "cpx")) { fprintf(stderr, "error: --transport tcp or cpx\n"); return 2; }
@@ -204,10 +235,15 @@ int main(int argc, char **argv) {
         }
         else { fprintf(stderr, "error: unknown option %s\n", k); return 2; }
     }
-    if (!frames_path || verify < 0 || verify > BG_N_BRANCHES || recovery < 1 ||
-        deadline_s <= 0 || (!hover && !BG_HAS_FALLBACK)) {
-        fprintf(stderr, "error: need --frames FILE, 0 <= --verify <= %d, --recovery-frames >= 1,"
-                        " a positive --deadline-ms\n", BG_N_BRANCHES);
+    if (!frames_path) { fprintf(stderr, "error: need --frames FILE\n"); return 2; }
+    if (!hover && !BG_HAS_FALLBACK) {
+        fprintf(stderr, "error: this model has no fallback network: use --on-alarm hover\n");
+        return 2;
+    }
+    int bad = bg_model_check();
+    if (bad) {
+        fprintf(stderr, "error: the exported model tables are not runnable (stage %d): export "
+                        "them again with this branchguard (branchguard export c)\n", bad - 1);
         return 2;
     }
     char host[256];

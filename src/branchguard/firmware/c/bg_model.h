@@ -26,6 +26,7 @@ typedef struct {
     uint32_t in_bytes, out_bytes;
 } bg_stage;
 
-void bg_run_stage(const bg_stage *s, int8_t *arena);
+int bg_check_stage(const bg_stage *s);            /* 0: every step is runnable */
+int bg_run_stage(const bg_stage *s, int8_t *arena); /* 0, or 1 + the step it stopped at */
 
 #endif

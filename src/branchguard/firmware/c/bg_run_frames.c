@@ -10,6 +10,7 @@ static int8_t t[BG_T_BYTES], b[BG_N_BRANCHES * BG_B_BYTES];
 static int32_t acc[BG_POSE_N];
 
 int main(void) {
+    if (bg_model_check()) return 2;  /* tables from another exporter */
     while (fread(image, 1, sizeof image, stdin) == sizeof image) {
         bg_trunk_run(image, t);
         fwrite(t, 1, sizeof t, stdout);

@@ -65,6 +65,7 @@ static int8_t t[BG_T_BYTES], b[BG_N_BRANCHES * BG_B_BYTES];
 static int32_t acc[BG_POSE_N];
 
 int main(void) {
+    if (bg_model_check()) return 2;  /* tables from another exporter */
     while (read_all(image, sizeof image)) {
         bg_mark(0);
         bg_trunk_run(image, t);
