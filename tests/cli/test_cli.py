@@ -1,6 +1,7 @@
 """The command line as a user runs it: a real subprocess, exit codes and output."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -17,7 +18,12 @@ def run(*args: str) -> subprocess.CompletedProcess:
 def test_version_and_help():
     assert run("--version").stdout.strip() == f"branchguard {__version__}"
     out = run("--help").stdout
-    assert "models" in out
+    # every command and group, as a row of the help's command table
+    listed = {m.group(1) for m in re.finditer(r"^│ (\S+) ", out, re.M)}
+    assert listed >= {"models", "dataset", "train", "evaluate", "demo", "fly", "attack",
+                      "experiment", "plan", "fog", "edge", "quantize", "export", "engine"}, listed
+    assert "top" in {m.group(1) for m in re.finditer(r"^│ (\S+) ", run("fog", "--help").stdout,
+                                                       re.M)}
 
 
 def test_summary_json_schema():

@@ -55,7 +55,10 @@ def test_memory_plan_reuses_dead_tensors(int_model, tmp_path):
     m = int_model.plans["trunk"]
     every = sum(int(np.prod(p.out_shape)) for p in m.ops) + int(np.prod(m.in_shape))
     assert trunk["peak_activation_bytes"] < every      # not one buffer per tensor
-    assert trunk["activations_in"] in ("L1", "L2", "HyperRAM")
+    # the smallest GAP8 memory that holds the peak: 64 kB L1, 512 kB L2, 8 MB HyperRAM
+    peak = trunk["peak_activation_bytes"]
+    want = "L1" if peak <= 65536 else "L2" if peak <= 524288 else "HyperRAM"
+    assert trunk["activations_in"] == want, (peak, trunk["activations_in"])
 
 
 @pytest.mark.slow

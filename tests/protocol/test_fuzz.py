@@ -51,6 +51,8 @@ def drain(conn: Connection, data: bytes, chunk: int) -> None:
             ev = conn.next_event()
             if ev is NEED_DATA or isinstance(ev, (ProtocolViolation, ConnectionClosed)):
                 break
+        else:  # it never settled: events that consume nothing would loop forever
+            raise AssertionError(f"next_event did not reach NEED_DATA in {len(data) + 10} calls")
         assert len(conn._buf) <= 2 * (HEADER_BYTES + LIMIT + 16) + 65536
     conn.receive_data(b"")
     ev = conn.next_event()

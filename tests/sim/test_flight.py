@@ -99,7 +99,12 @@ def test_a_short_flight_per_predictor(tmp_path, name):
     assert len(frames) == math.floor(4.0 / period + 1e-6) + 1
     src = {"mocap": "mocap", "frontnet": "fallback", "mbv2": "fog"}[name]
     assert s["sources"] == {src: len(frames)}
-    assert all(fr["t_deliver"] is None or fr["t_deliver"] >= fr["t_capture"] for fr in frames)
+    # each pose is delivered one period after its capture; only the last may still be in
+    # flight when the flight ends
+    for fr in frames[:-1]:
+        assert fr["t_deliver"] == pytest.approx(fr["t_capture"] + period, abs=1e-6), fr
+    assert frames[-1]["t_deliver"] is None or frames[-1]["t_deliver"] == pytest.approx(
+        frames[-1]["t_capture"] + period, abs=1e-6)
     for f in ("summary.json", "trajectory.png", "errors.png"):
         assert os.path.getsize(os.path.join(out, f)) > 0
     if name == "mbv2":
