@@ -86,9 +86,23 @@ def test_every_mode_is_handled(model_file, tmp_path, where):
                          modes=modes, where="fog" if where == "malicious fog" else "proxy",
                          **run)
     for r in rows:
-        reacted = r["detected"] + r["link_lost"]
-        assert reacted > 0, r  # detected by verification, rejected, or link loss
-        if r["auth"] and r["mode"] not in ("delay", "drop", "reorder"):
+        m = r["mode"]
+        if m == "delay":  # 400 ms per reply, past the 250 ms deadline: every frame is late
+            assert r["late"] == r["frames"] and r["fog_output"] == 0 and r["detected"] == 0, r
+        elif m == "drop":  # frames go unanswered; nothing altered reaches verification
+            assert r["link_lost"] >= 1 and r["detected"] == 0, r
+        elif m == "reorder":  # the edge waits for each reply: a held one arrives late and
+            # out of order (ERROR 8); either way the link is lost for those frames
+            assert r["link_lost"] >= 1 and r["fog_output"] < r["frames"], r
+        elif m == "garbage":  # broken framing: a protocol error, never a pose
+            assert r["rejected"] >= 1 and r["fog_output"] < r["frames"], r
+        elif not r["auth"] and m in ("tamper-one", "tamper-all", "targeted"):
+            # K = N: each altered reply that arrives in time is caught, none is flown
+            assert r["detected"] >= 1 and r["fog_output"] == 0, r
+            assert r["detected"] + r["late"] >= r["touched"], r
+        elif not r["auth"]:  # replay, stale, reorder: old replies for new frames
+            assert r["detected"] >= 1, r
+        if r["auth"] and m not in ("delay", "drop", "reorder"):
             # authenticated mode never lets altered bytes through: every frame the attacker
             # touched (the proxy's events) is rejected, or late on a loaded machine, and
             # verification never has anything to catch
