@@ -1,6 +1,7 @@
 """The follow-me controller's pieces against hand-worked cases (no simulator)."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -151,3 +152,39 @@ def test_control_table_flags_a_split_flight_that_flew_on_the_fallback():
     assert "95 %" in ok and "(!)" not in ok
     bad = control_table(result([0.97, 0.05]))
     assert "5 % (!)" in bad and "not a split flight" in bad
+
+
+def test_path_files_are_checked_whole(tmp_path):
+    """A user's path (TOML or JSON): every value in range, the subject inside the room."""
+    from branchguard.errors import BranchguardError
+    from branchguard.sim import path
+
+    good = tmp_path / "p.toml"
+    good.write_text('start = {x = -2.0, y = 0.0, yaw = 0.0}\n[[segments]]\nname = "stand"\n'
+                    'seconds = 3\n[[segments]]\nname = "curve"\nseconds = 6\nspeed = 0.6\n'
+                    'turn = 0.3\n')
+    segs, start = path.route(str(good))
+    assert [s.name for s in segs] == ["stand", "curve"] and start == (-2.0, 0.0, 0.0)
+    assert segs[1].speed == 0.6 and segs[0].speed == 0.0 and path.duration(segs) == 9.0
+    cases = {
+        '{"segments": [{"seconds": 30, "speed": 1.5}]}': "leaves the room at t = ",
+        '{"segments": [{"seconds": 0}]}': "seconds 0 is outside (0.0, 600.0]",
+        '{"segments": [{"seconds": 5, "speed": "fast"}]}': "speed must be a number",
+        '{"segments": [{"seconds": 5, "sped": 1}]}': "unknown key 'sped'",
+        '{"segments": []}': "needs a non-empty list 'segments'",
+        '{"segments": [{"seconds": 5}], "start": {"x": 9}}': "x 9 is outside",
+        '{"segments": [': "not valid JSON",
+    }
+    for text, why in cases.items():
+        f = tmp_path / "bad.json"
+        f.write_text(text)
+        with pytest.raises(BranchguardError, match=re.escape(why)):
+            path.route(str(f))
+    with pytest.raises(BranchguardError, match="follow-mirror"):
+        path.route("zigzag")
+    mirror, m_start = path.route("follow-mirror")
+    assert [s.turn for s in mirror] == [-s.turn for s in path.PATH]
+    assert m_start == (path.START[0], -path.START[1], -path.START[2])
+    a = path.track(path=path.PATH)
+    b = path.track(path=mirror, start=m_start)
+    np.testing.assert_allclose(b.y, -a.y, atol=1e-9)  # the same walk, reflected

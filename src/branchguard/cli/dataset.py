@@ -77,15 +77,16 @@ def info(path: str = typer.Argument(..., help="Dataset file.")) -> None:
 RESERVED_SEEDS = range(10)  # the control experiment's flights (docs/flight.md): never data
 
 
-def parse_seeds(spec: str) -> list[int]:
-    """'40', '40,41,45' or '40-49' -> seeds; one line naming the problem otherwise."""
+def parse_seeds(spec: str, allow_low: bool = False) -> list[int]:
+    """'40', '40,41,45' or '40-49' -> seeds; one line naming the problem otherwise. Seeds
+    0-9 (the control experiment's flights) only with ``allow_low``."""
     seeds: list[int] = []
     try:
         for part in spec.split(","):
             lo, sep, hi = part.strip().partition("-")
             a = int(lo)
             b = int(hi) if sep else a
-            if b < a:
+            if b < a or a < 0:
                 raise ValueError
             seeds += range(a, b + 1)
     except ValueError:
@@ -93,7 +94,7 @@ def parse_seeds(spec: str) -> list[int]:
                                f"(40-49)") from None
     if len(seeds) != len(set(seeds)):
         raise BranchguardError(f"--seeds {spec!r}: a seed appears twice")
-    taken = [s for s in seeds if s in RESERVED_SEEDS]
+    taken = [] if allow_low else [s for s in seeds if s in RESERVED_SEEDS]
     if taken:
         raise BranchguardError(f"--seeds {spec!r}: seeds 0-9 are the control experiment's "
                                f"flights ({taken[0]} is one); data flights use 10 and above")

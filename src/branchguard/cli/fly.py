@@ -20,6 +20,8 @@ def _split(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack, att
                         attack_via, tuple(set_), device, link)
 
 
+PATH_HELP = ("The subject's path: follow (of increasing difficulty), follow-mirror (left and "
+             "right swapped), stand, or a .toml / .json path file (docs/flight.md).")
 FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's velocity) or "
                     "target (the target's own, with the turn of the 1.5 m arm; docs/flight.md).")
 
@@ -30,8 +32,7 @@ def fly_command(
     seed: int = typer.Option(0, help="Flight seed: the scene's appearance and noise."),
     duration: float | None = typer.Option(None, help="Simulated seconds (default: the whole "
                                                      "path, 73.8 s; stand: 60 s)."),
-    path: str = typer.Option("follow", help="The subject's path: follow (of increasing "
-                                            "difficulty) or stand (docs/flight.md)."),
+    path: str = typer.Option("follow", help=PATH_HELP),
     verify: int = typer.Option(1, help="mbv2: branches verified per frame (K; 0: off)."),
     on_alarm: str = typer.Option("fallback", help="mbv2: fallback (Frontnet) or hover on an "
                                                   "alarm or a lost link."),
@@ -131,6 +132,9 @@ def control_command(
     out: str | None = typer.Option(None, help="Folder for the flights (default: beside "
                                               "--json)."),
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
+    path: str = typer.Option("follow", help=PATH_HELP),
+    seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
+                                                "0..F-1)."),
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
     from branchguard.sim.experiments import control_experiment
@@ -148,8 +152,13 @@ def control_command(
     if feedforward not in FEEDFORWARDS:
         raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
                                f"{feedforward!r}")
+    from branchguard.cli.dataset import parse_seeds
+    from branchguard.sim import path as paths
+
+    paths.route(path)  # a bad path or path file: one line, before any flight
+    chosen = parse_seeds(seeds, allow_low=True) if seeds else None
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward)
+                                plot, feedforward, path, chosen)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -168,7 +177,7 @@ def flight_attack_command(
     target_x: float = typer.Option(1.0, help="The targeted attack's fake distance x (m)."),
     attack_via: str = typer.Option("fog", help="fog (compromised) or proxy (man in the "
                                                "middle)."),
-    path: str = typer.Option("stand", help="The subject's path: stand or follow."),
+    path: str = typer.Option("stand", help=PATH_HELP),
     timing: str = typer.Option("model", help="model or host."),
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),

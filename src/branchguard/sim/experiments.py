@@ -17,22 +17,24 @@ PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}
 
 def control_experiment(predictors: list[str], flights: int, duration: float | None, model: str,
                        verify: int, timing: str, work: str, json_out: str, plot: str,
-                       feedforward: str = "subject") -> dict:
+                       feedforward: str = "subject", route: str = "follow",
+                       seeds: list[int] | None = None) -> dict:
     os.makedirs(work, exist_ok=True)
+    seeds = list(range(flights)) if seeds is None else seeds
     results = []
     for name in predictors:
         runs = []
-        for seed in range(flights):
+        for seed in seeds:
             cfg = FlightConfig(name, model, seed, duration, timing, SplitOptions(verify=verify),
                                out=os.path.join(work, f"{name}-seed{seed}"), video=False,
-                               feedforward=feedforward)
+                               feedforward=feedforward, path=route)
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
                          "fog_share": s.get("fog_share"),
                          "sim_per_wall": s["sim_per_wall"], "wall_s": s["wall_s"]})
         quality = prediction_quality([os.path.join(work, f"{name}-seed{seed}")
-                                      for seed in range(flights)])
+                                      for seed in seeds])
         exy = np.array([r["e_xy"] for r in runs])
         eth = np.array([r["e_theta"] for r in runs])
         results.append({"predictor": name, "flights": runs,
@@ -42,9 +44,10 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
                         "e_theta_std": round(float(eth.std()), 4),
                         "crashes": sum(r["crashed"] is not None for r in runs),
                         "fps": runs[0]["fps"], "prediction": quality})
+    segments = path.get(route)
     out = {"results": results,
-           "path": {"seconds": duration or path.duration(),
-                    "segments": [s.name for s in path.PATH]},
+           "path": {"name": route, "seconds": duration or path.duration(segments),
+                    "segments": [s.name for s in segments]},
            "timing": timing, "verify": verify, "model": model, "feedforward": feedforward}
     with open(json_out, "w") as f:
         json.dump(out, f, indent=2)

@@ -174,9 +174,9 @@ def run_flight(cfg: FlightConfig, on_frame=None, frame_every: int = 1) -> dict:
 
     cfg.check()
     os.makedirs(cfg.out, exist_ok=True)
-    route = path.get(cfg.path)
+    route, start = path.route(cfg.path)
     seconds = cfg.duration_s or (60.0 if cfg.path == "stand" else path.duration(route))
-    track = path.track(seconds, path=route)
+    track = path.track(seconds, path=route, start=start)
     look = appearance(cfg.seed)
     world = World()
     world.set_shades(look["shades"])

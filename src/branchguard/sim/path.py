@@ -49,15 +49,111 @@ START = (-3.0, -3.0, 0.0)     # x, y, yaw
 # the subject stands facing +x for as long as the flight lasts (the attack-in-flight
 # experiment: the attack's effect is not mixed with the subject's motion)
 STAND = (Segment("stand", 600.0, 0.0, 0.0),)
-PATHS = {"follow": PATH, "stand": STAND}
+# the mirror image of `follow` (left and right swapped), from the mirrored start: a result
+# that holds on both is not one path's luck
+MIRROR = tuple(Segment(s.name.replace("left", "LEFT").replace("right", "left")
+                       .replace("LEFT", "right"), s.seconds, s.speed, -s.turn) for s in PATH)
+PATHS = {"follow": PATH, "follow-mirror": MIRROR, "stand": STAND}
+STARTS = {"follow-mirror": (START[0], -START[1], -START[2])}
+LIMITS = {"seconds": (0.0, 600.0), "speed": (0.0, 2.5), "turn": (-3.0, 3.0)}
 
 
 def get(name: str):
+    """The segments of a built-in path or of a path file (TOML or JSON, docs/flight.md)."""
+    return route(name)[0]
+
+
+def route(name: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
+    """(segments, start (x, y, yaw)) of a built-in path or a path file; BranchguardError
+    naming the problem otherwise."""
     from branchguard.errors import BranchguardError
 
-    if name not in PATHS:
-        raise BranchguardError(f"--path must be one of {', '.join(PATHS)}, got {name!r}")
-    return PATHS[name]
+    if name in PATHS:
+        return PATHS[name], STARTS.get(name, START)
+    if not name.endswith((".toml", ".json")):
+        raise BranchguardError(f"--path must be one of {', '.join(PATHS)} or a .toml / .json "
+                               f"path file, got {name!r}")
+    return load(name)
+
+
+def load(file: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
+    """A path file: ``segments`` (a list of tables: name, seconds, speed m/s along the
+    facing, turn rad/s, positive left) and an optional ``start`` (x, y, yaw), checked whole:
+    every value in range and the subject inside the room for the whole path."""
+    import json
+
+    from branchguard.data.world import ROOM_HALF_SIZE_M
+    from branchguard.errors import BranchguardError
+
+    if file.endswith(".toml"):
+        try:
+            import tomllib  # Python 3.11+
+        except ImportError:
+            try:
+                import tomli as tomllib
+            except ImportError:
+                raise BranchguardError(f"--path {file}: TOML needs Python 3.11 or the tomli "
+                                       "package; write the path as JSON instead") from None
+
+    try:
+        with open(file, "rb") as f:
+            raw = f.read()
+    except OSError as exc:
+        raise BranchguardError(f"--path {file}: {exc.strerror}") from None
+    try:
+        doc = tomllib.loads(raw.decode()) if file.endswith(".toml") else json.loads(raw)
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise BranchguardError(f"--path {file}: not valid {file.rsplit('.', 1)[1].upper()}: "
+                               f"{exc}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("segments"), list) or \
+            not doc["segments"]:
+        raise BranchguardError(f"--path {file}: needs a non-empty list 'segments'")
+    unknown = set(doc) - {"segments", "start"}
+    if unknown:
+        raise BranchguardError(f"--path {file}: unknown key {sorted(unknown)[0]!r} (segments, "
+                               "start)")
+
+    def number(where, table, key, lo, hi, default=None):
+        v = table.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise BranchguardError(f"--path {file}: {where}: {key} must be a number, got {v!r}")
+        if not lo <= v <= hi or (key == "seconds" and v <= 0):
+            raise BranchguardError(f"--path {file}: {where}: {key} {v} is outside "
+                                   f"{'(' if key == 'seconds' else '['}{lo}, {hi}]")
+        return float(v)
+
+    segments = []
+    for i, seg in enumerate(doc["segments"]):
+        where = f"segment {i + 1}"
+        if not isinstance(seg, dict):
+            raise BranchguardError(f"--path {file}: {where} is not a table")
+        extra = set(seg) - {"name", "seconds", "speed", "turn"}
+        if extra:
+            raise BranchguardError(f"--path {file}: {where}: unknown key {sorted(extra)[0]!r} "
+                                   "(name, seconds, speed, turn)")
+        name = seg.get("name", where)
+        if not isinstance(name, str):
+            raise BranchguardError(f"--path {file}: {where}: name must be text")
+        segments.append(Segment(name, number(where, seg, "seconds", *LIMITS["seconds"]),
+                                number(where, seg, "speed", *LIMITS["speed"], 0.0),
+                                number(where, seg, "turn", *LIMITS["turn"], 0.0)))
+    if duration(segments) > LIMITS["seconds"][1]:
+        raise BranchguardError(f"--path {file}: {duration(segments):.1f} s in all, over 600 s")
+    st = doc.get("start", {"x": START[0], "y": START[1], "yaw": START[2]})
+    if not isinstance(st, dict) or set(st) - {"x", "y", "yaw"}:
+        raise BranchguardError(f"--path {file}: start must be a table of x, y, yaw")
+    inside = ROOM_HALF_SIZE_M - 1.0
+    start = (number("start", st, "x", -inside, inside, START[0]),
+             number("start", st, "y", -inside, inside, START[1]),
+             number("start", st, "yaw", -math.pi, math.pi, START[2]))
+    tr = track(path=tuple(segments), start=start, dt=0.05)
+    out = np.flatnonzero((np.abs(tr.x) > inside) | (np.abs(tr.y) > inside))
+    if out.size:
+        k = out[0]
+        raise BranchguardError(f"--path {file}: the subject leaves the room at t = "
+                               f"{tr.t[k]:.1f} s (x {tr.x[k]:.1f}, y {tr.y[k]:.1f} m; the walls "
+                               f"are at +-{ROOM_HALF_SIZE_M:g} m, 1 m of it kept free)")
+    return tuple(segments), start
 
 
 def duration(path=PATH) -> float:
