@@ -55,6 +55,11 @@ def load_key(path: str) -> bytes:
             raw = f.read(4096)
     except OSError as exc:
         raise BranchguardError(f"{path}: cannot read key file ({exc.strerror})") from None
+    return parse_key(raw, path)
+
+
+def parse_key(raw: bytes, path: str = "<key>") -> bytes:
+    """The bytes of a key file (load_key) -> the key; BranchguardError naming the problem."""
     text = b"".join(raw.split())  # bytes.split() splits on ASCII whitespace only
     if not text.isascii() or not all(chr(c) in string.hexdigits for c in text):
         raise BranchguardError(f"{path}: a key file holds 64 hexadecimal digits (0-9, a-f), "
