@@ -8,13 +8,13 @@ instrumented for coverage): protocol (the codec in every state, plain and authen
 cpx (the CPX reassembler), bgm (the model file reader), key (the key file reader). C targets
 (firmware/c/fuzz/, `clang -fsanitize=fuzzer,address,undefined`): c-protocol (the C edge's
 codec after its HELLO, with the conformance vectors' configuration) and c-cpx (its CPX
-reassembly). Not yet: the model-step interpreter (its tables are compiled in, not read). Each target runs in its own
-process from its seed corpus (the conformance vectors, real streams, the golden models, key
-files) for --runs inputs; the report gives inputs run, coverage (libFuzzer's `cov`, edges
-for C, instrumented Python branches for atheris), the corpus size, inputs/s and the
-findings: every crash input is kept under runs/fuzz/<target>/ and should become a
-conformance vector or a regression test (tests/fuzz_regressions/). Exit status 1 on any
-finding.
+reassembly). Not yet: the model-step interpreter (its tables are compiled in, not read).
+Each target runs in its own process from its seed corpus (the conformance vectors, real
+streams, the golden models, key files) for --runs inputs; the report gives inputs run,
+coverage (libFuzzer's `cov`, edges for C, instrumented Python branches for atheris), the
+corpus size, inputs/s and the findings: every crash input is kept under runs/fuzz/<target>/
+and should become a conformance vector or a regression test (tests/fuzz_regressions/). Exit
+status 1 on any finding.
 """
 
 from __future__ import annotations

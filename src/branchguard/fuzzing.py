@@ -17,6 +17,7 @@ Targets:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 
@@ -108,10 +109,8 @@ def cpx(data: bytes) -> None:
 def bgm(data: bytes) -> None:
     from branchguard.engine.fileformat import parse_model
 
-    try:
+    with contextlib.suppress(BranchguardError):
         parse_model(data)
-    except BranchguardError:
-        pass
 
 
 def key(data: bytes) -> None:
@@ -134,7 +133,10 @@ def seeds(name: str) -> list[bytes]:
     if name == "protocol":
         out = []
         path = os.path.join(ROOT, "docs", "conformance", "protocol-v1.json")
-        vectors = json.load(open(path))["vectors"] if os.path.exists(path) else []
+        vectors = []
+        if os.path.exists(path):
+            with open(path) as f:
+                vectors = json.load(f)["vectors"]
         for v in vectors:
             sel = (0 if v["receiver"] == "fog" else 2) | (4 if v["auth"] else 0)
             out.append(bytes([sel, 7]) + bytes.fromhex(v["input"]))
@@ -164,7 +166,11 @@ def seeds(name: str) -> list[bytes]:
         folder = os.path.join(ROOT, "tests", "engine", "golden")
         files = sorted(f for f in os.listdir(folder) if f.endswith(".bgm")) \
             if os.path.isdir(folder) else []
-        return [open(os.path.join(folder, f), "rb").read() for f in files[:4]]
+        out = []
+        for name_ in files[:4]:
+            with open(os.path.join(folder, name_), "rb") as f:
+                out.append(f.read())
+        return out
     if name == "key":
         return [bytes(range(32)).hex().encode() + b"\n", b"00 11 22 33\n" * 8, b""]
     raise KeyError(name)
