@@ -12,7 +12,7 @@ reassembly). Not yet: the model-step interpreter (its tables are compiled in, no
 Each target runs in its own process from its seed corpus (the conformance vectors, real
 streams, the golden models, key files) for --runs inputs; the report gives inputs run,
 coverage (libFuzzer's `cov`, edges for C, instrumented Python branches for atheris), the
-corpus size, inputs/s and the findings: every crash input is kept under runs/fuzz/<target>/
+corpus size, inputs/s and the findings: every crash input is kept under WORK/<target>/crashes/
 and should become a conformance vector or a regression test (tests/fuzz_regressions/). Exit
 status 1 on any finding.
 """
