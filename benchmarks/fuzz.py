@@ -146,7 +146,7 @@ def main() -> None:
     if bad or args.runs < 1:
         sys.exit(f"error: unknown target {bad[0]!r} (one of {', '.join(PY_TARGETS + C_TARGETS)})"
                  if bad else "error: --runs must be at least 1")
-    work = args.work or tempfile.mkdtemp(prefix="bg-fuzz-")
+    work = os.path.abspath(args.work or tempfile.mkdtemp(prefix="bg-fuzz-"))
     os.makedirs(work, exist_ok=True)
     results = []
     build = None
