@@ -59,8 +59,11 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
     # kill the replica: Serve starts a new one; meanwhile the edge flies on its fallback
     from ray import serve
 
+    from branchguard.fleet.ray_pool import APP_PREFIX
+
     [replica] = [a for a in ray.util.list_named_actors(all_namespaces=True)
                  if "SERVE_REPLICA" in a["name"]]
+    killed = replica["name"]
     ray.kill(ray.get_actor(replica["name"], namespace=replica["namespace"]), no_restart=True)
     t_kill = time.monotonic()
     # the kill lands asynchronously (a frame sent just after it may still be answered by the
@@ -83,9 +86,15 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
     assert all(r.pose is not None for r in every)  # a pose on every frame
     assert all(r.source == "fog" for r in after)
     lost = sum(r.source != "fog" for r in recs)
-    assert lost <= len(recs)
+    assert t_back is not None and t_back < 60, t_back  # back within the bounded loop's time
     print(f"replica killed: {lost} frames without the fog, served again after {t_back:.1f} s")
-    assert serve.status().applications  # the app is still there, with a new replica
+    # the frames after the kill were served by a new replica of the same application
+    apps = serve.status().applications
+    ours = APP_PREFIX + model.fingerprint[:16]
+    assert ours in apps and str(apps[ours].status).endswith("RUNNING"), apps
+    replicas = [a["name"] for a in ray.util.list_named_actors(all_namespaces=True)
+                if "SERVE_REPLICA" in a["name"]]
+    assert replicas and killed not in replicas, (killed, replicas)
 
 
 @pytest.mark.slow
@@ -107,10 +116,16 @@ def test_a_replica_of_another_model_is_never_used(cluster, tiny_model_file):
 @pytest.mark.slow
 def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
     model = load_model(str(tiny_model_file()))
+    from ray import serve
+
+    from branchguard.fleet.ray_pool import APP_PREFIX
+
+    serve.delete(APP_PREFIX + model.fingerprint[:16])  # whatever an earlier test left
     args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "fast")
-    first, second = start_fog(tiny_model_file(), *args), start_fog(tiny_model_file(), *args)
-    assert [first.ready["pool_shared"], second.ready["pool_shared"]] in ([False, True],
-                                                                         [True, True])
+    first = start_fog(tiny_model_file(), *args)
+    second = start_fog(tiny_model_file(), *args)
+    # the first gateway deploys the pool, the second finds it and shares it
+    assert [first.ready["pool_shared"], second.ready["pool_shared"]] == [False, True]
     for fog in (first, second):
         edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000))
         edge.connect()
