@@ -60,6 +60,38 @@ def cases() -> dict[str, tuple[tuple, np.ndarray]]:
     }
 
 
+def _tiny_conv(rng, cin, cout, k, stride, groups=1, lo=-128):
+    w = rng.integers(-127, 128, (cout, cin // groups, k, k)).astype(np.int8)
+    return Conv(w, rng.integers(-999, 999, cout).astype(np.int32),
+                rng.integers(2**29, 2**31, cout, dtype=np.int64),
+                rng.integers(24, 30, cout, dtype=np.int64), stride, k // 2, groups, lo, 127)
+
+
+def tiny_split_model(branches: int = 2, seed: int = 0):
+    """A split model of a few hundred weights on the real 96x160 input: trunk, N branches,
+    head and fallback, each one or two layers, so a frame costs well under a millisecond
+    (tests, benchmarks/soak.py)."""
+    rng = np.random.default_rng(seed)
+
+    def rq(c):
+        return (rng.integers(2**29, 2**31, c, dtype=np.int64),
+                rng.integers(24, 30, c, dtype=np.int64))
+
+    def final(cin):
+        return Linear(rng.integers(-127, 128, (4, cin)).astype(np.int8),
+                      rng.integers(-999, 999, 4).astype(np.int32), requant=False)
+
+    trunk = Stage((_tiny_conv(rng, 1, 2, 3, 8, lo=0),), (1, 96, 160), (2, 12, 20))
+    branch = [Stage((_tiny_conv(rng, 2, 2, 3, 4),), (2, 12, 20), (2, 3, 5))
+              for _ in range(branches)]
+    head = Stage((GlobalAvgPool(*rq(2 * branches)), final(2 * branches)),
+                 (2 * branches, 3, 5), (4,), "int32")
+    fallback = Stage((_tiny_conv(rng, 1, 2, 3, 8, lo=0), GlobalAvgPool(*rq(2)), final(2)),
+                     (1, 96, 160), (4,), "int32")
+    return IntegerModel({"tiny": branches}, trunk, branch, head, np.full(4, 1e-3), fallback,
+                        np.full(4, 1e-3), extra={"seed": seed})
+
+
 def _as_model(ops: tuple, x: np.ndarray) -> IntegerModel:
     y = reference.run_ops(ops, x)
     stage = Stage(ops, x.shape[1:], y.shape[1:], str(y.dtype))
