@@ -34,6 +34,7 @@ ALLOWED = {
     "fleet": {"runtime", "engine", "errors"},
     "firmware": {"engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
+    "fuzzing": {"protocol", "engine", "errors"},  # the fuzz targets (benchmarks/fuzz.py)
 }
 
 

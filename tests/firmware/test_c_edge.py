@@ -65,8 +65,10 @@ def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tm
     images = _frames(tmp_path / "frames.u8")
     with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--malicious", "tamper-all",
                      "--set", "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
+        # a generous deadline: on a loaded machine a late reply would shift the fog's
+        # session frame numbers (a reconnect restarts them) and with them the attacked frames
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--recovery-frames", "2",
-                           "--verify", "2")
+                           "--verify", "2", "--deadline-ms", "10000")
     assert r.returncode == 0, r.stderr
     assert rep["fingerprint"] == model.fingerprint
     states = [rec["state"] for rec in rep["records"]]
@@ -138,14 +140,16 @@ def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
     with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--transport", "cpx",
                      "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
                      "--to-frame", "60") as fog:
+        # K = N: every altered reply is caught (with K = 1 a one-branch change escaped all 30
+        # frames with probability (7/8)^30 = 1.8 %, a flaky test)
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx",
-                           "--deadline-ms", "2000", "--recovery-frames", "10")
+                           "--deadline-ms", "10000", "--recovery-frames", "10", "--verify", "8")
     assert r.returncode == 0, r.stderr
     recs = rep["records"]
     assert rep["frames"] == INTEROP_FRAMES
     assert all(x["state"] == "TRUSTED" and x["match"] for x in recs[:29])
     alarms = [x["seq"] for x in recs if x["state"] == "ALARM"]
-    assert alarms and all(30 <= s < 60 for s in alarms)        # caught, never falsely
+    assert alarms == list(range(30, 60))                       # every frame caught, no other
     assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
     assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"
 

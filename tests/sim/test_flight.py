@@ -56,7 +56,7 @@ def test_timing_model_costs_the_bgm_like_the_planner():
     from branchguard.sim.timing import layer_work, split_timing
 
     m = load_model(SHIPPED)
-    c = stage_costs(8, 3, 8)
+    c = stage_costs(8, 3, 8, visibility=m.visibility)
     assert layer_work(m.trunk) == list(c.trunk)
     assert layer_work(m.branches[0]) == list(c.branch)
     assert layer_work(m.head) == list(c.head)

@@ -35,14 +35,16 @@ class StageCosts:
 
 @functools.cache
 def stage_costs(branches: int, trunk_cut: int, head_cut: int,
-                branch_width: str = "budget") -> StageCosts:
-    """Layer costs measured on the model's modules (meta device, no arithmetic)."""
+                branch_width: str = "budget", visibility: bool = False) -> StageCosts:
+    """Layer costs measured on the model's modules (meta device, no arithmetic);
+    ``visibility``: the head's fifth output (docs/models.md)."""
     import torch
 
     from branchguard.models import MultiBranchMobileNetV2, summarize
 
     with torch.device("meta"):
-        model = MultiBranchMobileNetV2(branches, trunk_cut, head_cut, branch_width)
+        model = MultiBranchMobileNetV2(branches, trunk_cut, head_cut, branch_width,
+                                       visibility=visibility)
     s = summarize(model)
 
     def work(layers):
