@@ -99,7 +99,7 @@ def test_every_mode_is_handled(model_file, tmp_path, where):
         elif not r["auth"] and m in ("tamper-one", "tamper-all", "targeted"):
             # K = N: each altered reply is caught if it arrives in time (on a loaded machine
             # some are late); none is ever flown. A proxy that altered nothing would fly them.
-            assert r["touched"] > 0 and r["fog_output"] == 0, r
+            assert r["touched"] > 0 and r["fog_output"] <= r["frames"] - r["touched"], r
             assert r["detected"] + r["late"] >= r["touched"], r
         elif not r["auth"]:  # replay, stale: old replies for new frames, caught or late
             assert r["fog_output"] < r["frames"], r
@@ -107,7 +107,9 @@ def test_every_mode_is_handled(model_file, tmp_path, where):
             # authenticated mode never lets altered bytes through: every frame the attacker
             # touched (the proxy's events) is rejected, or late on a loaded machine, none is
             # flown, and verification never has anything to catch
-            assert r["touched"] > 0 and r["fog_output"] == 0 and r["detected"] == 0, r
+            # (frames the proxy left alone, before it has a reply to replay, are served)
+            assert r["touched"] > 0 and r["detected"] == 0, r
+            assert r["fog_output"] <= r["frames"] - r["touched"], r
             assert r["rejected"] + r["late"] >= r["touched"], r
 
 

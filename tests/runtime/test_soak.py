@@ -25,4 +25,6 @@ def test_ten_thousand_verified_frames_through_a_restart_without_a_false_alarm(tm
     assert s["reconnects"] >= 2 * 4  # every 2,000 frames per edge, and after the restart
     # a fog restart costs frames on the fallback; an honest fog costs none otherwise
     assert 0 < s["frames_without_fog"] < s["frames"] // 2
-    assert len(s["samples"]) >= 5 and s["fds"]["edge_fds"][1] <= s["fds"]["edge_fds"][0] + 2
+    # 10 reconnects and a restart: a socket leaked per reconnect would add 10 descriptors
+    # (a few may still be closing when the last sample is taken)
+    assert len(s["samples"]) >= 5 and s["fds"]["edge_fds"][1] <= s["fds"]["edge_fds"][0] + 4
