@@ -83,14 +83,18 @@ def main() -> None:
 def interop(model, n: int) -> dict:
     """The C edge (make) against `fog serve`: n frames over TCP (accumulators compared with
     the engine's), then over CPX against a fog that alters one branch per reply in the
-    middle third of the run."""
+    middle third of the run; then authenticated (--key-file on both sides, K = N), directly
+    and through `attack proxy --mode tamper-one`, which has no key and flips a ciphertext bit
+    of every reply from the middle of the run on."""
+    import contextlib
     import subprocess
 
     from threadpoolctl import threadpool_limits
 
     from branchguard.engine import Engine, fastest_cpu_backend
     from branchguard.firmware.export import export_c
-    from branchguard.sim.launch import fog_process
+    from branchguard.protocol.crypto import write_key
+    from branchguard.sim.launch import ServerProcess, fog_process
     from branchguard.sim.sources import synth_sequence
 
     rng = np.random.default_rng(9)
@@ -100,32 +104,53 @@ def interop(model, n: int) -> dict:
     out = {}
     with tempfile.TemporaryDirectory() as d:
         export_c(model, d)
-        subprocess.run(["make", "-s", "-C", d, "bg_edge"], check=True)
+        subprocess.run(["make", "-s", "-j2", "-C", d, "bg_edge"], check=True)
         images.tofile(f"{d}/frames.u8")
+        key = f"{d}/psk.key"
+        write_key(key)
         a, b = n // 3, 2 * n // 3
-        for name, transport, extra in (("tcp", "tcp", ()), ("cpx-tamper-one", "cpx", (
-                "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame",
-                str(a), "--to-frame", str(b)))):
-            with fog_process("models/mbv2-8.bgm", d, "--transport", transport, *extra) as fog:
-                subprocess.run([f"{d}/bg_edge", "--fog", f"127.0.0.1:{fog.port}", "--frames",
+        tamper = ("--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", str(a),
+                  "--to-frame", str(b))
+        auth = ("--key-file", key)
+        for name, transport, fog_extra, edge_extra, proxy in (
+                ("tcp", "tcp", (), (), False),
+                ("cpx-tamper-one", "cpx", tamper, (), False),
+                ("tcp-auth", "tcp", auth, (*auth, "--verify", "8"), False),
+                ("tcp-auth-proxy-tamper-one", "tcp", auth, (*auth, "--verify", "8"), True)):
+            with contextlib.ExitStack() as stack:
+                fog = stack.enter_context(fog_process("models/mbv2-8.bgm", d, "--transport",
+                                                      transport, *fog_extra))
+                port = fog.port
+                if proxy:
+                    px = stack.enter_context(ServerProcess(
+                        ["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
+                         f"127.0.0.1:{fog.port}", "--mode", "tamper-one", "--from-frame",
+                         str(a), "--model", "models/mbv2-8.bgm"], d, "proxy"))
+                    port = px.port
+                subprocess.run([f"{d}/bg_edge", "--fog", f"127.0.0.1:{port}", "--frames",
                                 f"{d}/frames.u8", "--transport", transport, "--deadline-ms",
-                                "2000", "--json", f"{d}/{name}.json"], check=True)
+                                "2000", "--json", f"{d}/{name}.json", *edge_extra], check=True)
+                touched = len(px.events("touched")) if proxy else None
             with open(f"{d}/{name}.json") as f:
                 rep = json.load(f)
             recs = rep.pop("records")
             alarms = [r["seq"] for r in recs if r["state"] == "ALARM"]
             row = {**rep, "alarms": len(alarms),
-                   "alarms_outside_attack": sum(not a <= s < b for s in alarms) if extra
-                   else len(alarms), "last_state": recs[-1]["state"]}
-            if not extra:
+                   "alarms_outside_attack": sum(not a <= s < b for s in alarms) if fog_extra
+                   == tamper else len(alarms), "last_state": recs[-1]["state"]}
+            if name in ("tcp", "tcp-auth"):
                 with threadpool_limits(1):
                     e = Engine(model, fastest_cpu_backend())
                     row["acc_equal"] = sum(
                         r["acc"] == [int(v) for v in e.head(e.branches(e.trunk(im[None])))[0]]
                         for im, r in zip(images, recs, strict=True))
-            else:
+            if fog_extra == tamper:
                 row["first_alarm"] = alarms[0] if alarms else None
                 row["attack_frames"] = [a, b]
+            if proxy:
+                row["proxy_touched"] = touched
+                row["touched_all_rejected"] = touched == rep["auth_failures"] and \
+                    rep["mismatches"] == 0
             out[name] = row
             print(name, row)
     return out

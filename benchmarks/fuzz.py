@@ -7,8 +7,9 @@ Python targets (branchguard/fuzzing.py, atheris from the `fuzz` extra, branchgua
 instrumented for coverage): protocol (the codec in every state, plain and authenticated),
 cpx (the CPX reassembler), bgm (the model file reader), key (the key file reader). C targets
 (firmware/c/fuzz/, `clang -fsanitize=fuzzer,address,undefined`): c-protocol (the C edge's
-codec after its HELLO, with the conformance vectors' configuration) and c-cpx (its CPX
-reassembly). Not yet: the model-step interpreter (its tables are compiled in, not read).
+codec after its HELLO, with the conformance vectors' configuration), c-protocol-auth (the
+same in authenticated mode, with the vectors' key: HACL*'s HKDF and ChaCha20-Poly1305
+instrumented too) and c-cpx (its CPX reassembly). Not yet: the model-step interpreter (its tables are compiled in, not read).
 Each target runs in its own process from its seed corpus (the conformance vectors, real
 streams, the golden models, key files) for --runs inputs; the report gives inputs run,
 coverage (libFuzzer's `cov`, edges for C, instrumented Python branches for atheris), the
@@ -32,7 +33,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 PY_TARGETS = ("protocol", "cpx", "bgm", "key")
-C_TARGETS = ("c-protocol", "c-cpx")
+C_TARGETS = ("c-protocol", "c-protocol-auth", "c-cpx")
 CHILD = """
 import sys, atheris
 with atheris.instrument_imports(include=["branchguard"]):
@@ -68,10 +69,11 @@ def _seed_dir(name: str, work: str) -> str:
 
     d = os.path.join(work, name, "corpus")
     os.makedirs(d, exist_ok=True)
-    base = name[2:] if name.startswith("c-") else name
+    base = {"c-protocol": "protocol", "c-protocol-auth": "protocol", "c-cpx": "cpx"}.get(
+        name, name)
     for i, s in enumerate(fuzzing.seeds(base)):
-        if name == "c-protocol":  # the C edge codec: fog -> edge bytes after its HELLO
-            if s[0] != 2:  # plain, edge awaiting ACCEPT (the C edge has no authenticated mode)
+        if name in ("c-protocol", "c-protocol-auth"):  # fog -> edge bytes after the HELLO
+            if s[0] != (6 if name.endswith("auth") else 2):  # edge awaiting ACCEPT
                 continue
             s = s[2:]
         with open(os.path.join(d, f"seed-{i}"), "wb") as f:
@@ -101,10 +103,18 @@ def build_c(work: str) -> str | None:
     os.makedirs(out, exist_ok=True)
     c = os.path.join(ROOT, "src", "branchguard", "firmware", "c")
     flags = ["-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
-             "-I", c]
-    for name, lib in (("c-protocol", "bg_protocol.c"), ("c-cpx", "bg_cpx.c")):
-        subprocess.run([cc, *flags, "-o", os.path.join(out, name),
-                        os.path.join(c, "fuzz", f"{name[2:]}.c"), os.path.join(c, lib)],
+             "-D_DEFAULT_SOURCE", "-I", c, "-I", os.path.join(c, "hacl"), "-I",
+             os.path.join(c, "hacl", "karamel", "include"), "-I",
+             os.path.join(c, "hacl", "karamel", "krmllib", "dist", "minimal")]
+    hacl = sorted(os.path.join(c, "hacl", f) for f in os.listdir(os.path.join(c, "hacl"))
+                  if f.endswith(".c"))
+    crypto = [os.path.join(c, "bg_protocol.c"), os.path.join(c, "bg_crypto.c"), *hacl]
+    for name, src, libs, extra in (
+            ("c-protocol", "protocol.c", crypto, []),
+            ("c-protocol-auth", "protocol.c", crypto, ["-DBG_FUZZ_AUTH"]),
+            ("c-cpx", "cpx.c", [os.path.join(c, "bg_cpx.c")], [])):
+        subprocess.run([cc, *flags, *extra, "-o", os.path.join(out, name),
+                        os.path.join(c, "fuzz", src), *libs],
                        check=True, capture_output=True, text=True)
     return out
 

@@ -44,6 +44,56 @@ def test_c_codec_passes_every_plain_edge_vector_whole_and_byte_by_byte(built):
                 v["name"]
 
 
+def _vector_args(built, doc, v, bytewise):
+    h = doc["edge_hello"]
+    args = [str(built / "bg_vectors"), h["fingerprint"], str(h["branches"]),
+            *map(str, h["trunk_shape"]), *map(str, h["branch_shape"]), str(h["max_payload"]),
+            str(v["edge_sent_trunks"]), bytewise]
+    return args + ([doc["psk"], h["edge_nonce"]] if v["auth"] else [])
+
+
+def test_c_codec_passes_every_authenticated_edge_vector_whole_and_byte_by_byte(built):
+    with open("docs/conformance/protocol-v1.json") as f:
+        doc = json.load(f)
+    vectors = [v for v in doc["vectors"] if v["receiver"] == "edge" and v["auth"]]
+    assert len(vectors) >= 15
+    for v in vectors:
+        for bytewise in ("0", "1"):
+            r = subprocess.run(_vector_args(built, doc, v, bytewise),
+                               input=bytes.fromhex(v["input"]), capture_output=True, timeout=10)
+            assert r.returncode == 0 and r.stdout.decode().split("\n")[:-1] == v["expect"], \
+                (v["name"], bytewise, r.stdout)
+
+
+def test_c_authenticated_codec_without_int128_as_on_a_32_bit_mcu(tmp_path):
+    """GAP8 (RV32) has no unsigned __int128: karamel's headers then use HACL*'s verified
+    portable 128-bit arithmetic. Forced here (KRML_VERIFIED_UINT128), the codec must still
+    pass the authenticated vectors."""
+    out = tmp_path / "c32"
+    export_c(load_model(SHIPPED), str(out))
+    subprocess.run(["make", "-s", "-j2", "-C", str(out), "bg_vectors",
+                    "HACL_CFLAGS=-std=c99 -O1 -D_DEFAULT_SOURCE -DKRML_VERIFIED_UINT128"],
+                   check=True)
+    with open("docs/conformance/protocol-v1.json") as f:
+        doc = json.load(f)
+    for v in (v for v in doc["vectors"] if v["receiver"] == "edge" and v["auth"]):
+        r = subprocess.run(_vector_args(out, doc, v, "0"), input=bytes.fromhex(v["input"]),
+                           capture_output=True, timeout=10)
+        assert r.stdout.decode().split("\n")[:-1] == v["expect"], v["name"]
+
+
+def test_c_key_schedule_and_sealing_equal_the_worked_derivation(built):
+    """HKDF, the nonce and the sealed TRUNK 1 (encoded by the codec after it received the
+    ACCEPT) byte for byte: the vectors only check what the edge receives."""
+    with open("docs/conformance/protocol-v1.json") as f:
+        d = json.load(f)["derivation"]
+    r = subprocess.run([str(built / "bg_vectors"), "derive", d["psk"], d["edge_nonce"],
+                        d["fog_nonce"], d["hello_payload"], d["accept_payload"],
+                        d["trunk_1_plaintext"]], capture_output=True, text=True, timeout=10)
+    assert r.returncode == 0
+    assert r.stdout.split() == [d["session_key"], d["trunk_1_nonce"], d["trunk_1_message"]]
+
+
 def _frames(path, n=12):
     rng = np.random.default_rng(5)
     images = rng.integers(0, 256, (n, 96, 160), dtype=np.uint8)
@@ -185,3 +235,74 @@ def test_c_edge_refuses_model_tables_with_an_unknown_step_kind(built, tmp_path):
     r = subprocess.run([str(broken / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
                         str(tmp_path / "frames.u8")], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "not runnable (stage 0)" in r.stderr, r.stderr
+
+
+def _key(path):
+    from branchguard.protocol.crypto import write_key
+
+    write_key(str(path))
+    return path
+
+
+def test_c_edge_authenticated_against_the_python_fog(built, tmp_path):
+    """bg_edge --key-file against fog serve --key-file: every frame verified with K = N,
+    no mismatch, every pose from the fog; with another key it is never served and flies on
+    its fallback; a plain C edge is refused by the authenticated fog."""
+    n = INTEROP_FRAMES
+    _mixed_frames(tmp_path / "frames.u8", n)
+    key, other = _key(tmp_path / "a.key"), _key(tmp_path / "b.key")
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--key-file", str(key)) as fog:
+        r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--key-file", str(key),
+                           "--verify", "8", "--deadline-ms", "5000")
+        assert r.returncode == 0, r.stderr
+        assert rep["auth"] is True and rep["auth_failures"] == 0
+        assert rep["verified_frames"] == n and rep["mismatches"] == 0 and rep["fog_frames"] == n
+        _frames(tmp_path / "few.u8", 3)
+        r, bad = _run_edge(built, fog.port, tmp_path / "few.u8", "--key-file", str(other),
+                           "--deadline-ms", "5000")
+        fog.wait_for("protocol-error", code=7)
+        assert bad["fog_frames"] == 0 and bad["fallback_frames"] == 3
+        assert bad["auth_failures"] >= 1
+        r, plain = _run_edge(built, fog.port, tmp_path / "few.u8")
+        assert r.returncode == 3 and "requires authenticated mode" in r.stderr, r.stderr
+        assert plain["fallback_frames"] == 3
+
+
+def test_c_edge_authenticated_through_a_tampering_proxy(built, tmp_path):
+    """attack proxy --mode tamper-one (no key: it flips a ciphertext bit) between an
+    authenticated fog and the C edge: every reply it touched fails to open on the edge (an
+    authentication failure, never a pose and never a comparison), the others are served."""
+    from branchguard.sim.launch import ServerProcess
+
+    _mixed_frames(tmp_path / "frames.u8", 60)
+    key = _key(tmp_path / "a.key")
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--key-file",
+                     str(key)) as fog, \
+            ServerProcess(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
+                           f"127.0.0.1:{fog.port}", "--mode", "tamper-one", "--from-frame",
+                           "10", "--model", SHIPPED], str(tmp_path), "proxy") as proxy:
+        r, rep = _run_edge(built, proxy.port, tmp_path / "frames.u8", "--key-file", str(key),
+                           "--verify", "8", "--deadline-ms", "5000")
+        touched = len(proxy.events("touched"))
+    assert r.returncode == 0, r.stderr
+    recs = rep["records"]
+    assert all(x["source"] == "fog" and x["match"] for x in recs[:9])
+    assert touched >= 1 and rep["auth_failures"] == touched
+    assert rep["mismatches"] == 0                 # nothing altered was ever compared
+    assert rep["fog_frames"] + rep["fallback_frames"] == 60
+    assert sum(1 for x in recs if not x["link"]) >= touched
+
+
+def test_c_edge_bad_key_file_is_one_line_and_exit_2(built, tmp_path):
+    _frames(tmp_path / "frames.u8", 1)
+    cases = {"missing.key": (None, "cannot read key file"),
+             "short.key": (b"abcd\n", "has 4 hexadecimal digits, expected 64"),
+             "bad.key": (b"zz" * 32, "found other bytes")}
+    for name, (content, why) in cases.items():
+        path = tmp_path / name
+        if content is not None:
+            path.write_bytes(content)
+        r = subprocess.run([str(built / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
+                            str(tmp_path / "frames.u8"), "--key-file", str(path)],
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and why in r.stderr and r.stderr.count("\n") == 1, r.stderr

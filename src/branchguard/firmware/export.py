@@ -36,8 +36,10 @@ from branchguard.errors import BranchguardError
 
 C_DIR = os.path.join(os.path.dirname(__file__), "c")
 HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_protocol.h",
-                "bg_protocol.c", "bg_cpx.h", "bg_cpx.c", "bg_edge.c", "bg_run_frames.c",
-                "bg_vectors.c", "Makefile", "bg_rv32_main.c", "bg_insn_plugin.c")
+                "bg_protocol.c", "bg_crypto.h", "bg_crypto.c", "bg_cpx.h", "bg_cpx.c",
+                "bg_edge.c", "bg_run_frames.c", "bg_vectors.c", "Makefile", "bg_rv32_main.c",
+                "bg_insn_plugin.c")
+VENDORED = ("hacl",)      # HACL* (c/hacl/README.md), copied as it is
 ALIGN = 4
 GAP8 = (("L1", 64 * 1024), ("L2", 512 * 1024), ("HyperRAM", 8 * 1024 * 1024))
 
@@ -226,6 +228,8 @@ def export_c(model, out_dir: str) -> dict:
     os.makedirs(out_dir, exist_ok=True)
     for f in HAND_WRITTEN:
         shutil.copyfile(os.path.join(C_DIR, f), os.path.join(out_dir, f))
+    for d in VENDORED:
+        shutil.copytree(os.path.join(C_DIR, d), os.path.join(out_dir, d), dirs_exist_ok=True)
     n = model.num_branches
     t_bytes = math.prod(model.trunk.out_shape)
     b_bytes = math.prod(model.branches[0].out_shape)

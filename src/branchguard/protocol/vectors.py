@@ -224,6 +224,39 @@ def vectors() -> list[dict]:
          note="ERROR 7 is sent unsealed: its sender could not authenticate its peer")
     edge("authenticated_branches_sealed_edge_to_fog", msg(2, 0, ap) + sealed(s, E2F, 5, 1, b1),
          acc + ["error 7"], sent=1, auth=True, note="the direction byte is part of the nonce")
+    a_acc, sb1, sb2 = msg(2, 0, ap), sealed(s, F2E, 5, 1, b1), sealed(s, F2E, 5, 2, b1)
+    flipped_b = bytearray(sb1)
+    flipped_b[20] ^= 1
+    renumbered_b = bytearray(sb2)
+    renumbered_b[8:12] = (1).to_bytes(4, "little")
+    edge("authenticated_two_branches", a_acc + sb1 + sb2,
+         acc + ["branches 1", "branches 2", "closed"], sent=2, auth=True)
+    edge("authenticated_sealed_decline", a_acc + sealed(s, F2E, 8, 1, b"\5\0\xfa\0") + sb2,
+         acc + ["decline 1 5 250", "branches 2", "closed"], sent=2, auth=True)
+    edge("authenticated_sealed_close", a_acc + sealed(s, F2E, 7, 1, b"\0\0"),
+         acc + ["close 0", "closed"], auth=True,
+         note="the fog's CLOSE carries seq 1 (no TRUNK received), its nonce counter")
+    edge("authenticated_unsealed_close_is_accepted", a_acc + msg(7, 1, b"\0\0"),
+         acc + ["close 0", "closed"], auth=True, note="an unsealed CLOSE only ends the session")
+    edge("authenticated_sealed_error", a_acc + sealed(s, F2E, 6, 2, code_reason(5, b"busy")),
+         acc + ["peer-error 5", "closed"], sent=1, auth=True)
+    edge("authenticated_branches_flipped_bit", a_acc + bytes(flipped_b), acc + ["error 7"],
+         sent=1, auth=True)
+    edge("authenticated_branches_replayed", a_acc + sb1 + sb1, acc + ["branches 1", "error 8"],
+         sent=2, auth=True, note="the copy opens (same key, nonce and header); its seq is old")
+    edge("authenticated_branches_seq_rewritten", a_acc + bytes(renumbered_b), acc + ["error 7"],
+         sent=2, auth=True, note="header and nonce change: it fails to open")
+    edge("authenticated_branches_wrong_key", a_acc + sealed(wrong, F2E, 5, 1, b1),
+         acc + ["error 7"], sent=1, auth=True)
+    edge("authenticated_sealed_accept", sealed(s, F2E, 2, 0, ap), ["error 7"], auth=True,
+         note="no session exists before ACCEPT: a sealed ACCEPT cannot be opened")
+    edge("authenticated_sealed_shorter_than_the_tag", a_acc + msg(5, 1, b"\0" * 15, flags=1),
+         acc + ["error 7"], sent=1, auth=True)
+    edge("authenticated_unsealed_decline", a_acc + msg(8, 1, b"\5\0\xfa\0"),
+         acc + ["error 7"], sent=1, auth=True)
+    edge("authenticated_sealed_branches_wrong_length", a_acc + sealed(s, F2E, 5, 1, b"\0" * 4),
+         acc + ["error 6"], sent=1, auth=True,
+         note="the length rules apply to the plaintext (length - 16)")
     return v
 
 

@@ -5,8 +5,10 @@
  *
  *   bg_edge --fog HOST:PORT --frames FILE [--count N] [--verify K] [--deadline-ms D]
  *           [--recovery-frames R] [--on-alarm fallback|hover] [--json OUT]
- *           [--transport tcp|cpx]
- */
+ *           [--transport tcp|cpx] [--key-file KEY]
+ *
+ * --key-file: authenticated mode (docs/protocol.md section 6) with the pre-shared key in
+ * KEY, as `fog serve --key-file` reads it; every message after the handshake sealed. */
 #define _POSIX_C_SOURCE 200809L
 #include <arpa/inet.h>
 #include <errno.h>
@@ -23,6 +25,7 @@
 #include <unistd.h>
 
 #include "bg_cpx.h"
+#include "bg_crypto.h"
 #include "bg_model_data.h"
 #include "bg_protocol.h"
 
@@ -65,8 +68,10 @@ static int trust_update(trust *t, int link_ok, int match /* -1: nothing checked 
 }
 
 /* ---- link ---- */
-static uint8_t rx[BGP_HEADER + BGP_DEFAULT_MAX_PAYLOAD], tx[BGP_HEADER + BG_T_BYTES + 64];
+static uint8_t rx[BGP_RX_BYTES(BGP_DEFAULT_MAX_PAYLOAD)], tx[BGP_HEADER + BG_T_BYTES + 64];
 static uint8_t fingerprint[32];
+static uint8_t psk[BGC_KEY];
+static int auth;                             /* --key-file */
 
 static int cpx;                              /* --transport cpx */
 static bg_cpx_rx cpx_rx = {BG_CPX_GAP8, {0}, 0};
@@ -164,6 +169,7 @@ static int connect_fog(const char *host, const char *port, bgp_edge *e, double t
     const int tshape[3] = BG_T_SHAPE, bshape[3] = BG_B_SHAPE;
     for (int i = 0; i < 3; i++) { ts[i] = (uint16_t)tshape[i]; bs[i] = (uint16_t)bshape[i]; }
     bgp_edge_init(e, fingerprint, BG_N_BRANCHES, ts, bs, BGP_DEFAULT_MAX_PAYLOAD, rx, sizeof rx);
+    if (auth) bgp_edge_set_key(e, psk);
     uint8_t nonce[16];
     bg_random(nonce, sizeof nonce);
     size_t n = bgp_hello(e, tx, sizeof tx, nonce, "c-edge");
@@ -193,6 +199,31 @@ static long int_arg(const char *opt, const char *v, long lo, long hi) {
         exit(2);
     }
     return n;
+}
+
+/* the pre-shared key file (docs/protocol.md section 6), or exit 2 naming the problem */
+static void load_key(const char *path) {
+    static uint8_t text[4096];
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "error: %s: cannot read key file (%s)\n", path, strerror(errno));
+        exit(2);
+    }
+    size_t n = fread(text, 1, sizeof text, f);
+    fclose(f);
+    long digits = bgc_parse_key(text, n, psk);
+    bgc_wipe(text, sizeof text);
+    if (digits < 0) {
+        fprintf(stderr, "error: %s: a key file holds 64 hexadecimal digits (0-9, a-f), found "
+                        "other bytes\n", path);
+        exit(2);
+    }
+    if (digits != 2 * BGC_KEY) {
+        fprintf(stderr, "error: %s: key file has %ld hexadecimal digits, expected 64 (32 bytes)"
+                        "\n", path, digits);
+        exit(2);
+    }
+    auth = 1;
 }
 
 static double ms_arg(const char *opt, const char *v) {
@@ -229,6 +260,7 @@ int main(int argc, char **argv) {
             hover = !strcmp(v, "hover");
         }
         else if (!strcmp(k, "--json")) json_path = v;
+        else if (!strcmp(k, "--key-file")) load_key(v);
         else if (!strcmp(k, "--transport")) {
             if (strcmp(v, "tcp") && strcmp(v, "cpx")) { fprintf(stderr, "error: --transport tcp or cpx\n"); return 2; }
             cpx = !strcmp(v, "cpx");
@@ -263,7 +295,7 @@ int main(int argc, char **argv) {
     int fd = -1, handshakes = 0;
     double backoff = 0.1, next_try = 0, quiet_until = 0;
     long frames = 0, fog_frames = 0, fb_frames = 0, hover_frames = 0, verified_frames = 0,
-         mismatches = 0, late = 0, declined = 0, refusals = 0;
+         mismatches = 0, late = 0, declined = 0, refusals = 0, auth_failures = 0;
     char why[1200] = "";
     fprintf(out, "{\"records\": [");
     while ((count < 0 || frames < count) && fread(image, 1, sizeof image, f) == sizeof image) {
@@ -312,6 +344,10 @@ int main(int argc, char **argv) {
                 quiet_until = now_s() + (ev.retry_ms > 2000 ? 2000 : ev.retry_ms) / 1000.0;
             } else {
                 if (kind == BGP_NEED_DATA) late++;
+                /* a reply that does not open here (VIOLATION 7), or a TRUNK that did not
+                   open on the fog (its ERROR 7): the link is lost, not the drone */
+                if ((kind == BGP_VIOLATION || kind == BGP_PEER_ERROR) && ev.code == 7)
+                    auth_failures++;
                 if (kind == BGP_VIOLATION) {
                     size_t n2 = bgp_error(&e, tx, sizeof tx, ev.code, ev.reason);
                     if (n2) send_all(fd, tx, n2);
@@ -368,12 +404,16 @@ int main(int argc, char **argv) {
         if (n) send_all(fd, tx, n);
         close(fd);
     }
+    if (handshakes) bgp_edge_wipe(&e);
+    bgc_wipe(psk, sizeof psk);
     fprintf(out, "],\n \"frames\": %ld, \"fog_frames\": %ld, \"fallback_frames\": %ld, "
                  "\"hover_frames\": %ld, \"verified_frames\": %ld, \"mismatches\": %ld, "
                  "\"late\": %ld, \"declined\": %ld, \"reconnects\": %d, \"refusals\": %ld, "
-                 "\"fingerprint\": \"%s\", \"verify\": %d}\n",
+                 "\"auth\": %s, \"auth_failures\": %ld, \"fingerprint\": \"%s\", "
+                 "\"verify\": %d}\n",
             frames, fog_frames, fb_frames, hover_frames, verified_frames, mismatches, late,
-            declined, handshakes > 1 ? handshakes - 1 : 0, refusals, BG_FINGERPRINT, verify);
+            declined, handshakes > 1 ? handshakes - 1 : 0, refusals, auth ? "true" : "false",
+            auth_failures, BG_FINGERPRINT, verify);
     if (out != stdout) fclose(out);
     fclose(f);
     if (handshakes == 0) { fprintf(stderr, "error: the fog at %s was never usable: %s\n", fog, why); return 3; }

@@ -2,6 +2,8 @@
 
 #include <string.h>
 
+#include "bg_crypto.h"
+
 static void put16(uint8_t *p, uint32_t v) { p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); }
 static void put32(uint8_t *p, uint32_t v) { put16(p, v); put16(p + 2, v >> 16); }
 static uint32_t get16(const uint8_t *p) { return (uint32_t)p[0] | (uint32_t)p[1] << 8; }
@@ -30,6 +32,31 @@ void bgp_edge_init(bgp_edge *e, const uint8_t fingerprint[32], uint16_t n,
     e->state = BGP_START;
 }
 
+void bgp_edge_set_key(bgp_edge *e, const uint8_t psk[32]) {
+    memcpy(e->psk, psk, 32);
+    e->auth = 1;
+}
+
+void bgp_edge_wipe(bgp_edge *e) {
+    bgc_wipe(e->psk, sizeof e->psk);
+    bgc_wipe(e->key, sizeof e->key);
+}
+
+/* a message whose header and plaintext are in out: sealed in place when the session is
+ * authenticated (flags bit 0, length + 16, the tag after the ciphertext); its size */
+static size_t finish(bgp_edge *e, uint8_t *out, uint32_t n, int seal) {
+    if (!seal || !e->sealed) return BGP_HEADER + n;
+    out[4] = 1;
+    put32(out + 12, n + BGP_TAG);
+    bgc_seal(e->key, BGC_EDGE_TO_FOG, get32(out + 8), out, n);
+    return BGP_HEADER + n + BGP_TAG;
+}
+
+/* room for a message of n plaintext bytes */
+static int fits(const bgp_edge *e, size_t cap, size_t n) {
+    return cap >= BGP_HEADER + n + (e->sealed ? BGP_TAG : 0);
+}
+
 uint32_t bgp_trunk_bytes(const bgp_edge *e) {
     return (uint32_t)e->trunk_shape[0] * e->trunk_shape[1] * e->trunk_shape[2];
 }
@@ -47,41 +74,44 @@ size_t bgp_hello(bgp_edge *e, uint8_t *out, size_t cap, const uint8_t nonce[16],
     put16(p + 32, e->n);
     for (int i = 0; i < 3; i++) put16(p + 34 + 2 * i, e->trunk_shape[i]);
     for (int i = 0; i < 3; i++) put16(p + 40 + 2 * i, e->branch_shape[i]);
-    p[46] = 0;                                           /* plain mode */
+    p[46] = (uint8_t)(e->auth != 0);                     /* 0 plain, 1 authenticated */
     memcpy(p + 47, nonce, 16);
     p[63] = (uint8_t)nl;
     memcpy(p + 64, name, nl);
+    memcpy(e->hello, p, 64 + nl);
+    e->hello_len = 64 + nl;
     e->state = BGP_AWAIT_ACCEPT;
     return BGP_HEADER + 64 + nl;
 }
 
 size_t bgp_trunk(bgp_edge *e, uint8_t *out, size_t cap, const int8_t *t) {
     uint32_t n = bgp_trunk_bytes(e);
-    if (e->state != BGP_READY || cap < BGP_HEADER + n) return 0;
+    if (e->state != BGP_READY || !fits(e, cap, n)) return 0;
     header(out, BGP_TRUNK, e->next_seq++, n);
     memcpy(out + BGP_HEADER, t, n);
     e->unanswered++;
-    return BGP_HEADER + n;
+    return finish(e, out, n, 1);
 }
 
 size_t bgp_close(bgp_edge *e, uint8_t *out, size_t cap, uint16_t code) {
-    if (e->state != BGP_READY || cap < BGP_HEADER + 2) return 0;
+    if (e->state != BGP_READY || !fits(e, cap, 2)) return 0;
     header(out, BGP_CLOSE_T, e->next_seq, 2);
     put16(out + BGP_HEADER, code);
     e->state = BGP_CLOSED;
-    return BGP_HEADER + 2;
+    return finish(e, out, 2, 1);
 }
 
 size_t bgp_error(bgp_edge *e, uint8_t *out, size_t cap, uint16_t code, const char *reason) {
     size_t rl = strlen(reason);
     if (rl > 1024) rl = 1024;                 /* callers pass ASCII reasons */
-    if (e->state == BGP_CLOSED || cap < BGP_HEADER + 4 + rl) return 0;
+    if (e->state == BGP_CLOSED || !fits(e, cap, 4 + rl)) return 0;
     header(out, BGP_ERROR_T, e->next_seq, (uint32_t)(4 + rl));
     put16(out + BGP_HEADER, code);
     put16(out + BGP_HEADER + 2, (uint32_t)rl);
     memcpy(out + BGP_HEADER + 4, reason, rl);
     e->state = BGP_CLOSED;
-    return BGP_HEADER + 4 + rl;
+    /* ERROR 7 goes unsealed: its sender could not authenticate the peer (section 6) */
+    return finish(e, out, (uint32_t)(4 + rl), code != 7);
 }
 
 /* drop the message the previous event came from */
@@ -187,7 +217,16 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
     }
     const uint8_t *p = h + BGP_HEADER;
     e->consumed = BGP_HEADER + len;
-    if (sealed) return violation(e, ev, 7, "sealed message in a plain session");
+    if (sealed && !e->sealed)
+        return violation(e, ev, 7, e->auth ? "sealed message before the session exists"
+                                           : "sealed message in a plain session");
+    if (!sealed && e->sealed && type != BGP_ERROR_T && type != BGP_CLOSE_T)
+        return violation(e, ev, 7, "unsealed message in an authenticated session");
+    if (sealed) {
+        if (!bgc_open(e->key, BGC_FOG_TO_EDGE, seq, e->buf, len))
+            return violation(e, ev, 7, "sealed message fails to open");
+        len -= BGP_TAG;
+    }
     int ok = type == BGP_ERROR_T ||
              (e->state == BGP_AWAIT_ACCEPT && (type == BGP_ACCEPT_T || type == BGP_REFUSE_T)) ||
              (e->state == BGP_READY && (type == BGP_BRANCHES_T || type == BGP_DECLINE_T ||
@@ -200,6 +239,10 @@ int bgp_next_event(bgp_edge *e, bgp_event *ev) {
         if (len != 50) return violation(e, ev, 6, "ACCEPT payload is not 50 bytes");
         if (memcmp(p, e->fingerprint, 32) || get16(p + 32) != e->n)
             return violation(e, ev, 1, "ACCEPT names another model");
+        if (e->auth) {
+            bgc_session_key(e->key, e->psk, e->hello + 47, p + 34, e->hello, e->hello_len, p, 50);
+            e->sealed = 1;
+        }
         e->state = BGP_READY;
         return ev->kind = BGP_ACCEPT;
     case BGP_REFUSE_T:
