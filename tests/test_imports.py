@@ -33,7 +33,10 @@ ALLOWED = {
     "sim": {"runtime", "engine", "protocol", "data", "planner", "errors"},
     "fleet": {"runtime", "engine", "errors"},
     "firmware": {"engine", "errors"},
-    "attacks": {"runtime", "engine", "protocol", "sim", "models", "quant", "detection", "errors"},
+    "attacks": {"runtime", "engine", "protocol", "detection", "errors"},
+    # the top floor under cli: experiments orchestrate everything below
+    "experiments": {"attacks", "sim", "runtime", "engine", "protocol", "models", "quant",
+                    "detection", "data", "planner", "errors"},
     "fuzzing": {"protocol", "engine", "errors"},  # the fuzz targets (benchmarks/fuzz.py)
 }
 
@@ -101,3 +104,39 @@ def test_no_private_names_across_packages():
                 target = node.module.split(".")[1]
                 private = [a.name for a in node.names if a.name.startswith("_")]
                 assert target == src or not private, f"{path}: {private} from {node.module}"
+
+
+def _identifiers(path: pathlib.Path) -> set[str]:
+    """Every name the code of a module uses or defines (not its comments or docstrings)."""
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Name):
+            out.add(node.id)
+        elif isinstance(node, ast.Attribute):
+            out.add(node.attr)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            out.add(node.name)
+        elif isinstance(node, ast.arg):
+            out.add(node.arg)
+        elif isinstance(node, ast.alias):
+            out.add(node.asname or node.name)
+    return out
+
+
+def test_the_runtime_knows_nothing_of_attacks():
+    """docs/runtime.md: fault injection plugs in through the reply hook, whose own wiring
+    (an attack's signal switch) is the hook's ``start``; no runtime code names an attack."""
+    words = ("attack", "switch", "malicious", "tamper", "mitm")
+    for path in (SRC / "runtime").rglob("*.py"):
+        bad = sorted(n for n in _identifiers(path) if any(w in n.lower() for w in words))
+        assert not bad, f"{path.name} names {bad}"
+
+
+def test_attacks_import_nothing_from_the_simulator():
+    """attacks/ keeps transforms, the proxy and the switch; the experiments that orchestrate
+    processes and flights live in experiments/ (the ALLOWED table says so too)."""
+    for path in (SRC / "attacks").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                assert not node.module.startswith("branchguard.sim"), \
+                    f"{path.name} imports {node.module}"

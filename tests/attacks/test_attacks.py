@@ -6,7 +6,7 @@ import random
 import numpy as np
 import pytest
 
-from branchguard.attacks.experiments import attack_matrix, detection_trials
+from branchguard.experiments.attacks import attack_matrix, detection_trials
 from branchguard.attacks.transforms import (
     AttackConfig,
     Magnitude,

@@ -42,6 +42,25 @@ def test_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_ba
     assert fog.wait_for("closed", frames=150)["how"] == "Close"
 
 
+def test_attack_switch_follows_the_signals(int_model, model_file, start_fog):
+    """--attack-switch: the malicious reply hook wires SIGUSR1/SIGUSR2 itself when the fog
+    starts (its ``start``); off until SIGUSR1, on until SIGUSR2, each flip an event."""
+    import signal
+
+    fog = start_fog(model_file, "--malicious", "tamper-all", "--set", "magnitude=flip",
+                    "--attack-switch")
+    edge = edge_for(int_model, fog.port, verify=8, deadline_ms=2000, recovery_frames=1)
+    before = edge.step(images(1)[0])
+    fog.proc.send_signal(signal.SIGUSR1)
+    fog.wait_for("attack", active=True)
+    during = edge.step(images(1, 1)[0])
+    fog.proc.send_signal(signal.SIGUSR2)
+    fog.wait_for("attack", active=False)
+    after = edge.step(images(1, 2)[0])
+    edge.close()
+    assert (before.match, during.match, after.match) == (True, False, True)
+
+
 def test_tampered_branch_is_detected_and_output_switches(int_model, model_file, start_fog):
     fog = start_fog(model_file, "--malicious", "tamper-one", "--set", "branch=3", "--set",
                     "magnitude=flip", "--from-frame", "4")

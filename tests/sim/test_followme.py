@@ -139,7 +139,7 @@ def test_target_feedforward_adds_the_turn_of_the_arm():
 
 
 def test_control_table_flags_a_split_flight_that_flew_on_the_fallback():
-    from branchguard.sim.experiments import control_table
+    from branchguard.experiments.flight import control_table
 
     def result(shares):
         flights = [{"seed": i, "e_xy": 0.5, "e_theta": 0.3, "fog_share": s}

@@ -148,7 +148,7 @@ class MitmProxy:
                  *self.upstream)
         self.emit("listening", host=host, port=bound, mode=self.cfg.mode.value)
         if self.cfg.switch:
-            from branchguard.runtime.fog import install_switch
+            from branchguard.attacks.switch import install_switch
 
             install_switch(asyncio.get_running_loop(), self.cfg, self.emit)
         if ready:

@@ -213,6 +213,14 @@ class MaliciousFog:
             raise BranchguardError(f"--set branch={cfg.branch}: the model has branches "
                                    f"0..{model.num_branches - 1}")
 
+    def start(self, loop, emit) -> None:
+        """Called by the fog when it starts serving (runtime/fog.py ReplyHook): with
+        ``--attack-switch`` the attack follows SIGUSR1/SIGUSR2 (attacks/switch.py)."""
+        if self.cfg.switch:
+            from branchguard.attacks.switch import install_switch
+
+            install_switch(loop, self.cfg, emit)
+
     async def __call__(self, seq: int, data: bytes, n: int):
         import asyncio
 

@@ -42,7 +42,7 @@ def proxy(
     from branchguard.attacks.proxy import MitmProxy
     from branchguard.attacks.transforms import attack_config
     from branchguard.cli.runtime import _check_folder, event_writer, on_ready
-    from branchguard.runtime.fog import listen as listen_on
+    from branchguard.runtime.transport import listen as listen_on
 
     cfg = attack_config(mode, from_frame, to_frame, set_, attack_switch)
     host, port = _parse_hostport(listen, "--listen", any_port=True)
@@ -86,7 +86,7 @@ def detection(
 
     from rich.progress import Progress
 
-    from branchguard.attacks.experiments import (
+    from branchguard.experiments.attacks import (
         detection_figure,
         detection_trials,
         random_model_file,
@@ -125,7 +125,7 @@ def security_timeline_command(
     """Normal flight, targeted attack unverified, the same attack verified, attack over."""
     import json
 
-    from branchguard.attacks.experiments import (
+    from branchguard.experiments.attacks import (
         TimelinePhases,
         security_timeline,
         security_timeline_figure,
@@ -157,7 +157,7 @@ def attacks_command(
 
     from rich.progress import Progress
 
-    from branchguard.attacks.experiments import attack_matrix, random_model_file
+    from branchguard.experiments.attacks import attack_matrix, random_model_file
     from branchguard.attacks.transforms import MODES
     from branchguard.protocol.crypto import write_key
 

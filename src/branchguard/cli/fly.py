@@ -84,7 +84,7 @@ def fly_command(
 
 
 def _warn_fog_share(share: float | None, what: str) -> None:
-    from branchguard.sim.experiments import FOG_SHARE_MIN
+    from branchguard.experiments.flight import FOG_SHARE_MIN
 
     if share is not None and share < FOG_SHARE_MIN:
         typer.echo(f"warning: only {100 * share:.0f} % of {what}'s poses came from the fog; it "
@@ -137,7 +137,7 @@ def control_command(
                                                 "0..F-1)."),
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
-    from branchguard.sim.experiments import control_experiment
+    from branchguard.experiments.flight import control_experiment
 
     names = _predictors(predictors)
     if flights < 1:
@@ -183,7 +183,7 @@ def flight_attack_command(
                                               "<timestamp>)."),
 ) -> None:
     """The targeted attack in flight, verification off (K=0) and on (K=1, hover on alarm)."""
-    from branchguard.sim.experiments import flight_attack_experiment
+    from branchguard.experiments.flight import flight_attack_experiment
 
     if not 0 <= attack_from < attack_to <= duration:
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")

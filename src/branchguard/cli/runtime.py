@@ -149,7 +149,8 @@ def fog_serve(
 
     from branchguard.engine import BACKENDS, load_model
     from branchguard.protocol.crypto import load_key
-    from branchguard.runtime.fog import FogConfig, FogServer, listen
+    from branchguard.runtime.fog import FogConfig, FogServer
+    from branchguard.runtime.transport import listen
 
     if not 0 <= port < 65536:
         raise BranchguardError(f"--port must be 0..65535, got {port}")

@@ -41,8 +41,8 @@ from branchguard.protocol import (
     Role,
     State,
     Trunk,
-    cpx,
 )
+from branchguard.runtime.transport import CpxSocket
 from branchguard.runtime.trust import TrustMonitor, TrustState
 
 _rng = secrets.SystemRandom()
@@ -352,38 +352,6 @@ class EdgeRuntime:
             self.stats.auth_failures += 1
             self._announce("auth", "authentication fails: the fog's replies do not open with "
                                    "this edge's key (do edge and fog use the same --key-file?)")
-
-
-class CpxSocket:
-    """A blocking socket whose sendall sends one protocol message as CPX packets (from GAP8
-    to the Wi-Fi host) and whose recv returns the protocol bytes of the CPX packets received;
-    bad CPX input raises OSError (the edge drops the session, as for any broken link)."""
-
-    def __init__(self, sock: socket.socket):
-        self.sock, self.deframer = sock, cpx.Deframer(cpx.GAP8)
-
-    def sendall(self, data: bytes) -> None:
-        self.sock.sendall(cpx.pack(data, cpx.WIFI_HOST, cpx.GAP8))
-
-    def recv(self, n: int) -> bytes:
-        while True:
-            data = self.sock.recv(n)
-            if not data:
-                if self.deframer.partial:
-                    raise OSError("the stream ended inside a CPX packet")
-                return b""
-            try:
-                out = self.deframer.feed(data)
-            except cpx.CpxViolation as exc:
-                raise OSError(f"CPX: {exc}") from None
-            if out:
-                return out
-
-    def settimeout(self, t) -> None:
-        self.sock.settimeout(t)
-
-    def close(self) -> None:
-        self.sock.close()
 
 
 def _ms(t0: float) -> float:

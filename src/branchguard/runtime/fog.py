@@ -17,7 +17,6 @@ connections is dropped.
 from __future__ import annotations
 
 import asyncio
-import concurrent.futures
 import contextlib
 import logging
 import math
@@ -27,12 +26,11 @@ import socket
 import time
 from collections import deque
 from collections.abc import Awaitable, Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from branchguard.engine import Engine, IntegerModel
-from branchguard.errors import BranchguardError
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
     NEED_DATA,
@@ -56,9 +54,11 @@ from branchguard.protocol import (
     refusal,
 )
 from branchguard.runtime.metrics import FogMetrics
+from branchguard.runtime.pool import LocalPool
+from branchguard.runtime.scheduler import FAIRNESS_WINDOW_S, CostModel, Job, Scheduler
+from branchguard.runtime.transport import CpxStreamReader, CpxStreamWriter
 
 log = logging.getLogger("branchguard.fog")
-FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
 MAX_PENDING = 16          # frames of one edge accepted but not yet written: then stop reading
 LINGER_S = 2.0            # on stopping: how long a connection drains before it is closed
 
@@ -77,7 +77,9 @@ class Drop:
 DROP = Drop()
 ReplyHook = Callable[[int, bytes, int], Awaitable["bytes | Raw | Drop"]]
 """``await hook(seq, branch bytes, N)``: the bytes to send instead (fault injection and the
-attack suite plug in here; the runtime knows nothing about them)."""
+attack suite plug in here; the runtime knows nothing about them). A hook may also have
+``start(loop, emit)``, called once when the fog starts serving, for wiring of its own
+(``emit(event, **fields)`` reports a structured event)."""
 
 
 @dataclass
@@ -92,137 +94,6 @@ class FogConfig:
     transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
     device: str = "cpu"             # the torch backend on CUDA: "cuda" or "cuda:N"
     cost_scale: float = 1.0         # fault injection: multiplies the start-up cost measurement
-
-
-class _CpxReader:
-    """The protocol byte stream out of the CPX packets an edge sends (to the Wi-Fi host)."""
-
-    def __init__(self, reader: asyncio.StreamReader):
-        self.reader, self.deframer = reader, cpx.Deframer(cpx.WIFI_HOST)
-
-    async def read(self, n: int) -> bytes:
-        while True:
-            data = await self.reader.read(n)
-            if not data:
-                if self.deframer.partial:
-                    raise cpx.CpxViolation("the stream ended inside a CPX packet")
-                return b""
-            out = self.deframer.feed(data)
-            if out:
-                return out
-
-
-class _CpxWriter:
-    """Each write is one protocol message: sent as CPX packets to the edge's GAP8."""
-
-    def __init__(self, writer: asyncio.StreamWriter):
-        self._writer = writer
-
-    def write(self, data: bytes) -> None:
-        self._writer.write(cpx.pack(data, cpx.GAP8, cpx.WIFI_HOST))
-
-    def __getattr__(self, name: str):
-        return getattr(self._writer, name)
-
-
-def listen(host: str, port: int) -> socket.socket:
-    """A listening TCP socket, or a BranchguardError that names why there is none."""
-    try:
-        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM,
-                                   flags=socket.AI_PASSIVE)
-    except (socket.gaierror, UnicodeError) as exc:
-        raise BranchguardError(f"--host {host!r}: cannot resolve this address ({exc})") from None
-    family, _, _, _, addr = infos[0]
-    sock = socket.socket(family, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    try:
-        sock.bind(addr)
-        sock.listen(128)
-    except OSError as exc:
-        sock.close()
-        import errno
-
-        if exc.errno == errno.EADDRINUSE:
-            why = "the port is already in use (another fog?); pick another --port or 0"
-        elif exc.errno == errno.EADDRNOTAVAIL:
-            why = "the address is not on this machine"
-        else:
-            why = exc.strerror or str(exc)
-        raise BranchguardError(f"cannot listen on {host}:{port}: {why}") from None
-    sock.setblocking(False)
-    return sock
-
-
-class CostModel:
-    """Predicted seconds to compute all branches of a batch of ``b`` frames,
-    ``k * (a + c * b)``: ``a`` and ``c`` are timed at start-up, ``k`` (an average of measured
-    over predicted time) follows the machine's load as batches are computed."""
-
-    def __init__(self, a: float, c: float, alpha: float = 0.25):
-        self.a, self.c, self.alpha, self.k = a, c, alpha, 1.0
-
-    @classmethod
-    def measure(cls, compute: Callable[[np.ndarray], object], trunk_shape: tuple,
-                max_batch: int) -> CostModel:
-        """Time ``compute`` (all branches of a batch, blocking) on batches of 1 and of 8."""
-        m = max(2, min(max_batch, 8))
-        x = np.zeros((m, *trunk_shape), np.int8)
-
-        def timed(b: int) -> float:
-            runs = []
-            for _ in range(3):
-                t0 = time.perf_counter()
-                compute(x[:b])
-                runs.append(time.perf_counter() - t0)
-            return sorted(runs)[1]
-        t1, tm = timed(1), timed(m)
-        c = max((tm - t1) / (m - 1), 1e-5)
-        return cls(max(t1 - c, 0.0), c)
-
-    def predict(self, b: int) -> float:
-        return self.k * (self.a + self.c * b)
-
-    def observe(self, b: int, seconds: float) -> None:
-        """Every computed batch: an average follows drift; a measurement more than twice off
-        the prediction (a start-up timed on a busy machine or a cold cache, a neighbour that
-        came or went) replaces the factor at once, so a wrong estimate lasts one batch."""
-        ratio = max(seconds, 1e-7) / max(self.a + self.c * b, 1e-12)
-        if not 0.5 <= ratio / self.k <= 2.0:
-            self.k = ratio
-        else:
-            self.k += self.alpha * (ratio - self.k)
-
-
-@dataclass(eq=False)
-class Job:
-    session: Session
-    seq: int
-    tensor: np.ndarray
-    arrival: float                  # monotonic seconds
-    deadline: float                 # answer by then or decline
-    slot: list = field(default_factory=list)
-
-
-class LocalPool:
-    """Compute on the fog's own engine, one batch at a time in a worker thread (the event
-    loop keeps serving connections meanwhile)."""
-
-    concurrency = 1                 # batches in flight at once
-    replicas = 1
-
-    def __init__(self, engine: Engine):
-        self.engine = engine
-        self._thread = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-compute")
-
-    def compute_blocking(self, x: np.ndarray) -> np.ndarray:
-        return self.engine.branches(x)
-
-    def compute(self, x: np.ndarray) -> asyncio.Future:
-        """Starts the batch on the worker thread at once (not when a task first runs)."""
-        return asyncio.get_running_loop().run_in_executor(self._thread, self.engine.branches, x)
-
-    def close(self) -> None:
-        self._thread.shutdown(wait=False, cancel_futures=True)
 
 
 class Session:
@@ -307,174 +178,6 @@ class Session:
     def close(self) -> None:
         self.closed = True
         self.sender.cancel()
-
-
-class Scheduler:
-    """Frames of all sessions in arrival order (equal budgets make that deadline order),
-    computed in batches by the pool, up to ``pool.concurrency`` batches at once. Invariant
-    after every change: by the cost model, every queued frame is answered before its
-    deadline."""
-
-    def __init__(self, pool, cost: CostModel, max_batch: int, metrics: FogMetrics | None):
-        self.pool, self.cost, self.max_batch, self.metrics = pool, cost, max_batch, metrics
-        self.queue: list[Job] = []
-        self.running: dict[asyncio.Task, float] = {}  # batch -> predicted end
-        self.wake = asyncio.Event()
-        self.batches = self.computed = self.served = 0
-        self.declined = self.dropped = self.failed = 0
-        self._asking: dict[Session, float] = {}  # session -> when it last sent a frame
-
-    def submit(self, job: Job) -> None:
-        now = time.monotonic()
-        self._asking[job.session] = now
-        self.queue.append(job)
-        self._shed(now)
-        self.wake.set()
-
-    def forget(self, session: Session) -> None:
-        """Drop the queued frames of a session that has closed."""
-        before = len(self.queue)
-        self.queue = [j for j in self.queue if j.session is not session]
-        self._count("dropped", before - len(self.queue))
-        self._asking.pop(session, None)
-
-    def _count(self, outcome: str, n: int) -> None:
-        setattr(self, outcome, getattr(self, outcome) + n)
-        if self.metrics is not None and n:
-            self.metrics.frames.labels(outcome).inc(n)
-
-    def rate(self) -> float:
-        """Frames/s the pool computes with full batches in every slot."""
-        return self.pool.concurrency * self.max_batch / self.cost.predict(self.max_batch)
-
-    def retry_after_ms(self, session: Session, now: float) -> int:
-        """When a declined session's next frame would be served: sessions that asked in the
-        last second share the fog's full-batch rate evenly, so each gets one frame per
-        (sessions / rate) seconds, less the time since it was last served (at most 2 s)."""
-        for s, t in list(self._asking.items()):
-            if now - t > FAIRNESS_WINDOW_S:
-                del self._asking[s]
-        wait = len(self._asking) / self.rate() - (now - session.last_served)
-        return int(1000 * min(max(wait, 0.0), 2.0))
-
-    def _fit(self, start: float, i: int) -> int:
-        """The largest batch from queue[i] that finishes by queue[i]'s deadline (at least 1)."""
-        b = min(self.max_batch, len(self.queue) - i)
-        while b > 1 and start + self.cost.predict(b) > self.queue[i].deadline:
-            b -= 1
-        return b
-
-    def _slots(self, now: float) -> list[tuple[float, bool]]:
-        """(when each of the pool's slots is free (predicted), whether it is idle now): idle
-        slots first."""
-        idle = max(0, self.pool.concurrency - len(self.running))
-        ends = sorted(max(now, t) for t in self.running.values())
-        return [(now, True)] * idle + [(t, False) for t in ends][:self.pool.concurrency - idle]
-
-    def _first_late(self, now: float) -> int | None:
-        """Index of the first queued frame the batch plan answers after its deadline. A batch
-        that starts at once in an idle slot waits for nobody: its frames are never late
-        (what they cost is what this machine takes; declining them would serve nothing)."""
-        slots = self._slots(now)
-        i = 0
-        while i < len(self.queue):
-            k = min(range(len(slots)), key=lambda s: slots[s][0])
-            start, idle = slots[k]
-            b = self._fit(start, i)
-            end = start + self.cost.predict(b)
-            slots[k] = (end, False)
-            if not idle:
-                for j in range(i, i + b):
-                    if end > self.queue[j].deadline:
-                        return j
-            i += b
-        return None
-
-    def _shed(self, now: float) -> None:
-        while (late := self._first_late(now)) is not None:
-            # of the frames up to the late one, decline the one whose session was served
-            # most recently; ties: the newest
-            victim = max(range(late + 1), key=lambda j: (self.queue[j].session.credit(now), j))
-            job = self.queue.pop(victim)
-            self._count("declined", 1)
-            job.session.fill(job.slot, Decline(job.seq, Code.BUSY,
-                                               self.retry_after_ms(job.session, now)))
-
-    async def _compute(self, batch: list[Job], pending, t0: float) -> None:
-        """Waits for a batch the pool has been given (``pending``) and answers its frames. The
-        pool's slot is freed as soon as the pool answers, so the next batch computes while
-        this one's replies are encoded and written."""
-        try:
-            try:
-                out = await pending
-            finally:
-                self._free(asyncio.current_task())
-        except Exception as exc:  # a pool or engine failure must not kill the server
-            log.warning("computing a batch of %d frames failed (%s: %s); declined", len(batch),
-                        type(exc).__name__, exc)
-            self._count("failed", len(batch))
-            for j in batch:
-                j.session.fill(j.slot, Decline(j.seq, Code.INTERNAL))
-            return
-        seconds = time.perf_counter() - t0
-        self.cost.observe(len(batch), seconds)
-        self.batches += 1
-        self.computed += len(batch)
-        if self.metrics is not None:
-            self.metrics.compute.observe(seconds)
-        us = int(1e6 * seconds)
-        gone = 0
-        for j, o in zip(batch, out, strict=True):
-            gone += j.session.closed
-            j.session.fill(j.slot, (o.tobytes(), us))
-        self._count("served", len(batch) - gone)
-        self._count("dropped", gone)
-
-    async def run(self) -> None:
-        while True:
-            while not self.queue or len(self.running) >= self.pool.concurrency:
-                self.wake.clear()
-                await self.wake.wait()
-            now = time.monotonic()
-            self._shed(now)
-            if not self.queue:
-                continue
-            b = self._fit(now, 0)
-            batch, self.queue = self.queue[:b], self.queue[b:]
-            if self.metrics is not None:
-                self.metrics.batch.observe(b)
-                for j in batch:
-                    self.metrics.queue_wait.observe(now - j.arrival)
-            t0 = time.perf_counter()
-            task = asyncio.create_task(self._compute(batch, self._start(batch), t0))
-            self.running[task] = now + self.cost.predict(b)
-            task.add_done_callback(self._done)
-
-    def _start(self, batch: list[Job]) -> asyncio.Future:
-        """Gives the pool a batch. A local pool starts computing here, before anything else
-        the loop has ready (the replies of the batch before are written meanwhile); a pool
-        whose compute is a coroutine, when its task first runs."""
-        try:
-            pending = self.pool.compute(np.stack([j.tensor for j in batch]))
-        except Exception as exc:  # noqa: BLE001 - answered as a failed batch by _compute
-            pending = asyncio.get_running_loop().create_future()
-            pending.set_exception(exc)
-        return asyncio.ensure_future(pending)
-
-    def _free(self, task: asyncio.Task | None) -> None:
-        if self.running.pop(task, None) is not None:
-            self.wake.set()
-
-    def _done(self, task: asyncio.Task) -> None:
-        self._free(task)
-        if not task.cancelled() and task.exception() is not None:  # a bug: say so, serve on
-            log.error("batch bookkeeping failed", exc_info=task.exception())
-
-    async def stop(self) -> None:
-        for task in list(self.running):
-            task.cancel()
-        if self.running:
-            await asyncio.wait(list(self.running), timeout=2.0)
 
 
 class FogServer:
@@ -581,7 +284,7 @@ class FogServer:
         host, port = writer.get_extra_info("peername")[:2]
         peer = f"{host}:{port}"
         if self.cfg.transport == "cpx":
-            reader, writer = _CpxReader(reader), _CpxWriter(writer)
+            reader, writer = CpxStreamReader(reader), CpxStreamWriter(writer)
         conn = Connection(Role.FOG, self.cfg.max_payload, self.cfg.key)
         self.connections += 1
         if self.metrics is not None:
@@ -703,9 +406,9 @@ class FogServer:
         for sig in (signal.SIGINT, signal.SIGTERM):
             with contextlib.suppress(NotImplementedError, RuntimeError):  # not the main thread
                 loop.add_signal_handler(sig, stop.set)
-        attack = getattr(self.reply_hook, "cfg", None)
-        if getattr(attack, "switch", False):
-            install_switch(loop, attack, self.emit)
+        start = getattr(self.reply_hook, "start", None)
+        if start is not None:   # the hook's own wiring (an attack's signal switch, ...)
+            start(loop, self.emit)
         try:
             await stop.wait()
         finally:
@@ -739,17 +442,3 @@ class FogServer:
         self.emit("stopped", connections=self.connections, closed_sessions=closed,
                   refused_busy=self.refused_busy, computed=sc.computed, batches=sc.batches,
                   declined=sc.declined, dropped=sc.dropped)
-
-
-def install_switch(loop, cfg, emit) -> None:
-    """``--attack-switch`` (fault injection, docs/security.md): SIGUSR1 turns the attack of
-    ``cfg`` (an AttackConfig) on, SIGUSR2 off; each change is an ``attack`` event
-    (``--events``), so a program that flips the switch can wait until the attacker has seen
-    it (the closed-loop flight does, docs/flight.md). Used by the fog and the attack proxy."""
-
-    def flip(on: bool) -> None:
-        cfg.switched_on = on
-        emit("attack", active=on, mode=cfg.mode.value)
-
-    loop.add_signal_handler(signal.SIGUSR1, flip, True)
-    loop.add_signal_handler(signal.SIGUSR2, flip, False)
