@@ -9,7 +9,8 @@ cpx (the CPX reassembler), bgm (the model file reader), key (the key file reader
 (firmware/c/fuzz/, `clang -fsanitize=fuzzer,address,undefined`): c-protocol (the C edge's
 codec after its HELLO, with the conformance vectors' configuration), c-protocol-auth (the
 same in authenticated mode, with the vectors' key: HACL*'s HKDF and ChaCha20-Poly1305
-instrumented too) and c-cpx (its CPX reassembly). Not yet: the model-step interpreter (its tables are compiled in, not read).
+instrumented too) and c-cpx (its CPX reassembly). Not yet: the model-step interpreter (its
+tables are compiled in, not read).
 Each target runs in its own process from its seed corpus (the conformance vectors, real
 streams, the golden models, key files) for --runs inputs; the report gives inputs run,
 coverage (libFuzzer's `cov`, edges for C, instrumented Python branches for atheris), the

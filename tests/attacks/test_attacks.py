@@ -6,7 +6,6 @@ import random
 import numpy as np
 import pytest
 
-from branchguard.experiments.attacks import attack_matrix, detection_trials
 from branchguard.attacks.transforms import (
     AttackConfig,
     Magnitude,
@@ -16,6 +15,7 @@ from branchguard.attacks.transforms import (
 )
 from branchguard.engine import Engine
 from branchguard.errors import BranchguardError
+from branchguard.experiments.attacks import attack_matrix, detection_trials
 
 
 def test_alter_branches_changes_only_the_chosen_branches():

@@ -86,12 +86,12 @@ def detection(
 
     from rich.progress import Progress
 
+    from branchguard.cli.plan import _ints
     from branchguard.experiments.attacks import (
         detection_figure,
         detection_trials,
         random_model_file,
     )
-    from branchguard.cli.plan import _ints
 
     ns, ks = _ints(branches, "--branches"), _ints(verify, "--verify")
     if trials < 2:
@@ -157,8 +157,8 @@ def attacks_command(
 
     from rich.progress import Progress
 
-    from branchguard.experiments.attacks import attack_matrix, random_model_file
     from branchguard.attacks.transforms import MODES
+    from branchguard.experiments.attacks import attack_matrix, random_model_file
     from branchguard.protocol.crypto import write_key
 
     work = _workdir(out, "attacks")
