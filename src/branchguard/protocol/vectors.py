@@ -15,6 +15,7 @@ import argparse
 import json
 import struct
 import sys
+from dataclasses import dataclass, field
 
 from branchguard.protocol import crypto
 from branchguard.protocol.connection import _HELLO_FIXED, HEADER, Connection, Role
@@ -88,32 +89,56 @@ def branches(seq: int, fill: int = 2) -> bytes:
     return msg(5, seq, (1234).to_bytes(4, "little") + bytes([fill]) * B_BYTES)
 
 
+@dataclass
+class _Keys:
+    """The authenticated handshake every sealed vector shares, and its sealed messages."""
+
+    ah: bytes = field(default_factory=lambda: hello_payload(auth=1))
+    ap: bytes = field(default_factory=accept_payload)
+
+    def __post_init__(self):
+        self.s = session(self.ah, self.ap)
+        self.wrong = session(self.ah, self.ap, WRONG_PSK)
+        self.auth_hello = msg(1, 0, self.ah)
+        self.t1s = sealed(self.s, E2F, 4, 1, b"\1" * T_BYTES)
+        self.t2s = sealed(self.s, E2F, 4, 2, b"\2" * T_BYTES)
+        self.b1 = (1234).to_bytes(4, "little") + b"\2" * B_BYTES
+
+
+class _Book:
+    """The vector list being written: ``fog(...)`` and ``edge(...)`` add one."""
+
+    def __init__(self):
+        self.v: list[dict] = []
+
+    def fog(self, name, data, expect, auth=False, note=""):
+        self.v.append({"name": name, "receiver": "fog", "auth": auth, "input": data.hex(),
+                       "expect": expect, "note": note})
+
+    def edge(self, name, data, expect, sent=0, auth=False, note=""):
+        self.v.append({"name": name, "receiver": "edge", "auth": auth,
+                       "edge_sent_trunks": sent, "input": data.hex(), "expect": expect,
+                       "note": note})
+
+
+E2F, F2E = crypto.EDGE_TO_FOG, crypto.FOG_TO_EDGE
+ACC = ["accept"]
+
+
 def vectors() -> list[dict]:
     """Every vector: receiver role, its auth mode, what the edge sent first (edge receivers),
     the input (followed by the end of the stream), and the outcomes in order."""
-    ah, ap = hello_payload(auth=1), accept_payload()
-    s = session(ah, ap)
-    wrong = session(ah, ap, WRONG_PSK)
-    E2F, F2E = crypto.EDGE_TO_FOG, crypto.FOG_TO_EDGE
-    auth_hello = msg(1, 0, ah)
-    t1s = sealed(s, E2F, 4, 1, b"\1" * T_BYTES)
-    flipped = bytearray(t1s)
-    flipped[20] ^= 1
-    t2s = sealed(s, E2F, 4, 2, b"\2" * T_BYTES)
-    renumbered = bytearray(t2s)
-    renumbered[8:12] = (1).to_bytes(4, "little")
-    b1 = (1234).to_bytes(4, "little") + b"\2" * B_BYTES
-    v = []
+    book, k = _Book(), _Keys()
+    _fog_vectors(book, k)
+    _fog_closing_and_sealing_vectors(book, k)
+    _edge_vectors(book, k)
+    _authenticated_edge_vectors(book, k)
+    return book.v
 
-    def fog(name, data, expect, auth=False, note=""):
-        v.append({"name": name, "receiver": "fog", "auth": auth, "input": data.hex(),
-                  "expect": expect, "note": note})
 
-    def edge(name, data, expect, sent=0, auth=False, note=""):
-        v.append({"name": name, "receiver": "edge", "auth": auth, "edge_sent_trunks": sent,
-                  "input": data.hex(), "expect": expect, "note": note})
-
-    acc = ["accept"]
+def _fog_vectors(book: _Book, k: _Keys) -> None:
+    fog, acc = book.fog, ACC
+    s, auth_hello, t1s, t2s = k.s, k.auth_hello, k.t1s, k.t2s
     # --- the fog receives ---------------------------------------------------------------
     fog("plain_session", hello() + trunk(1) + trunk(2) + msg(7, 3, b"\0\0"),
         acc + ["trunk 1", "trunk 2", "close 0", "closed"])
@@ -164,6 +189,15 @@ def vectors() -> list[dict]:
     fog("close_wrong_length", hello() + msg(7, 1, b"\0"), acc + ["error 6"])
     fog("error_from_the_edge", hello() + msg(6, 1, code_reason(9, b"edge broke")),
         acc + ["peer-error 9", "closed"])
+
+
+def _fog_closing_and_sealing_vectors(book: _Book, k: _Keys) -> None:
+    fog, acc = book.fog, ACC
+    s, wrong, ah, auth_hello, t1s, t2s = k.s, k.wrong, k.ah, k.auth_hello, k.t1s, k.t2s
+    flipped = bytearray(t1s)
+    flipped[20] ^= 1
+    renumbered = bytearray(t2s)
+    renumbered[8:12] = (1).to_bytes(4, "little")
     # after CLOSE, REFUSE or ERROR nothing more is interpreted or answered (sections 1, 7)
     fog("data_after_close", hello() + msg(7, 1, b"\0\0") + trunk(1),
         acc + ["close 0", "closed"], note="a TRUNK after CLOSE is discarded, not answered")
@@ -190,6 +224,10 @@ def vectors() -> list[dict]:
         auth=True, note="TRUNK 2 relabelled seq 1: header and nonce differ, it fails to open")
     fog("authenticated_wrong_key", auth_hello + sealed(wrong, E2F, 4, 1, b"\1" * T_BYTES),
         acc + ["error 7"], auth=True)
+
+
+def _edge_vectors(book: _Book, k: _Keys) -> None:
+    edge, acc, s, ap, b1 = book.edge, ACC, k.s, k.ap, k.b1
     # --- the edge receives (it sent HELLO and ``edge_sent_trunks`` TRUNKs) ----------------
     a = msg(2, 0, accept_payload())
     edge("accept_then_branches", a + branches(1) + branches(2),
@@ -224,6 +262,10 @@ def vectors() -> list[dict]:
          note="ERROR 7 is sent unsealed: its sender could not authenticate its peer")
     edge("authenticated_branches_sealed_edge_to_fog", msg(2, 0, ap) + sealed(s, E2F, 5, 1, b1),
          acc + ["error 7"], sent=1, auth=True, note="the direction byte is part of the nonce")
+
+
+def _authenticated_edge_vectors(book: _Book, k: _Keys) -> None:
+    edge, acc, s, wrong, ap, b1 = book.edge, ACC, k.s, k.wrong, k.ap, k.b1
     a_acc, sb1, sb2 = msg(2, 0, ap), sealed(s, F2E, 5, 1, b1), sealed(s, F2E, 5, 2, b1)
     flipped_b = bytearray(sb1)
     flipped_b[20] ^= 1
@@ -257,7 +299,6 @@ def vectors() -> list[dict]:
     edge("authenticated_sealed_branches_wrong_length", a_acc + sealed(s, F2E, 5, 1, b"\0" * 4),
          acc + ["error 6"], sent=1, auth=True,
          note="the length rules apply to the plaintext (length - 16)")
-    return v
 
 
 def derivation() -> dict:
