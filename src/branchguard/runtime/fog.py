@@ -308,31 +308,11 @@ class FogServer:
                     elif isinstance(ev, Hello):
                         if self._stopping:
                             return
-                        refuse = self.check_hello(ev)
-                        if refuse:
-                            writer.write(conn.send(refuse))
-                            log.info("edge %s refused: %s", peer, refuse.reason)
-                            self.emit("refused", peer=peer, code=int(refuse.code),
-                                      reason=refuse.reason)
+                        session = self._greet(conn, writer, peer, ev)
+                        if session is None:
                             return
-                        writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
-                                                      secrets.token_bytes(16))))
-                        session = Session(self, conn, writer, peer, ev.name)
-                        self.sessions.add(session)
-                        if self.metrics is not None:
-                            self.metrics.sessions.set(len(self.sessions))
-                        log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
-                                 "authenticated" if ev.auth else "plain")
-                        self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
                     elif isinstance(ev, ProtocolViolation):
-                        writer.write(conn.send(Error(ev.code, ev.reason)))
-                        log.warning("edge %s protocol error: %s", peer, ev.reason)
-                        if self.metrics is not None:
-                            self.metrics.errors.labels(str(int(ev.code))).inc()
-                            if ev.code == Code.AUTH_FAILED:
-                                self.metrics.auth_failures.inc()
-                        self.emit("protocol-error", peer=peer, code=int(ev.code),
-                                  reason=ev.reason, frames=session.served if session else 0)
+                        self._violation(conn, writer, peer, ev, session)
                         return
                     elif isinstance(ev, (Close, ConnectionClosed, Error)):
                         why = f": {ev.reason}" if isinstance(ev, Error) else ""
@@ -370,6 +350,37 @@ class FogServer:
                 self.scheduler.forget(session)
                 if self.metrics is not None:
                     self.metrics.sessions.set(len(self.sessions))
+
+    def _greet(self, conn: Connection, writer, peer: str, ev: Hello) -> Session | None:
+        """Answer a HELLO: REFUSE (None), or ACCEPT and the new session."""
+        refuse = self.check_hello(ev)
+        if refuse:
+            writer.write(conn.send(refuse))
+            log.info("edge %s refused: %s", peer, refuse.reason)
+            self.emit("refused", peer=peer, code=int(refuse.code), reason=refuse.reason)
+            return None
+        writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
+                                      secrets.token_bytes(16))))
+        session = Session(self, conn, writer, peer, ev.name)
+        self.sessions.add(session)
+        if self.metrics is not None:
+            self.metrics.sessions.set(len(self.sessions))
+        log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
+                 "authenticated" if ev.auth else "plain")
+        self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
+        return session
+
+    def _violation(self, conn: Connection, writer, peer: str, ev: ProtocolViolation,
+                   session: Session | None) -> None:
+        """The edge broke the protocol: ERROR with the code, counted and reported."""
+        writer.write(conn.send(Error(ev.code, ev.reason)))
+        log.warning("edge %s protocol error: %s", peer, ev.reason)
+        if self.metrics is not None:
+            self.metrics.errors.labels(str(int(ev.code))).inc()
+            if ev.code == Code.AUTH_FAILED:
+                self.metrics.auth_failures.inc()
+        self.emit("protocol-error", peer=peer, code=int(ev.code), reason=ev.reason,
+                  frames=session.served if session else 0)
 
     def close(self) -> None:
         """Release the pool (its threads, or its Ray Serve app); after serve() has returned."""
