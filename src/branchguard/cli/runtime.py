@@ -147,10 +147,45 @@ def fog_serve(
     """Serve all branches to edges over TCP (SIGINT/SIGTERM stop it cleanly)."""
     import asyncio
 
-    from branchguard.engine import BACKENDS, load_model
+    from branchguard.engine import load_model
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.fog import FogConfig, FogServer
     from branchguard.runtime.transport import listen
+
+    _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, backend,
+                       max_payload, threads, transport, pool, replicas, metrics_port)
+    _check_folder(port_file, "--port-file")
+    _check_folder(events, "--events")
+    qm = load_model(model)
+    qm.check_split()
+    key = load_key(key_file) if key_file else None
+    hook = _fog_hook(qm, malicious, from_frame, to_frame, set_, attack_switch)
+    _check_fog_device(device, backend, pool)
+    sock = listen(host, port)
+    metrics, bound_metrics = _fog_metrics(metrics_port, metrics_host)
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr,
+                        format="%(asctime)s %(name)s: %(message)s")
+    backend = _fog_backend(qm, backend, device, threads)   # the one place it is decided
+    cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
+                    transport, device, cost_scale)
+    compute_pool = None
+    if pool == "ray":
+        from branchguard.fleet.ray_pool import RayPool
+
+        compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas, backend,
+                               threads, ray_address, device=device)
+    server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
+    server.metrics_port = bound_metrics
+    try:
+        asyncio.run(server.serve(sock, on_ready(port_file)))
+    finally:
+        server.close()
+
+
+def _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, backend,
+                       max_payload, threads, transport, pool, replicas, metrics_port) -> None:
+    """`fog serve`'s numbers and choices, each one line naming the option (exit 2)."""
+    from branchguard.engine import BACKENDS
 
     if not 0 <= port < 65536:
         raise BranchguardError(f"--port must be 0..65535, got {port}")
@@ -167,16 +202,17 @@ def fog_serve(
                                f"{', '.join(BACKENDS)}")
     _check_payload(max_payload)
     _check_threads(threads)
-    _check_folder(port_file, "--port-file")
-    _check_folder(events, "--events")
-    qm = load_model(model)
-    qm.check_split()
-    key = load_key(key_file) if key_file else None
-    hook = _fog_hook(qm, malicious, from_frame, to_frame, set_, attack_switch)
     if transport not in ("tcp", "cpx"):
         raise BranchguardError(f"--transport must be tcp or cpx, got {transport!r}")
     if pool not in ("local", "ray"):
         raise BranchguardError(f"--pool must be local or ray, got {pool!r}")
+    if replicas < 1:
+        raise BranchguardError(f"--replicas must be at least 1, got {replicas}")
+    if metrics_port is not None and not 0 <= metrics_port < 65536:
+        raise BranchguardError(f"--metrics-port must be 0..65535, got {metrics_port}")
+
+
+def _check_fog_device(device: str, backend: str | None, pool: str) -> None:
     from branchguard.engine.torch_backend import check_device, check_device_name
 
     check_device_name(device)
@@ -184,42 +220,66 @@ def fog_serve(
         if backend not in (None, "torch"):
             raise BranchguardError(f"--device {device}: only the torch backend runs on a GPU, "
                                    f"not {backend}")
-        backend = "torch"
         if pool == "local":  # a ray pool's GPUs are on its nodes, checked by RayPool
             check_device(device)
-    if replicas < 1:
-        raise BranchguardError(f"--replicas must be at least 1, got {replicas}")
-    if metrics_port is not None and not 0 <= metrics_port < 65536:
-        raise BranchguardError(f"--metrics-port must be 0..65535, got {metrics_port}")
-    sock = listen(host, port)
-    metrics, bound_metrics = None, None
-    if metrics_port is not None:
-        from branchguard.runtime.metrics import FogMetrics
 
-        metrics = FogMetrics()
-        try:
-            bound_metrics = metrics.serve(metrics_host, metrics_port)
-        except OSError as exc:
-            raise BranchguardError(f"cannot serve metrics on {metrics_host}:{metrics_port}: "
-                                   f"{exc.strerror or exc}") from None
-    logging.basicConfig(level=logging.INFO, stream=sys.stderr,
-                        format="%(asctime)s %(name)s: %(message)s")
-    cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
-                    transport, device, cost_scale)
-    compute_pool = None
-    if pool == "ray":
-        from branchguard.engine import fastest_cpu_backend
-        from branchguard.fleet.ray_pool import RayPool
 
-        compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas,
-                               backend or fastest_cpu_backend(qm, threads), threads, ray_address,
-                               device=device)
-    server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
-    server.metrics_port = bound_metrics
+def _fog_backend(qm, backend: str | None, device: str, threads: int) -> str:
+    """The user's --backend; torch on a GPU; else the fastest exact CPU backend, measured
+    on this model here (engine/choose.py, which says why)."""
+    if backend is not None:
+        return backend
+    if device != "cpu":
+        return "torch"
+    from branchguard.engine import choose
+
+    choice = choose.choose(qm, threads)
+    logging.getLogger("branchguard.fog").info("%s", choice.why)
+    return choice.backend
+
+
+def _fog_metrics(metrics_port: int | None, host: str):
+    """(FogMetrics, bound port) serving on host:port, or (None, None) without --metrics-port."""
+    if metrics_port is None:
+        return None, None
+    from branchguard.runtime.metrics import FogMetrics
+
+    metrics = FogMetrics()
     try:
-        asyncio.run(server.serve(sock, on_ready(port_file)))
+        return metrics, metrics.serve(host, metrics_port)
+    except OSError as exc:
+        raise BranchguardError(f"cannot serve metrics on {host}:{metrics_port}: "
+                               f"{exc.strerror or exc}") from None
+
+
+def _edge_frames(edge, src, report, recorder, fps: float, jsonl: bool) -> dict:
+    """Every frame of ``src`` through the edge (paced at ``fps`` when given), each record to
+    the report (and the recording, and stdout with --jsonl); SIGTERM or Ctrl-C end the run
+    as after its last frame. The run's summary, with the report closed."""
+    previous = signal.signal(signal.SIGTERM, _raise_stop)
+    t0 = next_frame = time.perf_counter()
+    try:
+        for image, truth in src:
+            if fps:  # a camera: the next frame exists only 1/fps after the last one
+                time.sleep(max(0.0, next_frame - time.perf_counter()))
+                next_frame = max(next_frame + 1 / fps, time.perf_counter() - 1 / fps)
+            rec = report.add(edge.step(image, truth))
+            if recorder is not None:
+                recorder.frame(image, {"t_capture": rec["t"], "trust": rec["state"],
+                                       "source": rec["source"], "pose": rec["pose"],
+                                       "truth": rec["truth"], "error": rec["error"]})
+            if jsonl:
+                print(json.dumps(rec), flush=True)
+    except (_Stop, KeyboardInterrupt):
+        print(f"stopped after {report.frames} frames", file=sys.stderr)
     finally:
-        server.close()
+        signal.signal(signal.SIGTERM, previous)
+        edge.close()
+        if recorder is not None:
+            recorder.close()
+        summary = report.summary(edge.stats, time.perf_counter() - t0)
+        report.close(summary)
+    return summary
 
 
 class _Stop(Exception):
@@ -316,29 +376,7 @@ def edge_run(
         print(f"fog not reachable at {fog} ({exc}); starting on the {on_alarm}", file=sys.stderr)
     src = synth_sequence(frames, seed) if dataset is None else dataset_frames(dataset, frames,
                                                                                loop)
-    previous = signal.signal(signal.SIGTERM, _raise_stop)
-    t0 = next_frame = time.perf_counter()
-    try:
-        for image, truth in src:
-            if fps:  # a camera: the next frame exists only 1/fps after the last one
-                time.sleep(max(0.0, next_frame - time.perf_counter()))
-                next_frame = max(next_frame + 1 / fps, time.perf_counter() - 1 / fps)
-            rec = report.add(edge.step(image, truth))
-            if recorder is not None:
-                recorder.frame(image, {"t_capture": rec["t"], "trust": rec["state"],
-                                       "source": rec["source"], "pose": rec["pose"],
-                                       "truth": rec["truth"], "error": rec["error"]})
-            if jsonl:
-                print(json.dumps(rec), flush=True)
-    except (_Stop, KeyboardInterrupt):
-        print(f"stopped after {report.frames} frames", file=sys.stderr)
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-        edge.close()
-        if recorder is not None:
-            recorder.close()
-        summary = report.summary(edge.stats, time.perf_counter() - t0)
-        report.close(summary)
+    summary = _edge_frames(edge, src, report, recorder, fps, jsonl)
     if not jsonl:
         print(f"{summary['frames']} frames: {summary['fog_frames']} from the fog, "
               f"{summary['mismatches']} mismatches, {summary['declined']} declined, "

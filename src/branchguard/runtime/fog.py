@@ -84,7 +84,8 @@ attack suite plug in here; the runtime knows nothing about them). A hook may als
 
 @dataclass
 class FogConfig:
-    backend: str | None = None      # None: the fastest exact CPU backend (native, int8, fast)
+    backend: str                    # decided once by whoever makes the config (cli: --backend,
+    #                                 torch on a GPU, or the measured fastest exact CPU one)
     key: bytes | None = None        # pre-shared key: authenticated mode only
     max_batch: int = 16             # most frames computed in one batch
     max_payload: int = DEFAULT_MAX_PAYLOAD
@@ -181,23 +182,14 @@ class Session:
 
 
 class FogServer:
-    def __init__(self, model: IntegerModel, cfg: FogConfig | None = None,
+    def __init__(self, model: IntegerModel, cfg: FogConfig,
                  reply_hook: ReplyHook | None = None,
                  on_event: Callable[[dict], None] | None = None, pool=None,
                  metrics: FogMetrics | None = None):
         """``pool`` computes the branches (default: a LocalPool on this process's engine; the
         fleet package has a Ray Serve pool); ``metrics``: Prometheus metrics to update."""
         model.check_split()
-        self.model, self.cfg = model, cfg or FogConfig()
-        if self.cfg.backend is None:
-            if self.cfg.device != "cpu":
-                self.cfg.backend = "torch"
-            else:
-                from branchguard.engine import choose
-
-                choice = choose.choose(model, self.cfg.threads)
-                self.cfg.backend = choice.backend
-                log.info("%s", choice.why)
+        self.model, self.cfg = model, cfg
         self.reply_hook = reply_hook
         self._on_event = on_event
         self.metrics = metrics
