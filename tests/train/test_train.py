@@ -103,6 +103,26 @@ def test_train_resume_and_checkpoints(tmp_path, noise_dataset):
     assert ckpt["model_config"] == {"arch": "frontnet", "config": "160x32"}
 
 
+def test_a_resumed_run_is_the_uninterrupted_run_bit_for_bit(tmp_path, noise_dataset):
+    """Stopped after epoch 1 and resumed to 3: the same weights as 3 epochs in one go (each
+    epoch's order and flips come from the seed and the epoch; optimizer, schedule and torch's
+    generator come from last.pt)."""
+    import torch
+
+    data = noise_dataset(40)
+    runs = {}
+    for name, stops in (("straight", [3]), ("resumed", [1, 3])):
+        cfg = TrainConfig(arch="frontnet", data=str(data), epochs=stops[0], batch_size=16,
+                          out=str(tmp_path / name), threads=1)
+        train(cfg, progress=False)
+        for e in stops[1:]:
+            cfg.epochs = e
+            train(cfg, resume=True, progress=False)
+        runs[name] = torch.load(tmp_path / name / "last.pt", weights_only=True)["model"]
+    assert runs["straight"].keys() == runs["resumed"].keys()
+    assert all(torch.equal(runs["straight"][k], runs["resumed"][k]) for k in runs["straight"])
+
+
 @pytest.mark.slow
 def test_warm_start_takes_the_weights_and_checks_the_architecture(tmp_path, noise_dataset):
     data = noise_dataset(40)

@@ -177,64 +177,33 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     if cfg.init and not resume:
         _warm_start(model, cfg)
     if resume:
-        if not os.path.exists(last_path):
-            raise BranchguardError(f"--resume: {last_path} does not exist")
-        ckpt = torch.load(last_path, map_location="cpu", weights_only=True)
-        model.load_state_dict(ckpt["model"])
-        opt.load_state_dict(ckpt["optimizer"])
-        sched.load_state_dict(ckpt["scheduler"])
-        state = ckpt["state"]
-        torch.set_rng_state(ckpt["torch_rng"])
+        state = _restore(last_path, model, opt, sched)
     elif os.path.exists(log_path):
         os.remove(log_path)
     with open(os.path.join(cfg.out, "config.json"), "w") as f:
         json.dump(asdict(cfg), f, indent=2)
     train_ds, val_ds = _split(cfg)
-    rng = np.random.default_rng([cfg.seed, state["epoch"]])
-    x_val = val_ds.images
-    gen = torch.Generator().manual_seed(cfg.seed * 1000 + state["epoch"])
     for epoch in range(state["epoch"] + 1, cfg.epochs + 1):
         if state["since_best"] >= cfg.early_stop_patience:
             break
-        model.train()
-        order = rng.permutation(len(train_ds))
-        t0, total, seen = time.time(), 0.0, 0
-        batches = range(0, len(order), cfg.batch_size)
-        bar = tqdm(batches, desc=f"epoch {epoch}/{cfg.epochs}", unit="batch", disable=not progress,
-                   leave=False)
-        for s in bar:
-            idx = np.sort(order[s:s + cfg.batch_size])
-            x = images_to_tensor(train_ds.images[idx])
-            y = torch.from_numpy(train_ds.poses[idx])
-            seen_subject = torch.from_numpy(train_ds.visible[idx])
-            flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
-            x, y = flip_batch(x, y, flip)
-            x = x.contiguous(memory_format=torch.channels_last)
-            loss = training_loss(model(x), y, seen_subject, cfg.visibility_weight)
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            total, seen = total + loss.item() * len(idx), seen + len(idx)
-            bar.set_postfix(loss=f"{total / seen:.4f}")
-        pred = predict(model, x_val)
-        val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible)
-        metrics = pose_metrics(*visible_only(val_ds, pred))
-        if cfg.visibility:
-            metrics["visibility"] = visibility_metrics(val_ds.visible, pred[:, 4])
-            val_loss += cfg.visibility_weight * metrics["visibility"]["log_loss"]
+        t0 = time.time()
+        bar = tqdm(desc=f"epoch {epoch}/{cfg.epochs}", unit="batch", disable=not progress,
+                   leave=False, total=math.ceil(len(train_ds) / cfg.batch_size))
+        # each epoch's order and flips from (seed, epoch) alone: a resumed run is the
+        # uninterrupted one, bit for bit
+        order = np.random.default_rng([cfg.seed, epoch]).permutation(len(train_ds))
+        gen = torch.Generator().manual_seed(cfg.seed * 1000 + epoch)
+        train_loss = _train_epoch(model, opt, train_ds, order, gen, cfg, bar)
+        bar.close()
+        val_loss, metrics = _validate(model, val_ds, cfg)
         sched.step(val_loss)
         improved = val_loss < state["best_val"]
         state.update(epoch=epoch, best_val=min(val_loss, state["best_val"]),
                      since_best=0 if improved else state["since_best"] + 1)
-        row = {"epoch": epoch, "train_loss": total / seen, "val_loss": val_loss,
+        row = {"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss,
                "val_r2_mean": metrics["r2"]["mean"], "lr": opt.param_groups[0]["lr"],
                "seconds": time.time() - t0}
-        new_log = not os.path.exists(log_path)
-        with open(log_path, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(row))
-            if new_log:
-                w.writeheader()
-            w.writerow(row)
+        _append_log(log_path, row)
         ckpt = {"model_config": model_config_of(cfg), "model": model.state_dict(),
                 "optimizer": opt.state_dict(), "scheduler": sched.state_dict(), "state": state,
                 "torch_rng": torch.get_rng_state(), "train_config": asdict(cfg),
@@ -248,11 +217,63 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
                   f"R2 {metrics['r2']['mean']:.3f} lr {row['lr']:.2g} ({row['seconds']:.0f} s)",
                   flush=True)
     best, _ = load_checkpoint(best_path)
-    pred = predict(best, x_val)
+    return _validate(best, val_ds, cfg)[1]
+
+
+def _restore(last_path: str, model: nn.Module, opt, sched) -> dict:
+    """--resume: model, optimizer, schedule and torch's generator from last.pt; its state."""
+    if not os.path.exists(last_path):
+        raise BranchguardError(f"--resume: {last_path} does not exist")
+    ckpt = torch.load(last_path, map_location="cpu", weights_only=True)
+    model.load_state_dict(ckpt["model"])
+    opt.load_state_dict(ckpt["optimizer"])
+    sched.load_state_dict(ckpt["scheduler"])
+    torch.set_rng_state(ckpt["torch_rng"])
+    return ckpt["state"]
+
+
+def _train_epoch(model: nn.Module, opt, train_ds: PoseDataset, order: np.ndarray,
+                 gen: torch.Generator, cfg: TrainConfig, bar) -> float:
+    """One pass over ``train_ds`` in ``order`` (batches sorted for the HDF5 reads, random
+    left-right flips); the mean training loss per frame."""
+    model.train()
+    total, seen = 0.0, 0
+    for s in range(0, len(order), cfg.batch_size):
+        idx = np.sort(order[s:s + cfg.batch_size])
+        x = images_to_tensor(train_ds.images[idx])
+        y = torch.from_numpy(train_ds.poses[idx])
+        seen_subject = torch.from_numpy(train_ds.visible[idx])
+        flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
+        x, y = flip_batch(x, y, flip)
+        x = x.contiguous(memory_format=torch.channels_last)
+        loss = training_loss(model(x), y, seen_subject, cfg.visibility_weight)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        total, seen = total + loss.item() * len(idx), seen + len(idx)
+        bar.update(1)
+        bar.set_postfix(loss=f"{total / seen:.4f}")
+    return total / seen
+
+
+def _validate(model: nn.Module, val_ds: PoseDataset, cfg: TrainConfig) -> tuple[float, dict]:
+    """(the loss early stopping and the schedule follow, the validation metrics)."""
+    pred = predict(model, val_ds.images)
+    val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible)
     metrics = pose_metrics(*visible_only(val_ds, pred))
     if cfg.visibility:
         metrics["visibility"] = visibility_metrics(val_ds.visible, pred[:, 4])
-    return metrics
+        val_loss += cfg.visibility_weight * metrics["visibility"]["log_loss"]
+    return val_loss, metrics
+
+
+def _append_log(log_path: str, row: dict) -> None:
+    new_log = not os.path.exists(log_path)
+    with open(log_path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(row))
+        if new_log:
+            w.writeheader()
+        w.writerow(row)
 
 
 def _warm_start(model: nn.Module, cfg: TrainConfig) -> None:
