@@ -11,14 +11,13 @@ dot-product extension, then plain NEON, on ARM64; portable C anywhere), the same
 each. ``BRANCHGUARD_NATIVE_ISA=vnni|avx512bw|avxvnni|avx2|neon|neon-nodot|portable`` forces
 one (an unsupported one is an error that names what the CPU has); ``set_isa`` does the same
 in a running process, and ``isa()`` names the path in use.
-Samples run one after another through the whole stage, so that one sample's activations
-stay in the caches. Threads are OpenMP, exactly ``threads``: a batch of at least
-``threads`` samples is split between them (each runs its samples, no barriers), a smaller
-one shares every op (a barrier after each); one thread runs no parallel region at all.
+Samples run one after another through the whole stage (one sample's activations stay in
+the caches). Threads are OpenMP, exactly ``threads``: a batch of at least ``threads`` samples
+is split between them (no barriers), a smaller one shares every op (a barrier after each).
 
-The library is compiled on first use with the system C compiler (``cc``, or ``$CC``) into a
-per-user cache (``$BRANCHGUARD_CACHE``, else ``~/.cache/branchguard``), named by a hash of
-the source and the command, so a changed source or compiler builds anew. Needs NumPy and a C
+The library is compiled on first use with ``cc`` (or ``$CC``) into a per-user cache
+(``$BRANCHGUARD_CACHE``, else ``~/.cache/branchguard``) under a hash of the source and the
+command, so a changed source or compiler builds anew (build.py, which also prunes it). Needs NumPy and a C
 compiler; no torch, no Numba.
 """
 
@@ -26,16 +25,19 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import hashlib
 import os
-import shutil
-import subprocess
-import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
+from branchguard.engine.native import build
+from branchguard.engine.native.build import (  # noqa: F401  (the package's interface)
+    INCLUDES,
+    SOURCE,
+    _cache_dir,
+    cached_libraries,
+    prune,
+)
 from branchguard.engine.prepare import (
     ConvPlan,
     FlattenPlan,
@@ -47,8 +49,6 @@ from branchguard.engine.prepare import (
 )
 from branchguard.errors import BranchguardError
 
-SOURCE = Path(__file__).with_name("bg_native.c")
-INCLUDES = ("bg_x512.inc", "bg_x256.inc", "bg_neon.inc")
 # path names, in bg_native.c's numbering (ISA_PORTABLE = 0 ...)
 ISA_IDS = {"portable": 0, "avx2": 1, "avx512bw": 2, "avxvnni": 3, "vnni": 4, "neon-nodot": 5,
            "neon": 6}
@@ -91,93 +91,11 @@ class IsaError(BranchguardError):
     the user asked for it, so it is said, never silently replaced by another backend."""
 
 
-def _cache_dir() -> Path:
-    d = Path(os.environ.get("BRANCHGUARD_CACHE") or Path.home() / ".cache" / "branchguard")
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        return d
-    except OSError:
-        return Path(tempfile.gettempdir())
-
-
-STALE_S = 7 * 86400  # a library no process has loaded for a week is removed (prune)
-KEEP_NEWEST = 4  # ... and of more than this many, those unused for an hour
-TMP_STALE_S = 3600  # a half-written build older than an hour is a crashed one
-
-
-def _build(cc: str, flags: list[str], so: Path) -> None:
-    tmp = so.with_name(f"{so.name}.{os.getpid()}.tmp")
-    r = subprocess.run([cc, *flags, "-o", str(tmp), str(SOURCE)], capture_output=True,
-                       text=True)
-    if r.returncode:
-        raise BranchguardError(f"the native backend did not compile with {cc}: "
-                               f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
-    os.replace(tmp, so)  # atomic: a concurrent build leaves one complete file
-
-
-CACHED = ("bg_native-*.so", "bg_native_main-*")  # libraries; qemu runners (crossrun.py)
-BUILDING = ("bg_native-*.so.*.tmp", "bg_native_main-*.tmp")  # half-written builds
-
-
-def cached_libraries(cache: Path | None = None) -> list[Path]:
-    """The native libraries (and cross-built runners) in the cache directory, the most
-    recently used first."""
-    d = cache or _cache_dir()
-    found = []
-    for p in (q for pattern in CACHED for q in d.glob(pattern) if not q.name.endswith(".tmp")):
-        with contextlib.suppress(FileNotFoundError):
-            found.append((p.stat().st_mtime, p))
-    return [p for _, p in sorted(found, reverse=True)]
-
-
-def prune(keep: Path | None = None, cache: Path | None = None,
-          now: float | None = None) -> list[Path]:
-    """Remove stale native libraries and runners (one is built per source version, compiler
-    and flags, so they pile up): those no process loaded for STALE_S, and past the
-    KEEP_NEWEST most recently used, those unused for an hour; plus crashed half-written
-    builds. ``keep``
-    (the library this process uses) always stays. Safe beside other processes: a library
-    already loaded stays mapped after its file is removed (POSIX unlink), every load marks
-    its file as used first, and a process that loses the race builds it again (library()).
-    Returns what was removed."""
-    d = cache or _cache_dir()
-    now = time.time() if now is None else now
-    removed = []
-    others = [p for p in cached_libraries(d) if p != keep]
-    room = KEEP_NEWEST - (keep is not None)  # the one in use counts among the newest
-    for i, p in enumerate(others):
-        try:
-            idle = now - p.stat().st_mtime
-        except FileNotFoundError:
-            continue
-        if idle > STALE_S or (i >= room and idle > 3600):
-            removed.append(p)
-    for p in (q for pattern in BUILDING for q in d.glob(pattern)):
-        try:
-            if now - p.stat().st_mtime > TMP_STALE_S:
-                removed.append(p)
-        except FileNotFoundError:
-            pass
-    for p in removed:
-        with contextlib.suppress(OSError):  # gone already, or not ours to remove
-            p.unlink()
-    return removed
-
-
 def library() -> ctypes.CDLL:
     """The compiled backend, built once per source, compiler and flags (see module doc)."""
     if "lib" in _LIB:
         return _LIB["lib"]
-    cc = os.environ.get("CC", "cc")
-    if not shutil.which(cc):
-        raise BranchguardError(f"the native backend needs a C compiler ({cc!r} not found); "
-                               "install gcc or use the int8 or fast backend")
-    flags = ["-O3", "-std=gnu11", "-fopenmp", "-fPIC", "-shared"]
-    src = SOURCE.read_bytes() + b"".join(SOURCE.with_name(n).read_bytes() for n in INCLUDES)
-    tag = hashlib.sha256(src + " ".join([cc, *flags]).encode()).hexdigest()[:16]
-    so = _cache_dir() / f"bg_native-{tag}.so"
-    if not so.exists():
-        _build(cc, flags, so)
+    cc, flags, so = build.library_file()
     if "OMP_WAIT_POLICY" not in os.environ:
         # libgomp reads this when it loads (with this library, below): a thread that waits at
         # a barrier spins this many rounds, then sleeps. Its default (300,000) spins for
@@ -190,9 +108,9 @@ def library() -> ctypes.CDLL:
     try:
         lib = ctypes.CDLL(str(so))
     except OSError:  # another process pruned it between the check and the load: build again
-        _build(cc, flags, so)
+        build.compile_library(cc, flags, so)
         lib = ctypes.CDLL(str(so))
-    prune(keep=so)
+    build.prune(keep=so)
     for f in ("bg_native_init", "bg_native_supported"):
         getattr(lib, f).restype = ctypes.c_int
         getattr(lib, f).argtypes = [ctypes.c_int]
