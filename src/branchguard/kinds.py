@@ -14,3 +14,13 @@ def conv_kind(in_channels: int, out_channels: int, groups: int, kernel: tuple[in
     if tuple(kernel) == (1, 1):
         return "pointwise"
     return "conv"
+
+
+def layer_work(kind: str, macs: int, out_elements: int) -> int:
+    """The work the latency model charges a layer (planner/profiles.py's rates are per unit
+    of it): multiply-accumulates for convolutions and linear layers, output elements for
+    pooling and residual adds. The one definition: the planner (float modules), the
+    simulated flight's timing and the host calibration (integer plans) all call it."""
+    if kind not in LAYER_KINDS:
+        raise ValueError(f"unknown layer kind {kind!r}")
+    return int(out_elements) if kind in ("pool", "add") else int(macs)

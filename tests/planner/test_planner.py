@@ -96,3 +96,24 @@ def test_paper_configuration_and_goal_search():
     hit, _, p = goal_search([8], 0.5, 2.0, 1.0, dev, link)
     meeting = [r for r in rows if r.fps >= 1.0 and p_detect(r.verify, 8, r.fps, 2.0) >= 0.5]
     assert hit is not None and hit.e2e_ms == min(r.e2e_ms for r in meeting) and p >= 0.5
+
+
+def test_host_calibration_counts_the_work_the_planner_counts():
+    """plan calibrate fits time = overhead + work / rate per kind: its work must be the one
+    the planner and the flight's timing charge (kinds.layer_work), max-pools included (it
+    used to count their input elements, the planner their output elements)."""
+    import numpy as np
+
+    from branchguard.engine import load_model
+    from branchguard.planner.calibrate import _layer_samples
+    from branchguard.planner.work import plans_work
+
+    m = load_model("models/mbv2-8.bgm")
+    kinds = set()
+    for stage in ("trunk", "head", "fallback"):   # residual adds, GAP, Frontnet's max-pool
+        samples = []
+        x = np.zeros((1, *m.plans[stage].in_shape), np.int8)
+        _layer_samples(m.plans[stage].ops, x, 1, samples)
+        assert [(k, w) for k, w, _ in samples] == plans_work(m.plans[stage].ops)
+        kinds |= {k for k, _, _ in samples}
+    assert {"pool", "add", "depthwise", "pointwise", "linear"} <= kinds

@@ -15,15 +15,9 @@ import time
 
 import numpy as np
 
-from branchguard.engine.prepare import (
-    ConvPlan,
-    GapPlan,
-    LinearPlan,
-    MaxPoolPlan,
-    ResidualPlan,
-    StagePlan,
-)
+from branchguard.engine.prepare import ResidualPlan, StagePlan
 from branchguard.kinds import LAYER_KINDS
+from branchguard.planner.work import plan_work
 
 
 def _timed(fn, x, repeat: int) -> float:
@@ -42,17 +36,14 @@ def _layer_samples(plans, x, repeat: int, out: list) -> np.ndarray:
 
     for p in plans:
         f = compile_op(p)
+        w = plan_work(p)      # the planner's work (kinds.layer_work): one definition
         if isinstance(p, ResidualPlan):
+            n = len(out)
             _layer_samples(p.body, x, repeat, out)
-            body_t = sum(t for _, _, t in out[-len(p.body):])
-            out.append(("add", int(x[0].size), max(_timed(f, x, repeat) - body_t, 1e-7)))
-        elif isinstance(p, (ConvPlan, LinearPlan)):
-            kind = p.kind if isinstance(p, ConvPlan) else "linear"
-            out.append((kind, int(np.prod(p.out_shape)) * p.terms, _timed(f, x, repeat)))
-        elif isinstance(p, GapPlan):
-            out.append(("pool", int(np.prod(p.out_shape)), _timed(f, x, repeat)))
-        elif isinstance(p, MaxPoolPlan):
-            out.append(("pool", int(x[0].size), _timed(f, x, repeat)))
+            body_t = sum(t for _, _, t in out[n:])
+            out.append((*w, max(_timed(f, x, repeat) - body_t, 1e-7)))
+        elif w is not None:
+            out.append((*w, _timed(f, x, repeat)))
         x = f(x)
     return x
 

@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 
 from branchguard.detection import DTS, p_detect
 from branchguard.errors import BranchguardError
+from branchguard.kinds import layer_work
 from branchguard.planner.profiles import DeviceProfile, LinkProfile
 
 
@@ -48,14 +49,18 @@ def stage_costs(branches: int, trunk_cut: int, head_cut: int,
     s = summarize(model)
 
     def work(layers):
-        out = []
-        for c in layers:
-            w = c["macs"] if c["kind"] not in ("pool", "add") else math.prod(c["out_shape"])
-            out.append((c["kind"], int(w)))
-        return tuple(out)
+        return tuple((c["kind"], layer_work(c["kind"], c["macs"], math.prod(c["out_shape"])))
+                     for c in layers)
     return StageCosts(branches, trunk_cut, head_cut, work(s["layers"]["trunk"]),
                       work(s["layers"]["branch"]), work(s["layers"]["head"]),
                       s["bytes"]["trunk_output"], s["bytes"]["branch_output"])
+
+
+def e2e_seconds(trunk: float, verify: float, wait: float, end: float) -> float:
+    """The paper's equation, the one place it is written: capture to pose is the trunk, then
+    the longer of the edge's verification and the wait for the fog's reply (TX, fog, RX; or
+    a deadline), then the head (or the fallback)."""
+    return trunk + max(verify, wait) + end
 
 
 def _seconds(layers, device: DeviceProfile) -> float:
@@ -91,7 +96,7 @@ def evaluate(c: StageCosts, verify: int, device: DeviceProfile, link: LinkProfil
     d = 1000 * link.seconds(c.branches * c.branch_bytes, up=False)
     e = 1000 * _seconds(c.head, device)
     f_ms = 0.0 if fog is None else 1000 * c.branches * _seconds(c.branch, fog)
-    e2e = a + max(verify * one, b + f_ms + d) + e
+    e2e = e2e_seconds(a, verify * one, b + f_ms + d, e)
     return Row(c.branches, verify, c.trunk_cut, c.head_cut, a, b, verify * one, d, e, f_ms, e2e,
                1000.0 / e2e)
 

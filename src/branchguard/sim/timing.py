@@ -13,41 +13,19 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from branchguard.engine.prepare import (
-    ConvPlan,
-    FlattenPlan,
-    GapPlan,
-    LinearPlan,
-    MaxPoolPlan,
-    ResidualPlan,
-    prepare,
-)
+from branchguard.engine.prepare import prepare
+from branchguard.planner.costmodel import e2e_seconds
 from branchguard.planner.profiles import DeviceProfile, load_device, load_link
+from branchguard.planner.work import plans_work
 
 TIMINGS = ("model", "host")
 MOCAP_PERIOD_S = 0.01          # a motion-capture stream at 100 Hz, delivered 10 ms later
 
 
 def layer_work(stage) -> list[tuple[str, int]]:
-    """(kind, work) per layer of an engine Stage, as the planner counts it: MACs for
-    convolutions and linear layers, output elements for pooling and residual adds."""
-    out: list[tuple[str, int]] = []
-
-    def visit(plans):
-        for p in plans:
-            if isinstance(p, ConvPlan):
-                out.append((p.kind, math.prod(p.out_shape) * p.terms))
-            elif isinstance(p, LinearPlan):
-                out.append(("linear", math.prod(p.out_shape) * p.terms))
-            elif isinstance(p, ResidualPlan):
-                visit(p.body)
-                out.append(("add", math.prod(p.out_shape)))
-            elif isinstance(p, (MaxPoolPlan, GapPlan)):
-                out.append(("pool", math.prod(p.out_shape)))
-            elif not isinstance(p, FlattenPlan):
-                raise TypeError(f"no cost for {type(p).__name__}")
-    visit(prepare(stage).ops)
-    return out
+    """(kind, work) per layer of an engine Stage, as the planner counts it (kinds.layer_work,
+    planner/work.py)."""
+    return plans_work(prepare(stage).ops)
 
 
 def stage_seconds(stage, device: DeviceProfile) -> float:
@@ -76,7 +54,7 @@ class SplitTiming:
         if not sent:                            # no connection, or waiting after a DECLINE
             return self.trunk + end
         wait = self.tx + self.fog + self.rx if link_ok else deadline_s
-        return self.trunk + max(verify, wait) + end
+        return e2e_seconds(self.trunk, verify, wait, end)
 
     def as_dict(self) -> dict:
         return {k: (round(v * 1000, 3) if isinstance(v, float) else v)

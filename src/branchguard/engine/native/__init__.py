@@ -17,8 +17,8 @@ is split between them (no barriers), a smaller one shares every op (a barrier af
 
 The library is compiled on first use with ``cc`` (or ``$CC``) into a per-user cache
 (``$BRANCHGUARD_CACHE``, else ``~/.cache/branchguard``) under a hash of the source and the
-command, so a changed source or compiler builds anew (build.py, which also prunes it). Needs NumPy and a C
-compiler; no torch, no Numba.
+command, so a changed source or compiler builds anew (build.py, which also prunes it).
+Needs NumPy and a C compiler; no torch, no Numba.
 """
 
 from __future__ import annotations

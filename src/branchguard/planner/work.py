@@ -1,0 +1,46 @@
+"""Layer work of an integer model's prepared plans (engine/prepare.py), by kinds.layer_work:
+the simulated flight's timing (sim/timing.py) and the host calibration (calibrate.py) count
+the same work as the planner does on the float modules (costmodel.py)."""
+
+from __future__ import annotations
+
+import math
+
+from branchguard.engine.prepare import (
+    ConvPlan,
+    FlattenPlan,
+    GapPlan,
+    LinearPlan,
+    MaxPoolPlan,
+    ResidualPlan,
+)
+from branchguard.kinds import layer_work
+
+
+def plan_work(p) -> tuple[str, int] | None:
+    """(kind, work) of one plan that is a layer; None for a flatten (no work). A residual
+    plan's own work is its add (its body's layers are separate plans)."""
+    out = math.prod(p.out_shape)
+    if isinstance(p, ConvPlan):
+        return p.kind, layer_work(p.kind, out * p.terms, out)
+    if isinstance(p, LinearPlan):
+        return "linear", layer_work("linear", out * p.terms, out)
+    if isinstance(p, ResidualPlan):
+        return "add", layer_work("add", 0, out)
+    if isinstance(p, (MaxPoolPlan, GapPlan)):
+        return "pool", layer_work("pool", 0, out)
+    if isinstance(p, FlattenPlan):
+        return None
+    raise TypeError(f"no cost for {type(p).__name__}")
+
+
+def plans_work(plans) -> list[tuple[str, int]]:
+    """(kind, work) of every layer in ``plans``, a residual's body before its add."""
+    out: list[tuple[str, int]] = []
+    for p in plans:
+        if isinstance(p, ResidualPlan):
+            out += plans_work(p.body)
+        w = plan_work(p)
+        if w is not None:
+            out.append(w)
+    return out
