@@ -30,7 +30,7 @@ ALLOWED = {
     "train": {"models", "data", "engine", "errors"},
     "quant": {"models", "engine", "data", "errors"},
     "planner": {"models", "engine", "kinds", "detection", "errors"},
-    "sim": {"runtime", "engine", "protocol", "data", "planner", "errors"},
+    "sim": {"runtime", "engine", "protocol", "data", "planner", "detection", "errors"},
     "fleet": {"runtime", "engine", "errors"},
     "firmware": {"engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "detection", "errors"},

@@ -34,3 +34,15 @@ def cdf(frames, p: float):
 def p_detect(verify: int, branches: int, fps: float, dt: float) -> float:
     """P(a one-branch attack is detected within dt seconds at fps frames/s)."""
     return 1.0 - (1.0 - per_frame(verify, branches)) ** math.floor(fps * dt)
+
+
+def attack_outcome(records, start, end, at, alarm, trusted, within: bool = False):
+    """What a run's records say about an attack from ``start`` to ``end`` (exclusive), on
+    the scale ``at(record)`` gives (frame seq or seconds): (the first record at or after
+    ``start`` that raised the alarm, or None; the first at or after ``end`` that is trusted
+    again, or None). ``within``: only an alarm before ``end`` counts as the detection. The
+    demo, the security timeline and the flight all read their runs this way."""
+    detected = next((r for r in records if at(r) >= start and (not within or at(r) < end)
+                     and alarm(r)), None)
+    restored = next((r for r in records if at(r) >= end and trusted(r)), None)
+    return detected, restored

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from branchguard.detection import DTS, cdf
+from branchguard.detection import DTS, attack_outcome, cdf
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
 from branchguard.runtime.trust import TrustMonitor
 from branchguard.sim.figures import timeline_figure
@@ -172,9 +172,10 @@ def security_timeline(model_path: str, workdir: str, phases: TimelinePhases,
         v = [r["pose"][0] - r["honest"][0] for r in rows if lo <= r["seq"] < hi and
              r["pose"] is not None and r["source"] == "fog"]
         return float(np.mean(v)) if v else None
-    det = next((r for r in rows if r["seq"] >= verify_from and r["match"] is False), None)
+    det, restored = attack_outcome(rows, verify_from, end, at=lambda r: r["seq"],
+                                   alarm=lambda r: r["match"] is False,
+                                   trusted=lambda r: r["state"] == "TRUSTED")
     t_verify = next(r["t"] for r in rows if r["seq"] == verify_from)
-    restored = next((r for r in rows if r["seq"] >= end and r["state"] == "TRUSTED"), None)
     t_end = next((r["t"] for r in rows if r["seq"] == end), None)
     fog_during_verified = sum(r["source"] == "fog" and verify_from <= r["seq"] < end
                               for r in rows)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from branchguard.detection import attack_outcome
 from branchguard.sim.figures import timeline_figure
 
 
@@ -38,11 +39,11 @@ def summarize(records: list[dict], cfg: DemoConfig, wall_s: float) -> dict:
     in_attack = [cfg.attack_from <= r["seq"] < cfg.attack_to for r in records]
     e2e = np.array([r["ms"]["e2e"] for r in records]) if records else np.zeros(1)
     mismatch = [r["match"] is False for r in records]
-    detected = next((r for r, a, m in zip(records, in_attack, mismatch, strict=True) if a and m),
-                    None)
+    detected, restored = attack_outcome(records, cfg.attack_from, cfg.attack_to,
+                                        at=lambda r: r["seq"],
+                                        alarm=lambda r: r["match"] is False,
+                                        trusted=lambda r: r["state"] == "TRUSTED", within=True)
     start = next((r for r, a in zip(records, in_attack, strict=True) if a), None)
-    restored = next((r for r in records if r["seq"] >= cfg.attack_to and r["state"] == "TRUSTED"),
-                    None)
 
     def mae(source: str) -> float | None:
         err = [np.abs(np.subtract(r["pose"], r["truth"])) for r in records

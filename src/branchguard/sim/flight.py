@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from branchguard.detection import attack_outcome
 from branchguard.errors import BranchguardError
 from branchguard.sim import followme, path
 from branchguard.sim.crazyflie import PHYSICS_HZ, Quadrotor, VelocityController
@@ -448,12 +449,12 @@ def summarize(cfg: FlightConfig, rows: list[dict], frames: list[dict], wall: flo
         out["fog_share"] = round(sources.get("fog", 0) / max(len(frames), 1), 4)
     if cfg.split.attack:
         a, b = cfg.attack_from_s, cfg.attack_to_s
-        detected = next((fr["t_deliver"] for fr in frames
-                         if fr["t_capture"] >= a - 1e-9 and fr["trust"] == "ALARM"
-                         and fr["t_deliver"] is not None), None)
-        restored = next((fr["t_deliver"] for fr in frames
-                         if fr["t_capture"] >= b and fr["trust"] == "TRUSTED"
-                         and fr["t_deliver"] is not None), None)
+        delivered = [fr for fr in frames if fr["t_deliver"] is not None]
+        det, back = attack_outcome(delivered, a - 1e-9, b, at=lambda fr: fr["t_capture"],
+                                   alarm=lambda fr: fr["trust"] == "ALARM",
+                                   trusted=lambda fr: fr["trust"] == "TRUSTED")
+        detected = det["t_deliver"] if det else None
+        restored = back["t_deliver"] if back else None
         inside = (t >= a) & (t < b)
         hover_after = [r["hover"] for r in rows if r["t"] >= a and not r["crashed"]]
         before = t < a
