@@ -140,3 +140,14 @@ def test_attacks_import_nothing_from_the_simulator():
             if isinstance(node, ast.ImportFrom) and node.module:
                 assert not node.module.startswith("branchguard.sim"), \
                     f"{path.name} imports {node.module}"
+
+
+def test_cli_modules_share_only_public_helpers():
+    """One module per command group; what several use is public in cli/common.py or
+    cli/options.py, so no cli module imports another's private name."""
+    for path in (SRC / "cli").glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
+                    "branchguard.cli."):
+                private = [a.name for a in node.names if a.name.startswith("_")]
+                assert not private, f"{path.name} imports {private} from {node.module}"

@@ -8,6 +8,7 @@ import numpy as np
 import typer
 from rich.console import Console
 
+from branchguard.cli.common import parse_seeds
 from branchguard.errors import BranchguardError
 
 app = typer.Typer(no_args_is_help=True)
@@ -72,33 +73,6 @@ def info(path: str = typer.Argument(..., help="Dataset file.")) -> None:
     for key in ("generator", "seed", "seeds", "predictor"):
         if key in ds.meta:
             console.print(f"  {key}: {ds.meta[key]}")
-
-
-RESERVED_SEEDS = range(10)  # the control experiment's flights (docs/flight.md): never data
-
-
-def parse_seeds(spec: str, allow_low: bool = False) -> list[int]:
-    """'40', '40,41,45' or '40-49' -> seeds; one line naming the problem otherwise. Seeds
-    0-9 (the control experiment's flights) only with ``allow_low``."""
-    seeds: list[int] = []
-    try:
-        for part in spec.split(","):
-            lo, sep, hi = part.strip().partition("-")
-            a = int(lo)
-            b = int(hi) if sep else a
-            if b < a or a < 0:
-                raise ValueError
-            seeds += range(a, b + 1)
-    except ValueError:
-        raise BranchguardError(f"--seeds {spec!r}: write a seed, a list (40,41) or a range "
-                               f"(40-49)") from None
-    if len(seeds) != len(set(seeds)):
-        raise BranchguardError(f"--seeds {spec!r}: a seed appears twice")
-    taken = [] if allow_low else [s for s in seeds if s in RESERVED_SEEDS]
-    if taken:
-        raise BranchguardError(f"--seeds {spec!r}: seeds 0-9 are the control experiment's "
-                               f"flights ({taken[0]} is one); data flights use 10 and above")
-    return seeds
 
 
 @app.command()

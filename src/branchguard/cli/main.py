@@ -13,6 +13,7 @@ from branchguard.cli import attack as attack_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
 from branchguard.cli import engine as engine_cli
+from branchguard.cli import experiment as experiment_cli
 from branchguard.cli import export as export_cli
 from branchguard.cli import fly as fly_cli
 from branchguard.cli import models as models_cli
@@ -37,10 +38,8 @@ app.command("evaluate")(train_cli.evaluate_command)
 app.command("demo")(demo_cli.demo_command)
 app.command("fly")(fly_cli.fly_command)
 app.add_typer(attack_cli.attack_app, name="attack", help="Attack tools: a MITM proxy.")
-app.add_typer(attack_cli.experiment_app, name="experiment",
+app.add_typer(experiment_cli.experiment_app, name="experiment",
              help="Security and flight experiments.")
-attack_cli.experiment_app.command("control")(fly_cli.control_command)
-attack_cli.experiment_app.command("flight-attack")(fly_cli.flight_attack_command)
 app.add_typer(plan_cli.app, name="plan", help="Plan the split: latency model, cut points, N, K.")
 app.add_typer(runtime_cli.fog_app, name="fog", help="Run the fog server; watch one (top).")
 runtime_cli.fog_app.command("top")(top_cli.top_command)
@@ -49,7 +48,6 @@ app.command("quantize")(quantize_cli.quantize_command)
 app.add_typer(export_cli.app, name="export", help="Export a model for the drone (C99).")
 app.add_typer(engine_cli.app, name="engine",
               help="The CPU paths and backends this machine runs, and the default's choice.")
-models_cli.app.command("inspect")(quantize_cli.inspect_command)
 
 # soft_wrap: an error is one line whatever the terminal (or pipe) width
 err_console = Console(stderr=True, soft_wrap=True)

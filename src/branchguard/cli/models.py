@@ -1,8 +1,10 @@
-"""`branchguard models ...`: cost summaries of the float models."""
+"""`branchguard models ...`: cost summaries of the float models; `models inspect`, the
+layers of an integer model file."""
 
 from __future__ import annotations
 
 import json
+import os
 
 import typer
 from rich.console import Console
@@ -72,3 +74,27 @@ def summary(
     console.print(table)
     console.print(f"input: {s['bytes']['input']:,} B (1x96x160 uint8)" if arch == "mbv2"
                   else f"input: {s['bytes']['input']:,} B")
+
+
+@app.command("inspect")
+def inspect_command(path: str = typer.Argument(..., help="A .bgm model file.")) -> None:
+    """Layers, dtypes, sizes and fingerprint of an integer model file."""
+    from branchguard.engine import load_model
+    from branchguard.engine.ops import Conv, Linear, Residual, walk
+
+    qm = load_model(path)
+    console.print(f"[bold]{path}[/]  fingerprint {qm.fingerprint}")
+    console.print(f"config: {qm.config}")
+    table = Table()
+    for col in ("stage", "layers", "weights (int8)", "input", "output"):
+        table.add_column(col)
+    stages = [("trunk", qm.trunk)] + [(f"branch {i}", b) for i, b in enumerate(qm.branches)] + \
+        [("head", qm.head)] + ([("fallback", qm.fallback)] if qm.fallback else [])
+    for name, st in stages:
+        ops = walk(st.ops)
+        weights = sum(op.weight.size for op in ops if isinstance(op, (Conv, Linear)))
+        kinds = sum(1 for op in ops if not isinstance(op, Residual))
+        table.add_row(name, str(kinds), f"{weights:,}", "x".join(map(str, st.in_shape)),
+                      "x".join(map(str, st.out_shape)) + f" {st.out_dtype}")
+    console.print(table)
+    console.print(f"file size {os.path.getsize(path):,} bytes")

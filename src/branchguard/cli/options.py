@@ -9,3 +9,9 @@ HEAD_CUT = typer.Option(8, help="mbv2: head cut ID 1..8, after the trunk cut.")
 BRANCH_WIDTH = typer.Option("budget", help="mbv2: budget (~1/N of the MACs each) or split "
                                            "(C/N).")
 FRONTNET_CONFIG = typer.Option("160x32", help="frontnet: 160x32, 160x16 or 80x32.")
+
+PREDICTOR_HELP = "mocap (ground truth + noise), frontnet (onboard), mbv2 (the split system)."
+PATH_HELP = ("The subject's path: follow (of increasing difficulty), follow-mirror (left and "
+             "right swapped), stand, or a .toml / .json path file (docs/flight.md).")
+FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's velocity) or "
+                    "target (the target's own, with the turn of the 1.5 m arm; docs/flight.md).")

@@ -9,20 +9,11 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from branchguard.cli.common import parse_ints
 from branchguard.errors import BranchguardError
 
 app = typer.Typer(invoke_without_command=True)
 console = Console()
-
-
-def _ints(text: str, name: str) -> list[int]:
-    try:
-        vals = [int(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise BranchguardError(f"{name} must be comma-separated integers, got {text!r}") from None
-    if not vals or any(v < 1 for v in vals):
-        raise BranchguardError(f"{name} must list positive integers, got {text!r}")
-    return vals
 
 
 def _row_table(rows, title: str) -> Table:
@@ -69,7 +60,7 @@ def plan(
 
     if arch != "mbv2":
         raise BranchguardError(f"--arch {arch!r}: only mbv2 has a split to plan")
-    ns = _ints(branches, "--branches")
+    ns = parse_ints(branches, "--branches")
     dev = load_device(device, device_file)
     lnk = load_link(link, link_file)
     fog = load_device(fog_device, fog_device_file) if (fog_device or fog_device_file) else None

@@ -6,7 +6,6 @@ import os
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from branchguard.errors import BranchguardError
 
@@ -47,26 +46,3 @@ def quantize_command(
                                     "calib_frames": len(images)})
     fp = save_model(qm, out)
     console.print(f"wrote {out} ({os.path.getsize(out):,} bytes), fingerprint {fp}")
-
-
-def inspect_command(path: str = typer.Argument(..., help="A .bgm model file.")) -> None:
-    """Layers, dtypes, sizes and fingerprint of an integer model file."""
-    from branchguard.engine import load_model
-    from branchguard.engine.ops import Conv, Linear, Residual, walk
-
-    qm = load_model(path)
-    console.print(f"[bold]{path}[/]  fingerprint {qm.fingerprint}")
-    console.print(f"config: {qm.config}")
-    table = Table()
-    for col in ("stage", "layers", "weights (int8)", "input", "output"):
-        table.add_column(col)
-    stages = [("trunk", qm.trunk)] + [(f"branch {i}", b) for i, b in enumerate(qm.branches)] + \
-        [("head", qm.head)] + ([("fallback", qm.fallback)] if qm.fallback else [])
-    for name, st in stages:
-        ops = walk(st.ops)
-        weights = sum(op.weight.size for op in ops if isinstance(op, (Conv, Linear)))
-        kinds = sum(1 for op in ops if not isinstance(op, Residual))
-        table.add_row(name, str(kinds), f"{weights:,}", "x".join(map(str, st.in_shape)),
-                      "x".join(map(str, st.out_shape)) + f" {st.out_dtype}")
-    console.print(table)
-    console.print(f"file size {os.path.getsize(path):,} bytes")

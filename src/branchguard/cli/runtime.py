@@ -7,12 +7,20 @@ import logging
 import math
 import os
 import signal
-import socket
 import sys
 import time
 
 import typer
 
+from branchguard.cli.common import (
+    check_folder,
+    check_payload,
+    check_threads,
+    event_writer,
+    on_ready,
+    parse_hostport,
+    resolve_host,
+)
 from branchguard.errors import BranchguardError
 
 BACKEND_HELP = ("Engine backend: native (fastest on a CPU; compiled with the system C "
@@ -21,66 +29,6 @@ BACKEND_HELP = ("Engine backend: native (fastest on a CPU; compiled with the sys
 
 fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
-
-
-def _check_threads(threads: int) -> None:
-    if threads < 1:
-        raise BranchguardError(f"--threads must be at least 1, got {threads}")
-
-
-def _parse_hostport(value: str, option: str = "--fog", any_port: bool = False) -> tuple[str,
-                                                                                      int]:
-    host, _, port = value.rpartition(":")
-    host = host.strip("[]")  # [::1]:5005
-    lowest = 0 if any_port else 1
-    if not host or not port.isdigit() or not lowest <= int(port) < 65536:
-        raise BranchguardError(f"{option} {value!r}: expected HOST:PORT, e.g. 127.0.0.1:5005")
-    return host, int(port)
-
-
-def _resolve(host: str, port: int, option: str) -> None:
-    """Fail now, not after warm-up, on an address that cannot be resolved."""
-    try:
-        socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
-    except (socket.gaierror, UnicodeError) as exc:
-        raise BranchguardError(f"{option}: cannot resolve host {host!r} ({exc})") from None
-
-
-def _check_folder(path: str | None, option: str) -> None:
-    if path:
-        folder = os.path.dirname(os.path.abspath(path))
-        if not os.path.isdir(folder):
-            raise BranchguardError(f"{option} {path}: folder {folder} does not exist")
-        if not os.access(folder, os.W_OK):
-            raise BranchguardError(f"{option} {path}: folder {folder} is not writable")
-
-
-def write_port_file(port_file: str, port: int) -> None:
-    """Write the bound port atomically (readers never see a half-written file)."""
-    tmp = port_file + ".partial"
-    with open(tmp, "w") as f:
-        f.write(str(port))
-    os.replace(tmp, port_file)
-
-
-def event_writer(path: str | None):
-    """``--events``: a callable appending each event as one JSON line (flushed), or None."""
-    if not path:
-        return None
-    f = open(path, "a", buffering=1)  # noqa: SIM115 - open for the process's lifetime
-    return lambda event: f.write(json.dumps(event) + "\n")
-
-
-def on_ready(port_file: str | None):
-    def ready(bound: int) -> None:
-        if port_file:
-            write_port_file(port_file, bound)
-    return ready
-
-
-def _check_payload(max_payload: int) -> None:
-    if not 1024 <= max_payload <= 2**32 - 1:
-        raise BranchguardError(f"--max-payload must be 1024..4294967295 bytes, got {max_payload}")
 
 
 def _fog_hook(qm, malicious, from_frame, to_frame, set_, switch=False):
@@ -154,8 +102,8 @@ def fog_serve(
 
     _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, backend,
                        max_payload, threads, transport, pool, replicas, metrics_port)
-    _check_folder(port_file, "--port-file")
-    _check_folder(events, "--events")
+    check_folder(port_file, "--port-file")
+    check_folder(events, "--events")
     qm = load_model(model)
     qm.check_split()
     key = load_key(key_file) if key_file else None
@@ -200,8 +148,8 @@ def _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, bac
     if backend is not None and backend not in BACKENDS:
         raise BranchguardError(f"unknown backend {backend!r}: choose one of "
                                f"{', '.join(BACKENDS)}")
-    _check_payload(max_payload)
-    _check_threads(threads)
+    check_payload(max_payload)
+    check_threads(threads)
     if transport not in ("tcp", "cpx"):
         raise BranchguardError(f"--transport must be tcp or cpx, got {transport!r}")
     if pool not in ("local", "ray"):
@@ -336,10 +284,10 @@ def edge_run(
         raise BranchguardError(f"--seed must be 0 or more, got {seed}")
     if not (math.isfinite(fps) and fps >= 0):
         raise BranchguardError(f"--fps must be 0 or a positive number, got {fps}")
-    _check_payload(max_payload)
-    _check_threads(threads)
-    host, port = _parse_hostport(fog)
-    _resolve(host, port, f"--fog {fog}")
+    check_payload(max_payload)
+    check_threads(threads)
+    host, port = parse_hostport(fog)
+    resolve_host(host, port, f"--fog {fog}")
     dataset = None if source == "synth" else open_dataset(source)
     if loop and dataset is None:
         raise BranchguardError("--loop replays a dataset file; --source synth is endless")

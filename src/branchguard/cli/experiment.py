@@ -1,0 +1,230 @@
+"""`branchguard experiment ...`: the security experiments (detection, security-timeline,
+attacks; docs/security.md) and the flight experiments (control, flight-attack;
+docs/flight.md). The experiments themselves live in branchguard/experiments/."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import typer
+
+from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
+from branchguard.cli.options import FEEDFORWARD_HELP, PATH_HELP
+from branchguard.errors import BranchguardError
+
+experiment_app = typer.Typer(no_args_is_help=True)
+
+
+def _workdir(out: str | None, default: str) -> str:
+    import time
+
+    path = out or time.strftime(f"runs/{default}-%Y%m%d-%H%M%S")
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+@experiment_app.command("detection")
+def detection(
+    branches: str = typer.Option("2,4,8", help="Branch counts N (random-weight models)."),
+    verify: str = typer.Option("1", help="Verified branches K per frame."),
+    trials: int = typer.Option(200, help="Independent attack trials per configuration."),
+    out: str | None = typer.Option(None, help="Output folder."),
+    json_out: str | None = typer.Option(None, "--json", help="Results JSON (default OUT/)."),
+    plot: str | None = typer.Option(None, help="Figure (default OUT/detection.png)."),
+) -> None:
+    """Measured frames/seconds to detect a one-branch attack vs 1 - (1 - K/N)^n (KS test)."""
+    import json
+
+    from rich.progress import Progress
+
+    from branchguard.experiments.attacks import (
+        detection_figure,
+        detection_trials,
+        random_model_file,
+    )
+
+    ns, ks = parse_ints(branches, "--branches"), parse_ints(verify, "--verify")
+    if trials < 2:
+        raise BranchguardError("--trials must be at least 2")
+    work = _workdir(out, "detection")
+    results = []
+    configs = [(n, k) for n in ns for k in ks if k <= n]
+    with Progress() as bar:
+        task = bar.add_task("attack trials", total=trials * len(configs))
+        for n, k in configs:
+            model = random_model_file(n, work)
+            r = detection_trials(model, k, trials, work, lambda: bar.advance(task))
+            results.append(r)
+            bar.console.print(f"N={n} K={k}: mean {r['mean_frames']:.2f} frames (theory "
+                              f"{r['theory_mean_frames']:.2f}), {r['fps']:.1f} fps, P(2 s) "
+                              f"{r['p_within']['2.0']:.3f} (theory {r['theory_within']['2.0']:.3f})"
+                              f", KS p = {r['ks_pvalue']:.3f}")
+    json_out = json_out or os.path.join(work, "detection.json")
+    with open(json_out, "w") as f:
+        json.dump({"results": results}, f, indent=2)
+    detection_figure(results, plot or os.path.join(work, "detection.png"))
+    print(f"wrote {json_out} and {plot or os.path.join(work, 'detection.png')}")
+
+
+@experiment_app.command("security-timeline")
+def security_timeline_command(
+    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file."),
+    target_x: float = typer.Option(1.0, help="x the attacker wants the head to output [m]."),
+    out: str | None = typer.Option(None, help="Output folder."),
+) -> None:
+    """Normal flight, targeted attack unverified, the same attack verified, attack over."""
+    import json
+
+    from branchguard.experiments.attacks import (
+        TimelinePhases,
+        security_timeline,
+        security_timeline_figure,
+    )
+
+    work = _workdir(out, "timeline")
+    r = security_timeline(model, work, TimelinePhases(), target_x)
+    with open(os.path.join(work, "timeline.json"), "w") as f:
+        json.dump(r, f, indent=2)
+    security_timeline_figure(r, os.path.join(work, "timeline.png"))
+    shift = r["x_shift_unverified_m"]
+    print(f"unverified attack moved x by {shift:+.2f} m on average" if shift is not None else
+          "no fog output during the unverified attack")
+    print(f"verified: detected at frame {r['detected_frame']} "
+          f"({r['detection_delay_s']:.2f} s after verification came on); fog output during the "
+          f"verified attack: {r['fog_frames_while_verified_attack']} frames; trust restored "
+          f"at frame {r['trust_restored_frame']} ({r['recovery_s']:.2f} s after the attack)")
+    print(f"wrote {work}/timeline.json and {work}/timeline.png")
+
+
+@experiment_app.command("attacks")
+def attacks_command(
+    model: str | None = typer.Option(None, help="Model file (default: random N=8)."),
+    frames: int = typer.Option(200, help="Frames per attack mode."),
+    out: str | None = typer.Option(None, help="Output folder."),
+) -> None:
+    """Every attack mode via the MITM proxy (plain and authenticated) and from a malicious fog."""
+    import json
+
+    from rich.progress import Progress
+
+    from branchguard.attacks.transforms import MODES
+    from branchguard.experiments.attacks import attack_matrix, random_model_file
+    from branchguard.protocol.crypto import write_key
+
+    work = _workdir(out, "attacks")
+    model = model or random_model_file(8, work)
+    key = os.path.join(work, "psk.key")
+    if not os.path.exists(key):
+        write_key(key)
+    runs = [("proxy", None), ("proxy", key), ("fog", None)]
+    fog_modes = [m for m in MODES if m != "reorder"]
+    rows = []
+    with Progress() as bar:
+        task = bar.add_task("attack frames", total=frames * (2 * len(MODES) + len(fog_modes)))
+        for where, k in runs:
+            rows += attack_matrix(model, work, frames, k, list(MODES) if where == "proxy"
+                                  else fog_modes, where, lambda: bar.advance(task))
+    with open(os.path.join(work, "attacks.json"), "w") as f:
+        json.dump(rows, f, indent=2)
+    print(f"{'where':<6} {'auth':<5} {'mode':<11} {'touched':>7} {'detected':>8} {'rejected':>8} "
+          f"{'link lost':>9} {'fog out':>7} {'first':>6} {'delay s':>8}")
+    for r in rows:
+        d = "-" if r["first_reaction_s"] is None else f"{r['first_reaction_s']:.3f}"
+        print(f"{r['where']:<6} {str(r['auth']):<5} {r['mode']:<11} {r['touched']:>7} "
+              f"{r['detected']:>8} "
+              f"{r['rejected']:>8} {r['link_lost']:>9} {r['fog_output']:>7} "
+              f"{r['first_reaction_frame'] or '-':>6} {d:>8}")
+    print(f"wrote {work}/attacks.json")
+
+def _predictors(value: str) -> list[str]:
+    from branchguard.sim.predictors import PREDICTORS
+
+    names = [v.strip() for v in value.split(",") if v.strip()]
+    bad = [n for n in names if n not in PREDICTORS]
+    if not names or bad:
+        raise BranchguardError(f"--predictors: choose from {', '.join(PREDICTORS)} "
+                               f"(comma-separated), got {value!r}")
+    return names
+
+
+@experiment_app.command("control")
+def control_command(
+    flights: int = typer.Option(3, help="Flights per predictor (seeds 0..F-1)."),
+    duration: float | None = typer.Option(None, help="Simulated seconds per flight (default: "
+                                                     "the whole path)."),
+    predictors: str = typer.Option("mocap,frontnet,mbv2", help="Comma-separated predictors."),
+    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
+    verify: int = typer.Option(1, help="mbv2: branches verified per frame."),
+    timing: str = typer.Option("model", help="model or host."),
+    json_out: str = typer.Option("runs/control.json", "--json", help="Results (JSON); a "
+                                                                     "markdown table beside it."),
+    plot: str = typer.Option("runs/control.png", help="Bar chart of e_xy and e_theta."),
+    out: str | None = typer.Option(None, help="Folder for the flights (default: beside "
+                                              "--json)."),
+    feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
+    path: str = typer.Option("follow", help=PATH_HELP),
+    seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
+                                                "0..F-1)."),
+) -> None:
+    """The paper's control table: F flights per predictor on the same path."""
+    from branchguard.experiments.flight import control_experiment
+
+    names = _predictors(predictors)
+    if flights < 1:
+        raise BranchguardError(f"--flights must be at least 1, got {flights}")
+
+    check_folder(json_out, "--json")
+    check_folder(plot, "--plot")
+    work = out or os.path.splitext(json_out)[0] + "-flights"
+    from branchguard.sim.followme import FEEDFORWARDS
+
+    if feedforward not in FEEDFORWARDS:
+        raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
+                               f"{feedforward!r}")
+    from branchguard.sim import path as paths
+
+    paths.route(path)  # a bad path or path file: one line, before any flight
+    chosen = parse_seeds(seeds, allow_low=True) if seeds else None
+    result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
+                                plot, feedforward, path, chosen)
+    for r in result["results"]:
+        typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
+                   f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
+                   f"({len(r['flights'])} flights, {r['crashes']} crashed)")
+        for f in r["flights"]:
+            warn_fog_share(f.get("fog_share"), f"{r['predictor']} seed {f['seed']}")
+    typer.echo(f"wrote {json_out}, {os.path.splitext(json_out)[0]}.md and {plot}")
+
+
+@experiment_app.command("flight-attack")
+def flight_attack_command(
+    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
+    seed: int = typer.Option(0, help="Flight seed."),
+    duration: float = typer.Option(60.0, help="Simulated seconds of each flight."),
+    attack_from: float = typer.Option(20.0, help="Attack start (simulated s)."),
+    attack_to: float = typer.Option(40.0, help="Attack end (simulated s)."),
+    target_x: float = typer.Option(1.0, help="The targeted attack's fake distance x (m)."),
+    attack_via: str = typer.Option("fog", help="fog (compromised) or proxy (man in the "
+                                               "middle)."),
+    path: str = typer.Option("stand", help=PATH_HELP),
+    timing: str = typer.Option("model", help="model or host."),
+    out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
+                                              "<timestamp>)."),
+) -> None:
+    """The targeted attack in flight, verification off (K=0) and on (K=1, hover on alarm)."""
+    from branchguard.experiments.flight import flight_attack_experiment
+
+    if not 0 <= attack_from < attack_to <= duration:
+        raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
+    out = out or time.strftime("runs/flight-attack-%Y%m%d-%H%M%S")
+    result = flight_attack_experiment(model, seed, duration, attack_from, attack_to, target_x,
+                                      attack_via, timing, out, path)
+    for s in result["flights"]:
+        a = s["attack"]
+        det = "-" if a["detected_s"] is None else f"{a['detection_delay_s']:.2f} s"
+        typer.echo(f"K={s['verify']}: e_xy {s['e_xy']:.3f} m; during the attack max "
+                   f"{a['max_e_xy_during_attack']} m, mean {a['mean_e_xy_during_attack']} m; "
+                   f"detected after {det}; hovered {a['hover_s']:.1f} s; trust restored at "
+                   f"{a['trust_restored_s']}")
+    typer.echo(f"wrote {out}/flight-attack.json and {out}/flight-attack.png")
