@@ -151,3 +151,34 @@ def test_cli_modules_share_only_public_helpers():
                     "branchguard.cli."):
                 private = [a.name for a in node.names if a.name.startswith("_")]
                 assert not private, f"{path.name} imports {private} from {node.module}"
+
+
+def test_no_cycle_between_the_modules_of_a_package():
+    """Inside a package too, imports (at the top or in functions) point one way: e.g. the
+    models' config knows no model class (models.build_model builds from it)."""
+    for pkg in ("models", "runtime", "engine", "protocol", "sim", "planner", "attacks"):
+        graph: dict[str, set[str]] = {}
+        for path in (SRC / pkg).rglob("*.py"):
+            mod = ".".join(path.relative_to(SRC).with_suffix("").parts).removesuffix(".__init__")
+            tree = ast.parse(path.read_text())
+            typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                           and getattr(node.test, "id", "") == "TYPE_CHECKING"
+                           for n in ast.walk(node)}   # annotations only: not an import
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom) and node.module and node.level == 0 \
+                        and id(node) not in typing_only:
+                    name = node.module.removeprefix("branchguard.")
+                    if name.startswith(pkg + ".") and name != mod:
+                        graph.setdefault(mod, set()).add(name)
+
+        for mod in graph:
+            assert mod not in _reach(graph, mod, set()), \
+                f"{mod} imports itself through {pkg}'s modules"
+
+
+def _reach(graph: dict[str, set[str]], start: str, seen: set[str]) -> set[str]:
+    for t in graph.get(start, set()):
+        if t not in seen:
+            seen.add(t)
+            _reach(graph, t, seen)
+    return seen

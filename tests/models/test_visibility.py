@@ -48,7 +48,9 @@ def test_config_adds_the_key_only_for_five_outputs():
     assert "visibility" not in four  # old checkpoints and fingerprints keep their bytes
     five = ModelConfig("frontnet", visibility=True)
     assert five.outputs == 5 and ModelConfig.from_dict(five.as_dict()) == five
-    assert five.build()(torch.zeros(1, 1, 96, 160)).shape == (1, 5)
+    from branchguard.models import build_model
+
+    assert build_model(five)(torch.zeros(1, 1, 96, 160)).shape == (1, 5)
     with pytest.raises(BranchguardError, match="visibility must be true or false"):
         ModelConfig.from_dict({"arch": "frontnet", "visibility": "yes"})
 

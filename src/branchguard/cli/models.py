@@ -19,9 +19,9 @@ console = Console()
 def build_float_model(arch: str, branches: int, trunk_cut: int, head_cut: int,
                       branch_width: str, config: str):
     """Construct a float model from CLI options (torch is imported only here)."""
-    from branchguard.models.config import ModelConfig
+    from branchguard.models import ModelConfig, build_model
 
-    return ModelConfig(arch, branches, trunk_cut, head_cut, branch_width, config).build()
+    return build_model(ModelConfig(arch, branches, trunk_cut, head_cut, branch_width, config))
 
 
 def _mmac(n: int) -> str:

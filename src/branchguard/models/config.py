@@ -67,13 +67,3 @@ class ModelConfig:
         if unknown:
             raise BranchguardError(f"unknown model config keys {sorted(unknown)}")
         return cls("mbv2", **d, visibility=visibility)
-
-    def build(self):
-        """The float model (imports torch)."""
-        from branchguard.models.frontnet import Frontnet
-        from branchguard.models.mobilenetv2 import MultiBranchMobileNetV2
-
-        if self.arch == "mbv2":
-            return MultiBranchMobileNetV2(self.branches, self.trunk_cut, self.head_cut,
-                                          self.branch_width, visibility=self.visibility)
-        return Frontnet(self.frontnet, visibility=self.visibility)

@@ -54,7 +54,9 @@ class TrainConfig:
 
 def build_model(model_config: dict) -> nn.Module:
     """A float model from the ``config`` dict every branchguard model carries."""
-    return ModelConfig.from_dict(model_config).build()
+    from branchguard.models import build_model as build
+
+    return build(ModelConfig.from_dict(model_config))
 
 
 def model_config_of(cfg: TrainConfig) -> dict:
