@@ -201,6 +201,32 @@ def _stage_c(st: _Stage, inp: int, out: int) -> str:
             f"{ti.offset}, {to.offset}, {ti.size}, {to.size}}};\n")
 
 
+def export_stage_c(plan, out_dir: str) -> None:
+    """One prepared stage (engine/prepare.py) as C in ``out_dir``: bg_stage_data.c with
+    ``int bg_stage_run(const int8_t *x, void *y)`` (0, or why the stage did not run) over its
+    own arena, beside the kernels and the interpreter. The per-op tests run the golden
+    vectors (tests/engine/golden) through it as through every backend."""
+    st = _Stage("one")
+    out = _emit(st, plan.ops, st.tensor(plan.in_shape))
+    arena = _plan_memory(st, out)
+    os.makedirs(out_dir, exist_ok=True)
+    for f in ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c"):
+        shutil.copyfile(os.path.join(C_DIR, f), os.path.join(out_dir, f))
+    with open(os.path.join(out_dir, "bg_stage_data.c"), "w") as f:
+        f.write('#include "bg_model.h"\n\n#include <string.h>\n\n' + "".join(st.code)
+                + _stage_c(st, 0, out) + f"""
+static int8_t bg_arena[{max(arena, ALIGN)}] __attribute__((aligned({ALIGN})));
+
+int bg_stage_run(const int8_t *x, void *y) {{
+    if (bg_check_stage(&bg_one)) return -1;
+    memcpy(bg_arena + bg_one.in, x, bg_one.in_bytes);
+    int r = bg_run_stage(&bg_one, bg_arena);
+    memcpy(y, bg_arena + bg_one.out, bg_one.out_bytes);
+    return r;
+}}
+""")
+
+
 def _where(nbytes: int) -> str:
     return next(name for name, cap in GAP8 if nbytes <= cap) if nbytes <= GAP8[-1][1] \
         else "does not fit"
