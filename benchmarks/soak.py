@@ -126,9 +126,13 @@ def main() -> None:
     t0 = time.time()
     edges.start()
     samples, restarted, next_sample = [], None, 0
+    from tqdm import tqdm
+
+    bar = tqdm(total=args.frames, unit="frame", desc="soak", mininterval=5, file=sys.stderr)
     try:
         while edges.is_alive():
             done = sum(progress[:])
+            bar.update(done - bar.n)
             if done >= next_sample:
                 try:
                     f_rss, f_fd = _proc_stats(fog.proc.pid)
@@ -147,6 +151,8 @@ def main() -> None:
                 restarted = done
             time.sleep(0.05)
         edges.join()
+        bar.update(sum(progress[:]) - bar.n)
+        bar.close()
         results = parent.recv() if parent.poll(5) else None
     finally:
         fog.stop()
