@@ -1,5 +1,7 @@
 """Shared fixtures: a quantized random-weight split model with a fallback, as object and file;
-a tiny random training file."""
+a tiny random training file. Every test runs with one BLAS/OpenMP thread unless it asks for
+more: pytest-xdist runs two workers, and pools of spinning threads on a busy machine slowed
+one fixture's calibration from 3 s to 200 s (CI, 2026-12-17)."""
 
 import os
 
@@ -9,7 +11,17 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import torch  # noqa: E402
 
+from threadpoolctl import threadpool_limits  # noqa: E402
+
 from branchguard.engine import save_model  # noqa: E402
+
+torch.set_num_threads(1)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _one_thread_per_worker():
+    with threadpool_limits(1):
+        yield
 
 
 @pytest.fixture(scope="session")

@@ -29,6 +29,10 @@ from branchguard.errors import BranchguardError
 
 PREDICTORS = ("mocap", "frontnet", "mbv2")
 MOCAP_NOISE = (0.01, 0.01, 0.01, 0.02)     # sd of x, y, z (m) and phi (rad)
+# With model timing a slow or busy host must not change the flight: the edge waits this long
+# (wall clock) for a reply and the fog's budget is the same, so only a lost link or an attack
+# makes a frame late. A delay attack acts in wall clock, so it keeps --deadline-ms.
+HOST_WAIT_MS = 2000.0
 
 
 @dataclass
@@ -60,6 +64,12 @@ class Mocap:
     def predict(self, image, truth, t) -> Prediction:
         pose = np.asarray(truth, dtype=np.float64) + self.rng.normal(0.0, MOCAP_NOISE)
         return Prediction(pose, "mocap", "", self.period)
+
+    def _host_wait_ms(self) -> float:
+        """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
+        if self.timing == "host" or self.opts.attack == "delay":
+            return self.opts.deadline_ms
+        return max(self.opts.deadline_ms, HOST_WAIT_MS)
 
     def set_attack(self, on: bool) -> None:
         raise BranchguardError("attacks act on the split system: use --predictor mbv2")
@@ -98,6 +108,12 @@ class Frontnet:
         return Prediction(None if pose is None else np.asarray(pose, dtype=np.float64),
                           "fallback", "", latency,
                           host_ms=1000 * host)
+
+    def _host_wait_ms(self) -> float:
+        """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
+        if self.timing == "host" or self.opts.attack == "delay":
+            return self.opts.deadline_ms
+        return max(self.opts.deadline_ms, HOST_WAIT_MS)
 
     def set_attack(self, on: bool) -> None:
         raise BranchguardError("attacks act on the split system: use --predictor mbv2")
@@ -149,7 +165,8 @@ class SplitMbv2:
         o = self.opts
         work = out
         key_args = ["--key-file", o.key_file] if o.key_file else []
-        fog_args = [*key_args, "--threads", "1"]
+        wait_ms = self._host_wait_ms()
+        fog_args = [*key_args, "--threads", "1", "--budget-ms", f"{wait_ms:g}"]
         if o.fog_backend:
             fog_args += ["--backend", o.fog_backend]
         if o.attack and o.attack_via == "fog":
@@ -166,11 +183,17 @@ class SplitMbv2:
                 args += ["--set", s]
             self.proxy = ServerProcess(args, work, "proxy")
             port = self.proxy.port
-        cfg = EdgeConfig(port=port, verify=o.verify, deadline_ms=o.deadline_ms,
+        cfg = EdgeConfig(port=port, verify=o.verify, deadline_ms=wait_ms,
                          on_alarm=o.on_alarm, recovery_frames=o.recovery_frames,
                          key=load_key(o.key_file) if o.key_file else None,
                          backend=_edge_backend(self.model), name="flight")
         self.edge = EdgeRuntime(self.model, cfg, on_problem=self.problems.append)
+
+    def _host_wait_ms(self) -> float:
+        """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
+        if self.timing == "host" or self.opts.attack == "delay":
+            return self.opts.deadline_ms
+        return max(self.opts.deadline_ms, HOST_WAIT_MS)
 
     def set_attack(self, on: bool) -> None:
         """Flip the attacker's switch and wait until it has seen it (no frame is in flight:
