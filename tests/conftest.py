@@ -10,7 +10,6 @@ os.environ.setdefault("SCIPY_ARRAY_API", "1")  # before SciPy: drone-controllers
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import torch  # noqa: E402
-
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from branchguard.engine import save_model  # noqa: E402

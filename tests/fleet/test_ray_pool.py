@@ -49,7 +49,7 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
                                                              start_fog):
     model = load_model(str(tiny_model_file()))
     fog = start_fog(tiny_model_file(), "--pool", "ray", "--replicas", "1", "--ray-address",
-                    cluster.address, "--backend", "fast")
+                    cluster.address, "--backend", "fast", "--metrics-port", "0")
     assert fog.ready["pool"] == "RayPool" and fog.ready["replicas"] == 1
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000,
                                          backoff_s=(0.05, 0.2)))
@@ -95,6 +95,16 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
     replicas = [a["name"] for a in ray.util.list_named_actors(all_namespaces=True)
                 if "SERVE_REPLICA" in a["name"]]
     assert replicas and killed not in replicas, (killed, replicas)
+    # the gateway's per-replica histogram: one series per replica rank, timed on the replica
+    from branchguard.runtime.top import metrics_url, scrape
+
+    m = scrape(metrics_url(f"127.0.0.1:{fog.ready['metrics_port']}"))
+    name = "branchguard_replica_compute_seconds"
+    ranks = m.label_values(f"{name}_count", "replica")
+    assert ranks and all(r.isdigit() for r in ranks) and len(ranks) <= 2, ranks
+    batches = sum(m.get(f"{name}_count", replica=r) for r in ranks)
+    assert 0 < batches <= len(every)  # a late answer is computed but not "fog" at the edge
+    assert m.get(f"{name}_sum", replica=ranks[0]) > 0
 
 
 @pytest.mark.slow

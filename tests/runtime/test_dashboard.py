@@ -15,7 +15,10 @@ NAME = re.compile(r"\bbranchguard_[a-z_]+\b")
 
 def _exported() -> tuple[set[str], set[str]]:
     """Every series name the fog's /metrics text holds, and the metric families."""
-    text = FogMetrics().text()
+    m = FogMetrics()
+    # the per-replica series appear once a replica has answered a batch, as in a serving fog
+    m.replica_compute.labels("0").observe(0.01)
+    text = m.text()
     families = list(text_string_to_metric_families(text))
     series = {s.name for f in families for s in f.samples}
     return series, {f.name for f in families}

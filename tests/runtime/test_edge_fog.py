@@ -121,7 +121,7 @@ def test_wrong_fingerprint_is_refused_on_both_sides(int_model, model_file, start
 
 def test_authenticated_mode(int_model, model_file, start_fog, key_files):
     good, bad = key_files
-    fog = start_fog(model_file, "--key-file", str(good))
+    fog = start_fog(model_file, "--key-file", str(good), "--metrics-port", "0")
     edge = edge_for(int_model, fog.port, key=load_key(str(good)), deadline_ms=2000)
     assert all(edge.step(im).match for im in images(3))
     edge.close()
@@ -129,6 +129,19 @@ def test_authenticated_mode(int_model, model_file, start_fog, key_files):
     edge = edge_for(int_model, fog.port, key=load_key(str(bad)), deadline_ms=2000)
     assert edge.step(images(1)[0]).link is False
     fog.wait_for("protocol-error", code=7)
+    # the fog counts it, and its per-edge view says how each session ended
+    from branchguard.runtime.top import metrics_url, scrape
+
+    m = scrape(metrics_url(f"127.0.0.1:{fog.ready['metrics_port']}"))
+    assert m.get("branchguard_auth_failures_total") == 1
+    assert m.get("branchguard_protocol_errors_total", code="7") == 1
+    deadline = time.monotonic() + 10
+    while len(m.edges["closed"]) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+        m = scrape(metrics_url(f"127.0.0.1:{fog.ready['metrics_port']}"))
+    first, second = m.edges["closed"]
+    assert first["auth"] and first["served"] == 3 and first["ended"] == "CLOSE 0"
+    assert second["served"] == 0 and second["ended"].startswith("ERROR 7 sent")
     # a plain edge is refused by an authenticated fog
     with pytest.raises(FogRefused, match="requires authenticated mode"):
         edge_for(int_model, fog.port)

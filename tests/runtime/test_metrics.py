@@ -45,8 +45,10 @@ def test_metrics_count_frames_sessions_refusals_and_batches(tiny_model_file, sta
     assert m[("branchguard_refusals_total", (("code", "1"),))] == 1
     assert m[("branchguard_connections_total", ())] == 2
     assert m[("branchguard_sessions", ())] == 0
-    # bounded label sets only: outcomes and protocol codes, no peers or sessions
+    assert m[("branchguard_replica_compute_seconds_count", (("replica", "local"),))] == 25
+    # bounded label sets only: outcomes, protocol codes, replicas; no peers or sessions
     names = {k[0] for k in m}
     labels = {label for _, ls in m for label, _ in ls}
-    assert labels <= {"outcome", "code", "le"} and all(n.startswith("branchguard_")
-                                                       for n in names)
+    assert labels <= {"outcome", "code", "le", "replica"} and all(n.startswith("branchguard_")
+                                                                  for n in names)
+    assert {v for _, ls in m for label, v in ls if label == "replica"} == {"local"}

@@ -1,6 +1,7 @@
 """`branchguard fog top` against a real fog process while a real edge runs."""
 
 import json
+import os
 import subprocess
 import sys
 import threading
@@ -17,7 +18,8 @@ def test_fog_top_shows_frames_per_second_while_an_edge_runs(tiny_model_file, sta
     model = load_model(str(tiny_model_file()))
     fog = start_fog(tiny_model_file(), "--metrics-port", "0", "--backend", "fast")
     port = fog.ready["metrics_port"]
-    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=2000))
+    edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=2000,
+                                         name="drone-7"))
     edge.connect()
     stop = threading.Event()
     sources = []
@@ -45,7 +47,19 @@ def test_fog_top_shows_frames_per_second_while_an_edge_runs(tiny_model_file, sta
     assert all(v["rates"]["served"] > 0 for v in views), views
     assert views[-1]["totals"]["served"] >= 1 and views[-1]["declined_share"] == 0
     assert views[-1]["latency_ms"]["compute"]["p50"] > 0
+    assert views[-1]["latency_ms"]["replica local"]["p50"] > 0  # timed by the pool itself
     assert "fog" in sources
+    # one row per edge, with its HELLO's name, and after it closes, how it ended
+    [row] = views[-1]["edges"]
+    assert (row["name"], row["state"], row["auth"]) == ("drone-7", "open", False)
+    assert row["served_per_s"] > 0 and row["served"] >= 1
+    fog.wait_for("closed")
+    table = subprocess.run([sys.executable, "-m", "branchguard", "fog", "top", "--metrics",
+                            f"127.0.0.1:{port}", "--count", "1", "--interval", "0.2"],
+                           capture_output=True, text=True, timeout=60,
+                           env={**os.environ, "COLUMNS": "200"})
+    assert table.returncode == 0, table.stderr
+    assert "drone-7" in table.stdout and "closed" in table.stdout and "CLOSE 0" in table.stdout
 
 
 def test_fog_top_on_an_unreachable_endpoint_is_one_line_and_exit_2():
@@ -71,6 +85,23 @@ def test_rates_come_from_two_scrapes():
     b = Scrape(12.0, {k: 150.0, ("branchguard_sessions", ()): 3.0})
     v = view(a, b)
     assert v.rates["served"] == 25.0 and v.sessions == 3 and v.totals["served"] == 150
+
+
+def test_replicas_percentiles_are_kept_apart():
+    name = "branchguard_replica_compute_seconds"
+
+    def hist(at, fast, slow):
+        out = {}
+        for r, counts in (("0", fast), ("1", slow)):
+            for le, c in zip(("0.01", "0.1", "+Inf"), counts, strict=True):
+                out[(f"{name}_bucket", (("le", le), ("replica", r)))] = c
+            out[(f"{name}_count", (("replica", r),))] = counts[-1]
+        return Scrape(at, out)
+
+    v = view(hist(0.0, (0, 0, 0), (0, 0, 0)), hist(1.0, (10, 10, 10), (0, 10, 10)))
+    assert v.latency_ms["replica 0"]["p50"] == pytest.approx(5.0)      # all within 10 ms
+    assert v.latency_ms["replica 1"]["p50"] == pytest.approx(55.0)     # all in (10, 100] ms
+    assert "replica 2" not in v.latency_ms
 
 
 def test_metrics_url_forms():

@@ -40,6 +40,30 @@ def _table(url: str, v):
     return t
 
 
+def _edges(v):
+    """One row per edge: open sessions with their rate, then the recently closed and how."""
+    from rich.table import Table
+
+    t = Table(title="edges (the fog's view: the edges' own verdicts stay on the edges)",
+              title_justify="left", expand=False)
+    for col, right in (("edge", False), ("peer", False), ("mode", False), ("state", False),
+                       ("age s", True), ("served/s", True), ("served", True),
+                       ("declined", True), ("ended", False)):
+        t.add_column(col, justify="right" if right else "left")
+    for r in v.edges:
+        rate = r["served_per_s"]
+        t.add_row(r["name"] or "-", r["peer"], "auth" if r["auth"] else "plain", r["state"],
+                  f"{r['age_s']:.0f}", "-" if rate is None else f"{rate:.1f}", str(r["served"]),
+                  str(r["declined"]), r["ended"] or "")
+    return t
+
+
+def _screen(url: str, v):
+    from rich.console import Group
+
+    return Group(_table(url, v), _edges(v)) if v.edges else _table(url, v)
+
+
 def top_command(
     metrics: str = typer.Option(..., help="The fog's metrics endpoint: HOST:PORT (fog serve "
                                           "--metrics-port) or a URL."),
@@ -48,7 +72,8 @@ def top_command(
     as_json: bool = typer.Option(False, "--json", help="One JSON object per refresh on "
                                                        "stdout instead of the live table."),
 ) -> None:
-    """Sessions, frames/s by outcome, declines, latency percentiles and errors of a running
+    """Sessions, frames/s by outcome, declines, latency percentiles (per replica too), errors,
+    and one row per edge (name, peer, mode, frames/s, how its session ended) of a running
     fog, refreshed like htop. The edges' own verdicts (alarms, trust) never reach the fog;
     they are in each edge's run report (docs/runtime.md)."""
     from dataclasses import asdict
@@ -82,9 +107,9 @@ def top_command(
     from rich.live import Live
 
     try:
-        with Live(_table(url, top.view(prev, prev)), auto_refresh=False) as live:
+        with Live(_screen(url, top.view(prev, prev)), auto_refresh=False) as live:
             while count == 0 or shown < count:
-                live.update(_table(url, step()), refresh=True)
+                live.update(_screen(url, step()), refresh=True)
                 shown += 1
     except KeyboardInterrupt:
         pass

@@ -13,6 +13,7 @@ import asyncio
 import concurrent.futures
 import itertools
 import logging
+import time
 
 import numpy as np
 
@@ -61,6 +62,7 @@ def _deployment(gpus: float = 0):
                                        f"{model.fingerprint[:16]}..., the gateway serves "
                                        f"{fingerprint[:16]}...")
             self.fingerprint = model.fingerprint
+            self.name = _replica_name()
             self.engine = Engine(model, backend, device, threads)
             self.engine.warm_up()
             # compute off the replica's event loop, so it receives and sends other batches
@@ -73,11 +75,11 @@ def _deployment(gpus: float = 0):
         @serve.batch(max_batch_size=4, batch_wait_timeout_s=0.0)  # batch what waits, no more
         async def _batch(self, requests: list) -> list:
             x = np.concatenate([t for _, t in requests])
-            out = await asyncio.get_running_loop().run_in_executor(self._thread,
-                                                                   self.engine.branches, x)
+            out, seconds = await asyncio.get_running_loop().run_in_executor(
+                self._thread, _timed, self.engine.branches, x)
             answers, i = [], 0
-            for rid, t in requests:
-                answers.append((self.fingerprint, rid, out[i:i + len(t)]))
+            for rid, t in requests:  # each caller learns who computed it and how long it took
+                answers.append((self.fingerprint, rid, out[i:i + len(t)], self.name, seconds))
                 i += len(t)
             return answers
 
@@ -85,6 +87,22 @@ def _deployment(gpus: float = 0):
             return await self._batch((rid, tensors))
 
     return BranchReplica
+
+
+def _timed(fn, x):
+    t0 = time.perf_counter()
+    out = fn(x)
+    return out, time.perf_counter() - t0
+
+
+def _replica_name() -> str:
+    """The replica's rank in its deployment (0 .. replicas-1; a replacement takes the rank of
+    the one it replaces), so the gateway's per-replica metrics have one series per replica."""
+    from ray import serve
+
+    ctx = serve.get_replica_context()
+    rank = getattr(getattr(ctx, "rank", None), "rank", None)
+    return str(rank) if rank is not None else ctx.replica_tag
 
 
 class RayPool:
@@ -152,16 +170,19 @@ class RayPool:
             raise BranchguardError(f"the Ray Serve app {self.app} serves {served[:16]}..., not "
                                    f"{fingerprint[:16]}...")
         self._ids = itertools.count(1)
+        self.observe = None  # observe(replica, seconds) per answered batch: the fog's metrics
         self._fast = None  # the frames' handle, made on the gateway's loop: _data_handle
         log.info("Ray Serve pool %s: %d replica(s)%s", self.app, replicas,
                  "" if self._own_app else " (shared, already running)")
 
     def _check(self, answer, rid: int) -> np.ndarray:
-        fingerprint, got, out = answer
+        fingerprint, got, out, replica, seconds = answer
         if fingerprint != self.fingerprint:
             raise PoolError(f"a replica serves {fingerprint[:16]}..., not this fog's model")
         if got != rid:
             raise PoolError(f"answer to request {got} received for request {rid}")
+        if self.observe is not None:
+            self.observe(replica, seconds)
         return out
 
     def compute_blocking(self, x: np.ndarray) -> np.ndarray:

@@ -110,6 +110,9 @@ class Session:
         self.room = asyncio.Event()             # set when pending() falls below MAX_PENDING
         self.closed = False
         self.served = self.declined = 0
+        self.auth = False                       # set from its HELLO
+        self.ended: str | None = None           # how it ended, for the fog's edge book
+        self.book: int | None = None            # its key in the metrics' EdgeBook
         self._credit = 0.0
         self._credit_t = self.last_served = time.monotonic()
         self.sender = asyncio.create_task(self._send_loop())
@@ -213,6 +216,7 @@ class FogServer:
             self.cost.c *= self.cfg.cost_scale
         if metrics is not None:
             metrics.replicas.set(pool.replicas)
+            pool.observe = lambda replica, s: metrics.replica_compute.labels(replica).observe(s)
         self.offer = Offer.for_model(model, self.cfg.key is not None, self.cfg.max_payload)
         self.sessions: set[Session] = set()
         self.connections = self.refused_busy = 0
@@ -308,6 +312,11 @@ class FogServer:
                         return
                     elif isinstance(ev, (Close, ConnectionClosed, Error)):
                         why = f": {ev.reason}" if isinstance(ev, Error) else ""
+                        if session is not None:
+                            session.ended = (f"ERROR {int(ev.code)} from the edge{why}"
+                                             if isinstance(ev, Error) else
+                                             f"CLOSE {ev.code}" if isinstance(ev, Close)
+                                             else "connection closed")
                         log.info("edge %s closed after %d frames%s", peer,
                                  session.served if session else 0, why)
                         self.emit("closed", peer=peer, frames=session.served if session else 0,
@@ -326,6 +335,8 @@ class FogServer:
             with contextlib.suppress(Exception):
                 writer.write(conn.send(Error(Code.MALFORMED, f"CPX: {exc}")))
             log.warning("edge %s CPX error: %s", peer, exc)
+            if session is not None:
+                session.ended = f"ERROR {int(Code.MALFORMED)} sent: CPX: {exc}"
             if self.metrics is not None:
                 self.metrics.errors.labels(str(int(Code.MALFORMED))).inc()
             self.emit("protocol-error", peer=peer, code=int(Code.MALFORMED),
@@ -333,6 +344,8 @@ class FogServer:
         except (ConnectionError, OSError) as exc:
             log.info("edge %s dropped after %d frames (%s)", peer,
                      session.served if session else 0, type(exc).__name__)
+            if session is not None:
+                session.ended = f"dropped ({type(exc).__name__})"
             self.emit("closed", peer=peer, frames=session.served if session else 0,
                       how=type(exc).__name__)
         finally:
@@ -342,6 +355,10 @@ class FogServer:
                 self.scheduler.forget(session)
                 if self.metrics is not None:
                     self.metrics.sessions.set(len(self.sessions))
+                    if session.book is not None:
+                        self.metrics.edges.closed(session.book, session.ended or
+                                                  ("fog stopped" if self._stopping else
+                                                   "connection closed"))
 
     def _greet(self, conn: Connection, writer, peer: str, ev: Hello) -> Session | None:
         """Answer a HELLO: REFUSE (None), or ACCEPT and the new session."""
@@ -354,9 +371,11 @@ class FogServer:
         writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
                                       secrets.token_bytes(16))))
         session = Session(self, conn, writer, peer, ev.name)
+        session.auth = bool(ev.auth)
         self.sessions.add(session)
         if self.metrics is not None:
             self.metrics.sessions.set(len(self.sessions))
+            session.book = self.metrics.edges.opened(session)
         log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
                  "authenticated" if ev.auth else "plain")
         self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
@@ -367,6 +386,8 @@ class FogServer:
         """The edge broke the protocol: ERROR with the code, counted and reported."""
         writer.write(conn.send(Error(ev.code, ev.reason)))
         log.warning("edge %s protocol error: %s", peer, ev.reason)
+        if session is not None:
+            session.ended = f"ERROR {int(ev.code)} sent: {ev.reason}"
         if self.metrics is not None:
             self.metrics.errors.labels(str(int(ev.code))).inc()
             if ev.code == Code.AUTH_FAILED:

@@ -1,12 +1,15 @@
 """Where the fog's branches are computed: its own engine in a worker thread (LocalPool). The
 fleet package has a Ray Serve pool with the same interface: ``compute(x)`` (an awaitable of
 the branches of a batch), ``compute_blocking(x)``, ``concurrency``, ``replicas``,
-``close()``."""
+``close()``, and ``observe``: None, or ``observe(replica, seconds)`` called for each batch
+computed, with the replica's name and its own compute time (no transport), for the fog's
+per-replica metrics."""
 
 from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import time
 
 import numpy as np
 
@@ -22,6 +25,7 @@ class LocalPool:
 
     def __init__(self, engine: Engine):
         self.engine = engine
+        self.observe = None
         self._thread = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="fog-compute")
 
     def compute_blocking(self, x: np.ndarray) -> np.ndarray:
@@ -29,7 +33,14 @@ class LocalPool:
 
     def compute(self, x: np.ndarray) -> asyncio.Future:
         """Starts the batch on the worker thread at once (not when a task first runs)."""
-        return asyncio.get_running_loop().run_in_executor(self._thread, self.engine.branches, x)
+        return asyncio.get_running_loop().run_in_executor(self._thread, self._branches, x)
+
+    def _branches(self, x: np.ndarray) -> np.ndarray:
+        t0 = time.perf_counter()
+        out = self.engine.branches(x)
+        if self.observe is not None:
+            self.observe("local", time.perf_counter() - t0)
+        return out
 
     def close(self) -> None:
         self._thread.shutdown(wait=False, cancel_futures=True)
