@@ -65,12 +65,6 @@ class Mocap:
         pose = np.asarray(truth, dtype=np.float64) + self.rng.normal(0.0, MOCAP_NOISE)
         return Prediction(pose, "mocap", "", self.period)
 
-    def _host_wait_ms(self) -> float:
-        """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
-        if self.timing == "host" or self.opts.attack == "delay":
-            return self.opts.deadline_ms
-        return max(self.opts.deadline_ms, HOST_WAIT_MS)
-
     def set_attack(self, on: bool) -> None:
         raise BranchguardError("attacks act on the split system: use --predictor mbv2")
 
@@ -108,12 +102,6 @@ class Frontnet:
         return Prediction(None if pose is None else np.asarray(pose, dtype=np.float64),
                           "fallback", "", latency,
                           host_ms=1000 * host)
-
-    def _host_wait_ms(self) -> float:
-        """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
-        if self.timing == "host" or self.opts.attack == "delay":
-            return self.opts.deadline_ms
-        return max(self.opts.deadline_ms, HOST_WAIT_MS)
 
     def set_attack(self, on: bool) -> None:
         raise BranchguardError("attacks act on the split system: use --predictor mbv2")
