@@ -14,13 +14,12 @@ from numpy.lib.stride_tricks import sliding_window_view
 
 from branchguard.engine.prepare import (
     ConvPlan,
-    FlattenPlan,
-    GapPlan,
     LinearPlan,
     MaxPoolPlan,
     Requant,
     ResidualPlan,
     StagePlan,
+    visit,
 )
 
 
@@ -129,21 +128,24 @@ def _maxpool(p: MaxPoolPlan):
         :, :, :ho, :wo].max(axis=(4, 5))
 
 
+class _Kernels:
+    """The NumPy kernel of each plan kind (prepare.visit)."""
+
+    conv, linear = staticmethod(_conv), staticmethod(_linear)
+    residual, maxpool = staticmethod(_residual), staticmethod(_maxpool)
+
+    @staticmethod
+    def gap(plan):
+        return lambda x: requantize(plan.requant, x.sum(axis=(2, 3), dtype=np.int64))
+
+    @staticmethod
+    def flatten(plan):
+        return lambda x: x.reshape(x.shape[0], -1)
+
+
 def compile_op(plan):
     """A callable computing ``plan``'s op on a batch (B, ...) of NCHW int8 activations."""
-    if isinstance(plan, ConvPlan):
-        return _conv(plan)
-    if isinstance(plan, LinearPlan):
-        return _linear(plan)
-    if isinstance(plan, ResidualPlan):
-        return _residual(plan)
-    if isinstance(plan, MaxPoolPlan):
-        return _maxpool(plan)
-    if isinstance(plan, GapPlan):
-        return lambda x: requantize(plan.requant, x.sum(axis=(2, 3), dtype=np.int64))
-    if isinstance(plan, FlattenPlan):
-        return lambda x: x.reshape(x.shape[0], -1)
-    raise TypeError(f"no fast kernel for {type(plan).__name__}")
+    return visit(plan, _Kernels)
 
 
 class FastStage:

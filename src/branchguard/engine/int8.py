@@ -24,13 +24,12 @@ from branchguard.engine.fast import requantize
 from branchguard.engine.prepare import (
     F32_EXACT,
     ConvPlan,
-    FlattenPlan,
-    GapPlan,
     LinearPlan,
     MaxPoolPlan,
     Requant,
     ResidualPlan,
     StagePlan,
+    visit,
 )
 from branchguard.errors import BranchguardError
 
@@ -138,21 +137,34 @@ def _linear(p: LinearPlan):
     return compile_op(p)  # (B, F) activations are the same in NHWC and NCHW
 
 
-def _compile(torch, p):
-    if isinstance(p, ConvPlan):
-        return _depthwise(p) if p.kind == "depthwise" else _gemm_conv(torch, p)
-    if isinstance(p, ResidualPlan):
-        return _residual(torch, p)
-    if isinstance(p, MaxPoolPlan):
+class _Kernels:
+    """The NHWC kernel of each plan kind (prepare.visit); torch for the GEMMs."""
+
+    def __init__(self, torch):
+        self.torch = torch
+
+    def conv(self, p):
+        return _depthwise(p) if p.kind == "depthwise" else _gemm_conv(self.torch, p)
+
+    def residual(self, p):
+        return _residual(self.torch, p)
+
+    def maxpool(self, p):
         return _maxpool(p)
-    if isinstance(p, GapPlan):
+
+    def gap(self, p):
         return lambda x: requantize(p.requant, x.reshape(x.shape[0], -1, x.shape[3]).sum(
             axis=1, dtype=np.int64))
-    if isinstance(p, FlattenPlan):
+
+    def flatten(self, p):
         return _flatten
-    if isinstance(p, LinearPlan):
+
+    def linear(self, p):
         return _linear(p)
-    raise TypeError(f"no int8 kernel for {type(p).__name__}")
+
+
+def _compile(torch, p):
+    return visit(p, _Kernels(torch))
 
 
 class Int8Stage:

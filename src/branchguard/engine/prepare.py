@@ -10,6 +10,7 @@ BranchguardError here, once (not ``assert``, which ``python -O`` strips).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -88,6 +89,7 @@ class Requant:
 
 @dataclass(frozen=True, eq=False)
 class ConvPlan:
+    visits: ClassVar[str] = "conv"
     op: Conv
     in_shape: tuple
     out_shape: tuple
@@ -99,6 +101,7 @@ class ConvPlan:
 
 @dataclass(frozen=True, eq=False)
 class LinearPlan:
+    visits: ClassVar[str] = "linear"
     op: Linear
     in_shape: tuple
     out_shape: tuple
@@ -113,6 +116,7 @@ class ResidualPlan:
     """``clamp((x * Mx + f(x) * Mb + 2^(S-1)) >> S, -128, 127)`` (section 5). ``exact_float``:
     ``128 * (Mx + Mb) + 2^(S-1) < 2^53``, so float64 holds every term and sum exactly."""
 
+    visits: ClassVar[str] = "residual"
     op: Residual
     in_shape: tuple
     out_shape: tuple
@@ -130,6 +134,7 @@ class ResidualPlan:
 
 @dataclass(frozen=True, eq=False)
 class MaxPoolPlan:
+    visits: ClassVar[str] = "maxpool"
     op: MaxPool
     in_shape: tuple
     out_shape: tuple
@@ -137,6 +142,7 @@ class MaxPoolPlan:
 
 @dataclass(frozen=True, eq=False)
 class GapPlan:
+    visits: ClassVar[str] = "gap"
     op: GlobalAvgPool
     in_shape: tuple
     out_shape: tuple
@@ -145,9 +151,26 @@ class GapPlan:
 
 @dataclass(frozen=True, eq=False)
 class FlattenPlan:
+    visits: ClassVar[str] = "flatten"
     op: Flatten
     in_shape: tuple
     out_shape: tuple
+
+
+PLAN_KINDS = ("conv", "linear", "residual", "maxpool", "gap", "flatten")
+
+
+def visit(plan, visitor, *args):
+    """Dispatch on the kind of op ``plan`` is: ``visitor.<kind>(plan, *args)`` for ``kind`` in
+    PLAN_KINDS (``plan.visits``). Every backend, the C exporter and the planner's work count
+    are such visitors, so an op kind added here and missing in one of them fails there with
+    its name, instead of falling through a chain of ``isinstance``."""
+    kind = getattr(type(plan), "visits", None)
+    handler = getattr(visitor, kind, None) if kind in PLAN_KINDS else None
+    if handler is None:
+        who = visitor.__name__ if isinstance(visitor, type) else type(visitor).__name__
+        raise TypeError(f"{who} has no case for {type(plan).__name__}")
+    return handler(plan, *args)
 
 
 @dataclass(frozen=True, eq=False)

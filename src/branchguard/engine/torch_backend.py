@@ -17,13 +17,11 @@ import numpy as np
 
 from branchguard.engine.prepare import (
     ConvPlan,
-    FlattenPlan,
-    GapPlan,
     LinearPlan,
-    MaxPoolPlan,
     Requant,
     ResidualPlan,
     StagePlan,
+    visit,
 )
 from branchguard.errors import BranchguardError
 
@@ -88,7 +86,7 @@ class TorchStage:
                 return (((v + bias) * m + rnd) >> s).clamp_(rq.lo, rq.hi).to(torch.int8)
         return requant
 
-    def _conv(self, p: ConvPlan):
+    def conv(self, p: ConvPlan):
         torch = self.torch
         F = torch.nn.functional
         op = p.op
@@ -109,7 +107,7 @@ class TorchStage:
             return rq(torch.bmm(w, cols).reshape(cout, b, ho, wo).permute(1, 0, 2, 3))
         return conv
 
-    def _linear(self, p: LinearPlan):
+    def linear(self, p: LinearPlan):
         torch = self.torch
         dt = torch.float32 if p.gemm_dtype is np.float32 else torch.float64
         wt = self._t(p.op.weight.T, dt)
@@ -119,7 +117,7 @@ class TorchStage:
         rq = self._requant(p.requant, 2)
         return lambda x: rq(x.to(dt) @ wt)
 
-    def _residual(self, p: ResidualPlan):
+    def residual(self, p: ResidualPlan):
         torch = self.torch
         body = [self._compile(b) for b in p.body]
         if p.exact_float:
@@ -143,23 +141,22 @@ class TorchStage:
             return add(x, y).clamp_(-128, 127).to(torch.int8)
         return residual
 
-    def _compile(self, p):
+    def maxpool(self, p):
         torch = self.torch
-        if isinstance(p, ConvPlan):
-            return self._conv(p)
-        if isinstance(p, LinearPlan):
-            return self._linear(p)
-        if isinstance(p, ResidualPlan):
-            return self._residual(p)
-        if isinstance(p, MaxPoolPlan):
-            return lambda x: torch.nn.functional.max_pool2d(x.to(torch.float32), p.op.kernel,
-                                                            p.op.stride).to(torch.int8)
-        if isinstance(p, GapPlan):
-            rq = self._requant(p.requant, 2)
-            return lambda x: rq(x.to(torch.int64).sum(dim=(2, 3)))
-        if isinstance(p, FlattenPlan):
-            return lambda x: x.reshape(x.shape[0], -1)
-        raise TypeError(f"no torch kernel for {type(p).__name__}")
+        return lambda x: torch.nn.functional.max_pool2d(x.to(torch.float32), p.op.kernel,
+                                                        p.op.stride).to(torch.int8)
+
+    def gap(self, p):
+        rq = self._requant(p.requant, 2)
+        return lambda x: rq(x.to(self.torch.int64).sum(dim=(2, 3)))
+
+    def flatten(self, p):
+        return lambda x: x.reshape(x.shape[0], -1)
+
+    def _compile(self, p):
+        """The stage is the visitor of its plans (prepare.visit): conv, linear, residual,
+        maxpool, gap, flatten each turn one plan into a function of a torch tensor."""
+        return visit(p, self)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         t = self._t(x)

@@ -24,14 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from branchguard.engine.prepare import (
-    ConvPlan,
-    FlattenPlan,
-    GapPlan,
-    LinearPlan,
-    MaxPoolPlan,
-    ResidualPlan,
-)
+from branchguard.engine.prepare import visit
 from branchguard.errors import BranchguardError
 
 C_DIR = os.path.join(os.path.dirname(__file__), "c")
@@ -92,77 +85,84 @@ def _mult(values) -> np.ndarray:
 
 def _emit(st: _Stage, plans, cur: int) -> int:
     for p in plans:
-        if isinstance(p, ConvPlan):
-            op = p.op
-            cout, _, kh, kw = op.weight.shape
-            cin, h, w = p.in_shape
-            _, ho, wo = p.out_shape
-            name = f"bg_{st.name}_op{len(st.steps)}"
-            st.code.append(
-                f"static const bg_conv {name} = {{{cin}, {h}, {w}, {cout}, {kh}, {kw}, "
-                f"{op.stride}, {op.padding}, {op.groups}, {ho}, {wo}, "
-                f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, "
-                f"{st.const('int32_t', _mult(op.mult))}, {st.const('int8_t', op.shift)}, "
-                f"{op.lo}, {op.hi}}};\n")
-            out = st.tensor(p.out_shape)
-            st.use(cur)
-            st.steps.append(("BG_CONV", cur, out, None, f"&{name}", ""))
-            cur = out
-        elif isinstance(p, ResidualPlan):
-            x = cur
-            body = _emit(st, p.body, cur)
-            op = p.op
-            c = p.out_shape[0]
-            name = f"bg_{st.name}_op{len(st.steps)}"
-            st.code.append(
-                f"static const bg_residual {name} = {{{c}, {math.prod(p.out_shape[1:])}, "
-                f"{st.const('int32_t', _mult(op.mult_x))}, "
-                f"{st.const('int32_t', _mult(op.mult_body))}, "
-                f"{st.const('int8_t', op.shift)}}};\n")
-            out = st.tensor(p.out_shape)
-            st.use(x)
-            st.use(body)
-            st.steps.append(("BG_RESIDUAL", body, out, x, f"&{name}", ""))
-            cur = out
-        elif isinstance(p, MaxPoolPlan):
-            c, h, w = p.in_shape
-            out = st.tensor(p.out_shape)
-            st.use(cur)
-            st.steps.append(("BG_MAXPOOL", cur, out, None, "0",
-                             f".c = {c}, .h = {h}, .w = {w}, .k = {p.op.kernel}, "
-                             f".stride = {p.op.stride}"))
-            cur = out
-        elif isinstance(p, GapPlan):
-            c, h, w = p.in_shape
-            mult = st.const("int32_t", _mult(p.op.mult))
-            shift = st.const("int8_t", p.op.shift)
-            out = st.tensor(p.out_shape)
-            st.use(cur)
-            st.steps.append(("BG_GAP", cur, out, None, "0",
-                             f".c = {c}, .h = {h}, .w = {w}, .mult = {mult}, "
-                             f".shift = {shift}"))
-            cur = out
-        elif isinstance(p, FlattenPlan):
-            pass                                 # C-order memory is already flat
-        elif isinstance(p, LinearPlan):
-            op = p.op
-            n_out, n_in = op.weight.shape
-            if op.requant:
-                mult, shift = st.const("int32_t", _mult(op.mult)), st.const("int8_t", op.shift)
-            else:
-                mult = shift = "0"
-            name = f"bg_{st.name}_op{len(st.steps)}"
-            st.code.append(
-                f"static const bg_linear {name} = {{{n_in}, {n_out}, {int(op.requant)}, "
-                f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, {mult}, "
-                f"{shift}, {op.lo}, {op.hi}}};\n")
-            out = st.tensor(p.out_shape, 1 if op.requant else 4)
-            st.use(cur)
-            st.steps.append(("BG_LINEAR", cur, out, None, f"&{name}", ""))
-            cur = out
-        else:
-            raise BranchguardError(f"export c: no C kernel for {type(p).__name__}")
+        cur = visit(p, _Steps, st, cur)
     return cur
+
+
+class _Steps:
+    """The C of each plan kind (prepare.visit): constants into ``st.code``, one step into
+    ``st.steps``; each returns the tensor holding the plan's output."""
+
+    @staticmethod
+    def _step(st: _Stage, kind: str, src: int, p, arg: str = "0", extra: str = "",
+              aux: int | None = None, dtype_bytes: int = 1) -> int:
+        out = st.tensor(p.out_shape, dtype_bytes)
+        for t in (src, aux):
+            if t is not None:
+                st.use(t)
+        st.steps.append((kind, src, out, aux, arg, extra))
+        return out
+
+    @staticmethod
+    def conv(p, st: _Stage, cur: int) -> int:
+        op = p.op
+        cout, _, kh, kw = op.weight.shape
+        cin, h, w = p.in_shape
+        _, ho, wo = p.out_shape
+        name = f"bg_{st.name}_op{len(st.steps)}"
+        st.code.append(
+            f"static const bg_conv {name} = {{{cin}, {h}, {w}, {cout}, {kh}, {kw}, "
+            f"{op.stride}, {op.padding}, {op.groups}, {ho}, {wo}, "
+            f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, "
+            f"{st.const('int32_t', _mult(op.mult))}, {st.const('int8_t', op.shift)}, "
+            f"{op.lo}, {op.hi}}};\n")
+        return _Steps._step(st, "BG_CONV", cur, p, f"&{name}")
+
+    @staticmethod
+    def residual(p, st: _Stage, cur: int) -> int:
+        body = _emit(st, p.body, cur)
+        op = p.op
+        name = f"bg_{st.name}_op{len(st.steps)}"
+        st.code.append(
+            f"static const bg_residual {name} = {{{p.out_shape[0]}, "
+            f"{math.prod(p.out_shape[1:])}, {st.const('int32_t', _mult(op.mult_x))}, "
+            f"{st.const('int32_t', _mult(op.mult_body))}, "
+            f"{st.const('int8_t', op.shift)}}};\n")
+        return _Steps._step(st, "BG_RESIDUAL", body, p, f"&{name}", aux=cur)
+
+    @staticmethod
+    def maxpool(p, st: _Stage, cur: int) -> int:
+        c, h, w = p.in_shape
+        return _Steps._step(st, "BG_MAXPOOL", cur, p, extra=f".c = {c}, .h = {h}, .w = {w}, "
+                            f".k = {p.op.kernel}, .stride = {p.op.stride}")
+
+    @staticmethod
+    def gap(p, st: _Stage, cur: int) -> int:
+        c, h, w = p.in_shape
+        mult = st.const("int32_t", _mult(p.op.mult))
+        shift = st.const("int8_t", p.op.shift)
+        return _Steps._step(st, "BG_GAP", cur, p, extra=f".c = {c}, .h = {h}, .w = {w}, "
+                            f".mult = {mult}, .shift = {shift}")
+
+    @staticmethod
+    def flatten(p, st: _Stage, cur: int) -> int:
+        return cur                               # C-order memory is already flat
+
+    @staticmethod
+    def linear(p, st: _Stage, cur: int) -> int:
+        op = p.op
+        n_out, n_in = op.weight.shape
+        if op.requant:
+            mult, shift = st.const("int32_t", _mult(op.mult)), st.const("int8_t", op.shift)
+        else:
+            mult = shift = "0"
+        name = f"bg_{st.name}_op{len(st.steps)}"
+        st.code.append(
+            f"static const bg_linear {name} = {{{n_in}, {n_out}, {int(op.requant)}, "
+            f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, {mult}, "
+            f"{shift}, {op.lo}, {op.hi}}};\n")
+        return _Steps._step(st, "BG_LINEAR", cur, p, f"&{name}",
+                            dtype_bytes=1 if op.requant else 4)
 
 
 def _plan_memory(st: _Stage, output: int) -> int:

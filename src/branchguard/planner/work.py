@@ -6,32 +6,42 @@ from __future__ import annotations
 
 import math
 
-from branchguard.engine.prepare import (
-    ConvPlan,
-    FlattenPlan,
-    GapPlan,
-    LinearPlan,
-    MaxPoolPlan,
-    ResidualPlan,
-)
+from branchguard.engine.prepare import ResidualPlan, visit
 from branchguard.kinds import layer_work
 
 
-def plan_work(p) -> tuple[str, int] | None:
-    """(kind, work) of one plan that is a layer; None for a flatten (no work). A residual
+class _Work:
+    """(kind, work) per plan kind (prepare.visit); None for a flatten (no work). A residual
     plan's own work is its add (its body's layers are separate plans)."""
-    out = math.prod(p.out_shape)
-    if isinstance(p, ConvPlan):
+
+    @staticmethod
+    def conv(p):
+        out = math.prod(p.out_shape)
         return p.kind, layer_work(p.kind, out * p.terms, out)
-    if isinstance(p, LinearPlan):
+
+    @staticmethod
+    def linear(p):
+        out = math.prod(p.out_shape)
         return "linear", layer_work("linear", out * p.terms, out)
-    if isinstance(p, ResidualPlan):
-        return "add", layer_work("add", 0, out)
-    if isinstance(p, (MaxPoolPlan, GapPlan)):
-        return "pool", layer_work("pool", 0, out)
-    if isinstance(p, FlattenPlan):
+
+    @staticmethod
+    def residual(p):
+        return "add", layer_work("add", 0, math.prod(p.out_shape))
+
+    @staticmethod
+    def maxpool(p):
+        return "pool", layer_work("pool", 0, math.prod(p.out_shape))
+
+    gap = maxpool
+
+    @staticmethod
+    def flatten(p):
         return None
-    raise TypeError(f"no cost for {type(p).__name__}")
+
+
+def plan_work(p) -> tuple[str, int] | None:
+    """(kind, work) of one plan that is a layer; None for a flatten (no work)."""
+    return visit(p, _Work)
 
 
 def plans_work(plans) -> list[tuple[str, int]]:

@@ -38,15 +38,7 @@ from branchguard.engine.native.build import (  # noqa: F401  (the package's inte
     cached_libraries,
     prune,
 )
-from branchguard.engine.prepare import (
-    ConvPlan,
-    FlattenPlan,
-    GapPlan,
-    LinearPlan,
-    MaxPoolPlan,
-    ResidualPlan,
-    StagePlan,
-)
+from branchguard.engine.prepare import StagePlan, visit
 from branchguard.errors import BranchguardError
 
 # path names, in bg_native.c's numbering (ISA_PORTABLE = 0 ...)
@@ -295,81 +287,88 @@ class NativeStage:
         op.groups, op.kc, op.kpad, op.nc, op.nblk = groups, kc, kpad, nc, nblk
 
     def _emit(self, p, cur: int) -> int:
-        if isinstance(p, FlattenPlan):
-            if len(p.in_shape) == 1 or p.in_shape[1:] == (1, 1):
-                return cur  # (B, C) or (B, C, 1, 1): NHWC and NCHW orders agree
-            op = _Op(kind=OP_FLATTEN, cin=p.in_shape[0], h=p.in_shape[1], w=p.in_shape[2])
-            return self._push(op, p, cur)
-        if isinstance(p, ResidualPlan):
-            self.pinned.add(cur)
-            f = self._emit_all(p.body, cur)
-            self.pinned.discard(cur)
-            self.lo = None  # section 5 clamps to -128..127
-            c = p.in_shape[0]
-            op = _Op(kind=OP_RESIDUAL, src=f, dst=f, aux=cur, h=p.in_shape[1], w=p.in_shape[2],
-                     cout=c)
-            op.mx = self._arr(p.mult_x, np.int64)
-            op.mb = self._arr(p.mult_body, np.int64)
-            op.rnd = self._arr(p.rounding, np.int64)
-            op.shift = self._arr(p.shift, np.int64)
-            self.ops.append(op)  # y = f in place: each element reads x[i], f[i], then writes
-            return f
-        op = _Op()
-        where = f"native {type(p).__name__}"
+        return visit(p, self, cur)  # conv, linear, ... below: the output's buffer
+
+    def flatten(self, p, cur: int) -> int:
+        if len(p.in_shape) == 1 or p.in_shape[1:] == (1, 1):
+            return cur  # (B, C) or (B, C, 1, 1): NHWC and NCHW orders agree
+        op = _Op(kind=OP_FLATTEN, cin=p.in_shape[0], h=p.in_shape[1], w=p.in_shape[2])
+        return self._push(op, p, cur)
+
+    def residual(self, p, cur: int) -> int:
+        self.pinned.add(cur)
+        f = self._emit_all(p.body, cur)
+        self.pinned.discard(cur)
+        self.lo = None  # section 5 clamps to -128..127
+        c = p.in_shape[0]
+        op = _Op(kind=OP_RESIDUAL, src=f, dst=f, aux=cur, h=p.in_shape[1], w=p.in_shape[2],
+                 cout=c)
+        op.mx, op.mb = self._arr(p.mult_x, np.int64), self._arr(p.mult_body, np.int64)
+        op.rnd = self._arr(p.rounding, np.int64)
+        op.shift = self._arr(p.shift, np.int64)
+        self.ops.append(op)  # y = f in place: each element reads x[i], f[i], then writes
+        return f
+
+    def _layer(self) -> _Op:
         # a GEMM reading the output of a clamp with lo >= 0 may use VPMADDUBSW (bg_x512.inc)
-        op.nonneg = int(self.lo is not None and self.lo >= 0)
-        if isinstance(p, ConvPlan):
-            c, o = p.op, p.out_shape
-            op.h, op.w, op.cin = p.in_shape[1], p.in_shape[2], p.in_shape[0]
-            op.ho, op.wo, op.cout = o[1], o[2], o[0]
-            op.kh, op.kw = c.weight.shape[2:]
-            op.stride, op.pad = c.stride, c.padding
-            if p.kind == "depthwise":
-                if o[0] > self.lib.bg_native_cmax() or op.kh * op.kw > 64:
-                    raise BranchguardError(f"{where}: a depthwise layer wider than "
-                                           f"{self.lib.bg_native_cmax()} channels or with "
-                                           "more than 64 taps")
-                op.kind, op.groups = OP_DEPTHWISE, c.groups
-                wd = c.weight[:, 0].reshape(o[0], -1).astype(np.int64)
-                # [taps][C], + 16 so that a vector read past the last channel stays inside
-                op.wd = self._arr(_padded(wd.T.reshape(-1), wd.size, np.int32), np.int32)
-                # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
-                op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
-                                            np.int32), np.int32)
-                if op.nonneg and wd.shape[1] == 9 and o[0] >= 64:  # VPMADDUBSW (bg_x512.inc)
-                    op.wd4 = self._arr(_interleaved_taps(wd), np.int8)
-                    op.bias_v = self._arr(_padded(np.asarray(c.bias, np.int32), o[0],
-                                                  np.int32), np.int32)
-            else:
-                op.kind = OP_GEMM
-                self._gemm(op, c.weight, c.groups, c.bias, where)
-            self._requant(op, p.requant, o[0], c.groups if p.kind != "depthwise" else 1)
-        elif isinstance(p, LinearPlan):
-            c = p.op
-            n_out, n_in = c.weight.shape
-            op.kind, op.h = OP_GEMM, 1
-            op.w = op.ho = op.wo = op.kh = op.kw = op.stride = 1
-            op.cin, op.cout = n_in, n_out
-            self._gemm(op, c.weight.reshape(n_out, n_in, 1, 1), 1, p.bias, where)
-            if p.requant is None:
-                op.out32 = 1
-            else:
-                self._requant(op, p.requant, n_out)
-        elif isinstance(p, MaxPoolPlan):
-            op.kind, op.kh = OP_MAXPOOL, p.op.kernel
-            op.kw, op.stride = p.op.kernel, p.op.stride
-            op.h, op.w, op.cout = p.in_shape[1], p.in_shape[2], p.in_shape[0]
-            op.ho, op.wo = p.out_shape[1], p.out_shape[2]
-        elif isinstance(p, GapPlan):
-            op.kind, op.h, op.w, op.cout = OP_GAP, p.in_shape[1], p.in_shape[2], p.in_shape[0]
-            self._requant(op, p.requant, p.in_shape[0])
+        return _Op(nonneg=int(self.lo is not None and self.lo >= 0))
+
+    def conv(self, p, cur: int) -> int:
+        op, c, o, where = self._layer(), p.op, p.out_shape, "native ConvPlan"
+        op.h, op.w, op.cin = p.in_shape[1], p.in_shape[2], p.in_shape[0]
+        op.ho, op.wo, op.cout = o[1], o[2], o[0]
+        op.kh, op.kw = c.weight.shape[2:]
+        op.stride, op.pad = c.stride, c.padding
+        if p.kind == "depthwise":
+            if o[0] > self.lib.bg_native_cmax() or op.kh * op.kw > 64:
+                raise BranchguardError(f"{where}: a depthwise layer wider than "
+                                       f"{self.lib.bg_native_cmax()} channels or with "
+                                       "more than 64 taps")
+            op.kind, op.groups = OP_DEPTHWISE, c.groups
+            wd = c.weight[:, 0].reshape(o[0], -1).astype(np.int64)
+            # [taps][C], + 16 so that a vector read past the last channel stays inside
+            op.wd = self._arr(_padded(wd.T.reshape(-1), wd.size, np.int32), np.int32)
+            # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
+            op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
+                                        np.int32), np.int32)
+            if op.nonneg and wd.shape[1] == 9 and o[0] >= 64:  # VPMADDUBSW (bg_x512.inc)
+                op.wd4 = self._arr(_interleaved_taps(wd), np.int8)
+                op.bias_v = self._arr(_padded(np.asarray(c.bias, np.int32), o[0],
+                                              np.int32), np.int32)
         else:
-            raise BranchguardError(f"no native kernel for {type(p).__name__}")
-        if isinstance(p, GapPlan):
-            self.lo = None  # section 6 clamps to -128..127
-        elif isinstance(p, (ConvPlan, LinearPlan)):
-            self.lo = p.requant.lo if p.requant is not None else None
-        # max pooling keeps its input's range: self.lo stands
+            op.kind = OP_GEMM
+            self._gemm(op, c.weight, c.groups, c.bias, where)
+        self._requant(op, p.requant, o[0], c.groups if p.kind != "depthwise" else 1)
+        self.lo = p.requant.lo
+        return self._push(op, p, cur)
+
+    def linear(self, p, cur: int) -> int:
+        op, c = self._layer(), p.op
+        n_out, n_in = c.weight.shape
+        op.kind, op.h = OP_GEMM, 1
+        op.w = op.ho = op.wo = op.kh = op.kw = op.stride = 1
+        op.cin, op.cout = n_in, n_out
+        self._gemm(op, c.weight.reshape(n_out, n_in, 1, 1), 1, p.bias, "native LinearPlan")
+        if p.requant is None:
+            op.out32 = 1
+        else:
+            self._requant(op, p.requant, n_out)
+        self.lo = p.requant.lo if p.requant is not None else None
+        return self._push(op, p, cur)
+
+    def maxpool(self, p, cur: int) -> int:
+        op = self._layer()
+        op.kind, op.kh = OP_MAXPOOL, p.op.kernel
+        op.kw, op.stride = p.op.kernel, p.op.stride
+        op.h, op.w, op.cout = p.in_shape[1], p.in_shape[2], p.in_shape[0]
+        op.ho, op.wo = p.out_shape[1], p.out_shape[2]
+        return self._push(op, p, cur)  # max pooling keeps its input's range: self.lo stands
+
+    def gap(self, p, cur: int) -> int:
+        op = self._layer()
+        op.kind, op.h, op.w, op.cout = OP_GAP, p.in_shape[1], p.in_shape[2], p.in_shape[0]
+        self._requant(op, p.requant, p.in_shape[0])
+        self.lo = None  # section 6 clamps to -128..127
         return self._push(op, p, cur)
 
     def _push(self, op: _Op, p, cur: int) -> int:
