@@ -224,7 +224,7 @@ class MaliciousFog:
     async def __call__(self, seq: int, data: bytes, n: int):
         import asyncio
 
-        from branchguard.runtime.fog import DROP, Raw
+        from branchguard.runtime.session import DROP, Raw
 
         cfg = self.cfg
         if not cfg.active(seq):

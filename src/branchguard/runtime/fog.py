@@ -24,8 +24,7 @@ import secrets
 import signal
 import socket
 import time
-from collections import deque
-from collections.abc import Awaitable, Callable
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,12 +34,10 @@ from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
     NEED_DATA,
     Accept,
-    Branches,
     Close,
     Code,
     Connection,
     ConnectionClosed,
-    Decline,
     Error,
     Hello,
     LocalProtocolError,
@@ -55,31 +52,12 @@ from branchguard.protocol import (
 )
 from branchguard.runtime.metrics import FogMetrics
 from branchguard.runtime.pool import LocalPool
-from branchguard.runtime.scheduler import FAIRNESS_WINDOW_S, CostModel, Job, Scheduler
+from branchguard.runtime.scheduler import CostModel, Job, Scheduler
+from branchguard.runtime.session import MAX_PENDING, ReplyHook, Session
 from branchguard.runtime.transport import CpxStreamReader, CpxStreamWriter
 
 log = logging.getLogger("branchguard.fog")
-MAX_PENDING = 16          # frames of one edge accepted but not yet written: then stop reading
 LINGER_S = 2.0            # on stopping: how long a connection drains before it is closed
-
-
-@dataclass(frozen=True)
-class Raw:
-    """A reply hook's answer: write these bytes instead of the BRANCHES message."""
-
-    data: bytes
-
-
-class Drop:
-    """A reply hook's answer: send nothing for this frame (the edge's deadline expires)."""
-
-
-DROP = Drop()
-ReplyHook = Callable[[int, bytes, int], Awaitable["bytes | Raw | Drop"]]
-"""``await hook(seq, branch bytes, N)``: the bytes to send instead (fault injection and the
-attack suite plug in here; the runtime knows nothing about them). A hook may also have
-``start(loop, emit)``, called once when the fog starts serving, for wiring of its own
-(``emit(event, **fields)`` reports a structured event)."""
 
 
 @dataclass
@@ -97,91 +75,11 @@ class FogConfig:
     cost_scale: float = 1.0         # fault injection: multiplies the start-up cost measurement
 
 
-class Session:
-    """One accepted edge: its protocol connection, and its replies written in seq order
-    (a frame declined at once waits behind an earlier frame still being computed)."""
-
-    def __init__(self, server: FogServer, conn: Connection, writer: asyncio.StreamWriter,
-                 peer: str, name: str):
-        self.server, self.conn, self.writer, self.peer, self.name = (server, conn, writer,
-                                                                     peer, name)
-        self.slots: deque[list] = deque()       # [seq, result or None]
-        self.outbox: asyncio.Queue = asyncio.Queue()
-        self.room = asyncio.Event()             # set when pending() falls below MAX_PENDING
-        self.closed = False
-        self.served = self.declined = 0
-        self.auth = False                       # set from its HELLO
-        self.ended: str | None = None           # how it ended, for the fog's edge book
-        self.book: int | None = None            # its key in the metrics' EdgeBook
-        self._credit = 0.0
-        self._credit_t = self.last_served = time.monotonic()
-        self.sender = asyncio.create_task(self._send_loop())
-
-    def credit(self, now: float) -> float:
-        """Frames served recently (exponentially forgotten): who has had the most."""
-        return self._credit * math.exp(-(now - self._credit_t) / FAIRNESS_WINDOW_S)
-
-    def pending(self) -> int:
-        """Frames accepted and not yet handed to the transport."""
-        return len(self.slots) + self.outbox.qsize()
-
-    def open_slot(self, seq: int) -> list:
-        slot = [seq, None]
-        self.slots.append(slot)
-        return slot
-
-    def fill(self, slot: list, result) -> None:
-        if self.closed:
-            return
-        slot[1] = result
-        if isinstance(result, Decline):
-            self.declined += 1
-        else:
-            now = time.monotonic()
-            self._credit, self._credit_t = self.credit(now) + 1.0, now
-            self.last_served = now
-            self.served += 1
-        while self.slots and self.slots[0][1] is not None:
-            self.outbox.put_nowait(self.slots.popleft())
-
-    async def _send_loop(self) -> None:
-        try:
-            await self._send()
-        finally:
-            self.room.set()  # the reader waits for room only while this loop runs
-
-    async def _send(self) -> None:
-        hook, n = self.server.reply_hook, self.server.model.num_branches
-        with contextlib.suppress(asyncio.CancelledError, ConnectionError, LocalProtocolError):
-            while True:
-                seq, result = await self.outbox.get()
-                if self.pending() < MAX_PENDING:
-                    self.room.set()
-                if self.closed or self.conn.state is not State.READY:
-                    return
-                # at most the transport's high-water mark (64 KiB) waits in this process;
-                # the rest waits here, where stopping can drop it and CLOSE still gets out
-                await self.writer.drain()
-                if self.closed or self.conn.state is not State.READY:
-                    return
-                if isinstance(result, Decline):
-                    self.writer.write(self.conn.send(result))
-                    continue
-                data, us = result
-                out = data if hook is None else await hook(seq, data, n)
-                if self.closed or self.conn.state is not State.READY:
-                    return
-                if isinstance(out, Drop):
-                    self.conn.skip(seq)
-                elif isinstance(out, Raw):
-                    self.conn.skip(seq)
-                    self.writer.write(out.data)
-                else:
-                    self.writer.write(self.conn.send(Branches(seq, out, us)))
-
-    def close(self) -> None:
-        self.closed = True
-        self.sender.cancel()
+def _ending(ev) -> str:
+    """How a session the edge ended ended, for the edge book."""
+    if isinstance(ev, Error):
+        return f"ERROR {int(ev.code)} from the edge: {ev.reason}"
+    return f"CLOSE {ev.code}" if isinstance(ev, Close) else "connection closed"
 
 
 class FogServer:
@@ -313,10 +211,7 @@ class FogServer:
                     elif isinstance(ev, (Close, ConnectionClosed, Error)):
                         why = f": {ev.reason}" if isinstance(ev, Error) else ""
                         if session is not None:
-                            session.ended = (f"ERROR {int(ev.code)} from the edge{why}"
-                                             if isinstance(ev, Error) else
-                                             f"CLOSE {ev.code}" if isinstance(ev, Close)
-                                             else "connection closed")
+                            session.ended = _ending(ev)
                         log.info("edge %s closed after %d frames%s", peer,
                                  session.served if session else 0, why)
                         self.emit("closed", peer=peer, frames=session.served if session else 0,

@@ -17,7 +17,7 @@ from branchguard.protocol import Code, Decline
 from branchguard.runtime.metrics import FogMetrics
 
 if TYPE_CHECKING:
-    from branchguard.runtime.fog import Session
+    from branchguard.runtime.session import Session
 
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
