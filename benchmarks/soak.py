@@ -125,12 +125,16 @@ def main() -> None:
                                             args.reconnect_every, child, progress))
     t0 = time.time()
     edges.start()
-    samples, restarted, next_sample = [], None, 0
+    samples, restarted, next_sample, results = [], None, 0, None
     from tqdm import tqdm
 
     bar = tqdm(total=args.frames, unit="frame", desc="soak", mininterval=5, file=sys.stderr)
     try:
         while edges.is_alive():
+            # read the edges' results as soon as they come: a result larger than the pipe's
+            # buffer (10^6 latencies are 8 MB) blocks the edges' process in send() until read
+            if results is None and parent.poll():
+                results = parent.recv()
             done = sum(progress[:])
             bar.update(done - bar.n)
             if done >= next_sample:
@@ -153,7 +157,8 @@ def main() -> None:
         edges.join()
         bar.update(sum(progress[:]) - bar.n)
         bar.close()
-        results = parent.recv() if parent.poll(5) else None
+        if results is None:
+            results = parent.recv() if parent.poll(5) else None
     finally:
         fog.stop()
         if edges.is_alive():
