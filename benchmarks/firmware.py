@@ -31,9 +31,9 @@ def main() -> None:
     from branchguard.engine import Engine, load_model
     from branchguard.firmware import riscv
     from branchguard.firmware.export import export_c
+    from branchguard.flightsim.timing import layer_work, stage_seconds
     from branchguard.planner.profiles import load_device
     from branchguard.sim.sources import synth_sequence
-    from branchguard.sim.timing import layer_work, stage_seconds
 
     model = load_model("models/mbv2-8.bgm")
     interop_result = interop(model, args.interop) if args.interop else None

@@ -25,7 +25,7 @@ def main() -> None:
     ap.add_argument("--predictors", default="mocap,frontnet,mbv2")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
-    from branchguard.sim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.flight import FlightConfig, run_flight
 
     rows = []
     with tempfile.TemporaryDirectory() as work, threadpool_limits(1):

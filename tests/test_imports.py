@@ -31,12 +31,15 @@ ALLOWED = {
     "quant": {"models", "engine", "data", "errors"},
     "planner": {"models", "engine", "kinds", "detection", "errors"},
     "sim": {"runtime", "engine", "protocol", "data", "planner", "detection", "errors"},
+    # the flight simulator: processes and sources from sim, never the other way
+    "flightsim": {"sim", "runtime", "engine", "protocol", "data", "planner", "detection",
+                  "errors"},
     "fleet": {"runtime", "engine", "errors"},
     "firmware": {"engine", "errors"},
     "attacks": {"runtime", "engine", "protocol", "detection", "errors"},
     # the top floor under cli: experiments orchestrate everything below
-    "experiments": {"attacks", "sim", "runtime", "engine", "protocol", "models", "quant",
-                    "detection", "data", "planner", "errors"},
+    "experiments": {"attacks", "sim", "flightsim", "runtime", "engine", "protocol", "models",
+                    "quant", "detection", "data", "planner", "errors"},
     "fuzzing": {"protocol", "engine", "errors"},  # the fuzz targets (benchmarks/fuzz.py)
 }
 
@@ -138,7 +141,7 @@ def test_attacks_import_nothing_from_the_simulator():
     for path in (SRC / "attacks").rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom) and node.module:
-                assert not node.module.startswith("branchguard.sim"), \
+                assert not node.module.startswith(("branchguard.sim", "branchguard.flightsim")), \
                     f"{path.name} imports {node.module}"
 
 
@@ -156,7 +159,8 @@ def test_cli_modules_share_only_public_helpers():
 def test_no_cycle_between_the_modules_of_a_package():
     """Inside a package too, imports (at the top or in functions) point one way: e.g. the
     models' config knows no model class (models.build_model builds from it)."""
-    for pkg in ("models", "runtime", "engine", "protocol", "sim", "planner", "attacks"):
+    for pkg in ("models", "runtime", "engine", "protocol", "sim", "flightsim", "planner",
+                "attacks"):
         graph: dict[str, set[str]] = {}
         for path in (SRC / pkg).rglob("*.py"):
             mod = ".".join(path.relative_to(SRC).with_suffix("").parts).removesuffix(".__init__")

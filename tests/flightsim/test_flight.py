@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from threadpoolctl import threadpool_limits
 
-from branchguard.sim import crazyflie as cf
+from branchguard.flightsim import crazyflie as cf
 
 SHIPPED = "models/mbv2-8.bgm"
 
@@ -51,9 +51,9 @@ def test_a_hard_reversal_stays_within_the_tilt_limit():
 
 def test_timing_model_costs_the_bgm_like_the_planner():
     from branchguard.engine import load_model
+    from branchguard.flightsim.timing import layer_work, split_timing
     from branchguard.planner.costmodel import evaluate, stage_costs
     from branchguard.planner.profiles import load_device, load_link
-    from branchguard.sim.timing import layer_work, split_timing
 
     m = load_model(SHIPPED)
     c = stage_costs(8, 3, 8, visibility=m.visibility)
@@ -69,8 +69,8 @@ def test_timing_model_costs_the_bgm_like_the_planner():
 
 
 def _fly(tmp_path, name, **kw):
-    from branchguard.sim.flight import FlightConfig, run_flight
-    from branchguard.sim.predictors import SplitOptions
+    from branchguard.flightsim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.predictors import SplitOptions
 
     split = kw.pop("split", SplitOptions())
     split.fog_backend = "fast"          # the NumPy fog starts faster; the bytes are the same
@@ -127,7 +127,7 @@ def test_same_seed_same_flight_bytes(tmp_path):
 
 @pytest.mark.slow
 def test_an_attacked_flight_is_detected_hovers_and_resumes(tmp_path):
-    from branchguard.sim.predictors import SplitOptions
+    from branchguard.flightsim.predictors import SplitOptions
 
     split = SplitOptions(verify=1, on_alarm="hover", recovery_frames=5, attack="tamper-all",
                          attack_settings=("magnitude=flip",))
@@ -162,7 +162,7 @@ def test_authenticated_flight_through_a_tampering_proxy_loses_the_link_not_the_d
     fails its tag, the edge counts it, hovers, reconnects and flies on."""
     import secrets
 
-    from branchguard.sim.predictors import SplitOptions
+    from branchguard.flightsim.predictors import SplitOptions
 
     key = tmp_path / "key.hex"
     key.write_text(secrets.token_hex(32) + "\n")
@@ -182,7 +182,7 @@ def test_authenticated_flight_through_a_tampering_proxy_loses_the_link_not_the_d
 
 @pytest.mark.slow
 def test_dropped_replies_cost_the_deadline_in_simulated_time(tmp_path):
-    from branchguard.sim.predictors import SplitOptions
+    from branchguard.flightsim.predictors import SplitOptions
 
     split = SplitOptions(verify=1, on_alarm="fallback", deadline_ms=300.0, attack="drop")
     s, out = _fly(tmp_path, "mbv2", duration_s=3.0, split=split, attack_from_s=1.0,

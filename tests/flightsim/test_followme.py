@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from branchguard.sim import followme as fm
+from branchguard.flightsim import followme as fm
 
 
 def test_to_world_rotates_by_the_drone_yaw_and_turns_phi_into_the_subject_yaw():
@@ -113,7 +113,7 @@ def test_a_target_offset_moves_the_target_along_the_subjects_axes():
     """Data collection's offset (distance, lateral, altitude, yaw) in the subject's frame."""
     import math
 
-    from branchguard.sim.followme import TARGET_ALTITUDE_M, TARGET_DISTANCE_M, target_of
+    from branchguard.flightsim.followme import TARGET_ALTITUDE_M, TARGET_DISTANCE_M, target_of
 
     base = target_of((0.0, 0.0), math.pi / 2, (0.0, 3.0))  # subject faces +y
     moved = target_of((0.0, 0.0), math.pi / 2, (0.0, 3.0), (0.5, 0.2, -0.1, 0.3))
@@ -157,7 +157,7 @@ def test_control_table_flags_a_split_flight_that_flew_on_the_fallback():
 def test_path_files_are_checked_whole(tmp_path):
     """A user's path (TOML or JSON): every value in range, the subject inside the room."""
     from branchguard.errors import BranchguardError
-    from branchguard.sim import path
+    from branchguard.flightsim import path
 
     good = tmp_path / "p.toml"
     good.write_text('start = {x = -2.0, y = 0.0, yaw = 0.0}\n[[segments]]\nname = "stand"\n'

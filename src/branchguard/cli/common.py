@@ -112,7 +112,7 @@ def parse_seeds(spec: str, allow_low: bool = False) -> list[int]:
 
 def split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack, attack_via,
            set_, device, link):
-    from branchguard.sim.predictors import SplitOptions
+    from branchguard.flightsim.predictors import SplitOptions
 
     return SplitOptions(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
                         attack_via, tuple(set_), device, link)

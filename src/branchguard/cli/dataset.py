@@ -101,7 +101,7 @@ def flights(
     import tempfile
 
     from branchguard.data.loaders import save_dataset
-    from branchguard.sim.flight import PREDICTORS, FlightConfig, run_flight
+    from branchguard.flightsim.flight import PREDICTORS, FlightConfig, run_flight
 
     seed_list = parse_seeds(seeds)
     if predictor not in PREDICTORS:

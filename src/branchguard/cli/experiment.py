@@ -138,7 +138,7 @@ def attacks_command(
     print(f"wrote {work}/attacks.json")
 
 def _predictors(value: str) -> list[str]:
-    from branchguard.sim.predictors import PREDICTORS
+    from branchguard.flightsim.predictors import PREDICTORS
 
     names = [v.strip() for v in value.split(",") if v.strip()]
     bad = [n for n in names if n not in PREDICTORS]
@@ -177,12 +177,12 @@ def control_command(
     check_folder(json_out, "--json")
     check_folder(plot, "--plot")
     work = out or os.path.splitext(json_out)[0] + "-flights"
-    from branchguard.sim.followme import FEEDFORWARDS
+    from branchguard.flightsim.followme import FEEDFORWARDS
 
     if feedforward not in FEEDFORWARDS:
         raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
                                f"{feedforward!r}")
-    from branchguard.sim import path as paths
+    from branchguard.flightsim import path as paths
 
     paths.route(path)  # a bad path or path file: one line, before any flight
     chosen = parse_seeds(seeds, allow_low=True) if seeds else None

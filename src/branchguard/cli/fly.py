@@ -46,7 +46,7 @@ def fly_command(
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
-    from branchguard.sim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.flight import FlightConfig, run_flight
 
     out = out or time.strftime(f"runs/fly-{predictor}-%Y%m%d-%H%M%S")
     cfg = FlightConfig(predictor, model, seed, duration, timing,

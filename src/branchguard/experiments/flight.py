@@ -7,9 +7,9 @@ import os
 
 import numpy as np
 
-from branchguard.sim import path
-from branchguard.sim.flight import FlightConfig, run_flight
-from branchguard.sim.predictors import SplitOptions
+from branchguard.flightsim import path
+from branchguard.flightsim.flight import FlightConfig, run_flight
+from branchguard.flightsim.predictors import SplitOptions
 
 OUTPUTS = ("x", "y", "z", "phi")
 PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}

@@ -9,7 +9,7 @@ between inferences the estimate is extrapolated at its velocity (the covariance 
 touched); the target is 1.5 m in front of the subject along its facing, at a fixed altitude,
 looking at the subject; a velocity and yaw-rate setpoint goes to the drone's controller at
 100 Hz; with no estimate for 750 ms the drone hovers. Pure NumPy, no simulator: tested
-against hand-worked cases (tests/sim/test_followme.py).
+against hand-worked cases (tests/flightsim/test_followme.py).
 """
 
 from __future__ import annotations

@@ -50,7 +50,7 @@ class Mocap:
     name, needs_image = "mocap", False
 
     def __init__(self, seed: int):
-        from branchguard.sim.timing import MOCAP_PERIOD_S
+        from branchguard.flightsim.timing import MOCAP_PERIOD_S
 
         self.rng = np.random.default_rng([0x30CA9, seed])
         self.period = MOCAP_PERIOD_S
@@ -77,7 +77,7 @@ class Frontnet:
 
     def __init__(self, model_path: str, timing: str, device: str):
         from branchguard.engine import Engine, fastest_cpu_backend, load_model
-        from branchguard.sim.timing import frontnet_seconds
+        from branchguard.flightsim.timing import frontnet_seconds
 
         self.model = load_model(model_path)
         if self.model.fallback is None:
@@ -132,7 +132,7 @@ class SplitMbv2:
 
     def __init__(self, model_path: str, timing: str, opts: SplitOptions):
         from branchguard.engine import load_model
-        from branchguard.sim.timing import split_timing
+        from branchguard.flightsim.timing import split_timing
 
         self.model_path, self.timing, self.opts = model_path, timing, opts
         self.model = load_model(model_path)

@@ -1,5 +1,5 @@
 """Layer work of an integer model's prepared plans (engine/prepare.py), by kinds.layer_work:
-the simulated flight's timing (sim/timing.py) and the host calibration (calibrate.py) count
+the simulated flight's timing (flightsim/timing.py) and the host calibration (calibrate.py) count
 the same work as the planner does on the float modules (costmodel.py)."""
 
 from __future__ import annotations

@@ -1,2 +1,3 @@
 """Orchestration around the runtime: frame sources, process launching, the demo and its
-figures (the closed-loop flight will extend this package)."""
+figures, and MCAP recordings of runs and flights. The flight simulator itself is
+branchguard.flightsim."""
