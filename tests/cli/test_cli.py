@@ -103,3 +103,18 @@ def test_dataset_flights_writes_labelled_frames_from_flown_trajectories(tmp_path
                             "--out", str(tmp_path / "x.h5")], capture_output=True, text=True,
                            timeout=120)
         assert r.returncode == 2 and why in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.slow
+def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp_path):
+    out = tmp_path / "not" / "yet"
+    bad = run("experiment", "control", "--predictors", "mocap", "--feedforward", "nope",
+              "--json", str(out / "control.json"))
+    assert bad.returncode == 2 and "--feedforward" in bad.stderr and not out.exists()
+    r = run("experiment", "control", "--flights", "1", "--duration", "1", "--predictors",
+            "mocap", "--json", str(out / "control.json"), "--plot", str(out / "control.png"))
+    assert r.returncode == 0, r.stderr
+    result = json.loads((out / "control.json").read_text())
+    [row] = result["results"]
+    assert row["predictor"] == "mocap" and len(row["flights"]) == 1 and row["crashes"] == 0
+    assert (out / "control.md").stat().st_size > 0 and (out / "control.png").stat().st_size > 0

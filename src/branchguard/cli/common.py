@@ -35,9 +35,17 @@ def resolve_host(host: str, port: int, option: str) -> None:
         raise BranchguardError(f"{option}: cannot resolve host {host!r} ({exc})") from None
 
 
-def check_folder(path: str | None, option: str) -> None:
+def check_folder(path: str | None, option: str, create: bool = False) -> None:
+    """The folder ``path`` goes into exists and is writable (``create``: make it first, as
+    for an output under runs/ that a fresh clone does not have yet)."""
     if path:
         folder = os.path.dirname(os.path.abspath(path))
+        if create and not os.path.isdir(folder):
+            try:
+                os.makedirs(folder, exist_ok=True)
+            except OSError as exc:
+                raise BranchguardError(f"{option} {path}: cannot create folder {folder} "
+                                       f"({exc.strerror or exc})") from None
         if not os.path.isdir(folder):
             raise BranchguardError(f"{option} {path}: folder {folder} does not exist")
         if not os.access(folder, os.W_OK):

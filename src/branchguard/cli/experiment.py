@@ -174,9 +174,6 @@ def control_command(
     if flights < 1:
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
 
-    check_folder(json_out, "--json")
-    check_folder(plot, "--plot")
-    work = out or os.path.splitext(json_out)[0] + "-flights"
     from branchguard.flightsim.followme import FEEDFORWARDS
 
     if feedforward not in FEEDFORWARDS:
@@ -186,6 +183,9 @@ def control_command(
 
     paths.route(path)  # a bad path or path file: one line, before any flight
     chosen = parse_seeds(seeds, allow_low=True) if seeds else None
+    check_folder(json_out, "--json", create=True)  # runs/ is not in a fresh clone
+    check_folder(plot, "--plot", create=True)
+    work = out or os.path.splitext(json_out)[0] + "-flights"
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
                                 plot, feedforward, path, chosen)
     for r in result["results"]:
