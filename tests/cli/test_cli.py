@@ -118,3 +118,22 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
     [row] = result["results"]
     assert row["predictor"] == "mocap" and len(row["flights"]) == 1 and row["crashes"] == 0
     assert (out / "control.md").stat().st_size > 0 and (out / "control.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_experiment_flight_attack_flies_the_planners_k(tmp_path):
+    bad = run("experiment", "flight-attack", "--verify", "0,lots", "--out", str(tmp_path / "x"))
+    assert bad.returncode == 2 and "--verify" in bad.stderr and not (tmp_path / "x").exists()
+    out = tmp_path / "fa"
+    r = run("experiment", "flight-attack", "--seeds", "0", "--verify", "plan", "--duration",
+            "4", "--attack-from", "1", "--attack-to", "2.5", "--path", "stand", "--out",
+            str(out))
+    assert r.returncode == 0, r.stderr
+    assert "the planner picks K = 4 of 8" in r.stdout
+    result = json.loads((out / "flight-attack.json").read_text())
+    [on] = result["arms"]
+    assert (on["verify"], result["planner"]["verify"], on["flights"]) == (4, 4, 1)
+    # the targeted attacker alters at least one branch of every frame; K = 4 of 8 checks half
+    assert on["detected"] == 1 and on["detection_delay_s"]["max"] <= 1.0
+    assert on["theory_p_detect_within_1s"] == pytest.approx(1 - 0.5 ** 6, abs=1e-4)
+    assert (out / "flight-attack.png").stat().st_size > 0

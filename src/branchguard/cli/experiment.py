@@ -200,31 +200,67 @@ def control_command(
 @experiment_app.command("flight-attack")
 def flight_attack_command(
     model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
-    seed: int = typer.Option(0, help="Flight seed."),
+    seeds: str = typer.Option("0", help="Flight seeds: a seed, a list (0,1,2) or a range "
+                                        "(0-4); every K flies every seed."),
+    verify: str = typer.Option("0,plan,1", help="Branches verified per frame, one arm each: "
+                                                "numbers, and 'plan' for the K the planner "
+                                                "picks for --target-detect within --within."),
+    target_detect: float = typer.Option(0.95, help="'plan': P(detect a one-branch attacker) "
+                                                   "at least this..."),
+    within: float = typer.Option(1.0, help="... within this many seconds."),
     duration: float = typer.Option(60.0, help="Simulated seconds of each flight."),
     attack_from: float = typer.Option(20.0, help="Attack start (simulated s)."),
     attack_to: float = typer.Option(40.0, help="Attack end (simulated s)."),
     target_x: float = typer.Option(1.0, help="The targeted attack's fake distance x (m)."),
     attack_via: str = typer.Option("fog", help="fog (compromised) or proxy (man in the "
                                                "middle)."),
-    path: str = typer.Option("stand", help=PATH_HELP),
+    path: str = typer.Option("follow", help=PATH_HELP),
     timing: str = typer.Option("model", help="model or host."),
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),
 ) -> None:
-    """The targeted attack in flight, verification off (K=0) and on (K=1, hover on alarm)."""
-    from branchguard.experiments.flight import flight_attack_experiment
+    """The targeted attack in flight on every seed, verification off (K = 0) and on (hover
+    on alarm), with detection delays against the theory."""
+    from branchguard.experiments.flight import flight_attack_experiment, planner_k
+    from branchguard.flightsim import path as paths
 
     if not 0 <= attack_from < attack_to <= duration:
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
+    chosen = parse_seeds(seeds, allow_low=True)
+    paths.route(path)  # a bad path or path file: one line, before any flight
+    ks, planner = [], None
+    for part in verify.split(","):
+        part = part.strip()
+        if part == "plan":
+            k, planner = planner_k(model, target_detect, within)
+        elif part.isdigit():
+            k = int(part)
+        else:
+            raise BranchguardError(f"--verify {verify!r}: numbers and 'plan', e.g. 0,plan,1")
+        if k not in ks:
+            ks.append(k)
+    if planner is not None:
+        typer.echo(f"the planner picks K = {planner['verify']} of {planner['branches']} for "
+                   f"P(detect within {within:g} s) >= {target_detect:g}: "
+                   f"{planner['p_detect']:.3f} at {planner['fps']:.2f} frames/s, e2e "
+                   f"{planner['e2e_ms']:.1f} ms")
     out = out or time.strftime("runs/flight-attack-%Y%m%d-%H%M%S")
-    result = flight_attack_experiment(model, seed, duration, attack_from, attack_to, target_x,
-                                      attack_via, timing, out, path)
-    for s in result["flights"]:
+
+    def progress(k, seed, s):
         a = s["attack"]
         det = "-" if a["detected_s"] is None else f"{a['detection_delay_s']:.2f} s"
-        typer.echo(f"K={s['verify']}: e_xy {s['e_xy']:.3f} m; during the attack max "
-                   f"{a['max_e_xy_during_attack']} m, mean {a['mean_e_xy_during_attack']} m; "
-                   f"detected after {det}; hovered {a['hover_s']:.1f} s; trust restored at "
-                   f"{a['trust_restored_s']}")
+        typer.echo(f"K={k} seed {seed}: e_xy {s['e_xy']:.3f} m; during the attack max "
+                   f"{a['max_e_xy_during_attack']} m; detected after {det}; hovered "
+                   f"{a['hover_s']:.1f} s; crashed {s['crashed'] or 'no'}")
+
+    result = flight_attack_experiment(model, chosen, ks, duration, attack_from, attack_to,
+                                      target_x, attack_via, timing, out, path, planner,
+                                      progress)
+    for arm in result["arms"]:
+        d = arm["detection_delay_s"]
+        typer.echo(f"K={arm['verify']}: detected {arm['detected']}/{arm['flights']}"
+                   + (f", delay median {d['median']:.2f} s, max {d['max']:.2f} s" if d else "")
+                   + f" (theory P(<= 1 s) {arm['theory_p_detect_within_1s']:.3f}); follow "
+                   f"again {arm['follow_again_s']['per_flight']} s after; "
+                   f"{arm['crashes']} crashed")
     typer.echo(f"wrote {out}/flight-attack.json and {out}/flight-attack.png")

@@ -151,58 +151,149 @@ def control_figure(result: dict, out: str) -> None:
     plt.close(fig)
 
 
-def flight_attack_experiment(model: str, seed: int, duration: float, attack_from: float,
-                             attack_to: float, target_x: float, attack_via: str, timing: str,
-                             out: str, route: str = "stand") -> dict:
-    """The targeted attack from ``attack_from`` to ``attack_to``, flown with K = 0 (trusting
-    the fog) and K = 1 (hover on alarm)."""
+def planner_k(model: str, target: float = 0.95, within_s: float = 1.0,
+              device: str = "gap8", link: str = "aideck-wifi") -> tuple[int, dict]:
+    """The smallest-latency K for P(detect a one-branch attacker within ``within_s``) >=
+    ``target`` with this model's cuts, at the frame rate the flight has with that K (the
+    planner's latency model on the .bgm's own layers, on the 2 ms physics grid:
+    flightsim/timing.py), as ``plan --target-detect --within`` decides for a fixed split."""
+    import math
+
+    from branchguard.detection import p_detect
+    from branchguard.engine import load_model
+    from branchguard.flightsim.crazyflie import PHYSICS_HZ
+    from branchguard.flightsim.timing import split_timing
+
+    m = load_model(model)
+    n, step = m.num_branches, 1.0 / PHYSICS_HZ
+    rows = []
+    for k in range(1, n + 1):
+        e2e = split_timing(m, k, device, link).latency("fog", True, True, 0.25)
+        fps = 1.0 / (math.ceil(e2e / step - 1e-6) * step)
+        rows.append({"verify": k, "branches": n, "fps": round(fps, 3),
+                     "e2e_ms": round(1000 * e2e, 3), "p_detect": round(p_detect(k, n, fps,
+                                                                                within_s), 4)})
+    ok = [r for r in rows if r["p_detect"] >= target]
+    best = min(ok, key=lambda r: (r["e2e_ms"], r["verify"])) if ok else \
+        max(rows, key=lambda r: (r["p_detect"], -r["e2e_ms"]))
+    return best["verify"], {**best, "met": bool(ok), "target": target, "within_s": within_s,
+                            "device": device, "link": link, "table": rows}
+
+
+def _follow_again_s(rows: list[dict], attack_to: float, limit_m: float = 1.0) -> float | None:
+    """Seconds after the attack until the drone is back within ``limit_m`` of its target and
+    not hovering (None: never in this flight)."""
+    back = next((r for r in rows if r["t"] >= attack_to and not r["hover"]
+                 and r["e_xy"] < limit_m), None)
+    return None if back is None else round(back["t"] - attack_to, 3)
+
+
+def _arm(k: int, flights: list[dict], rows: list[list[dict]], attack_to: float,
+         n_branches: int) -> dict:
+    """One verification setting's flights, summarised: detections against the theory."""
+    from branchguard.detection import p_detect
+
+    att = [f["attack"] for f in flights]
+    delays = [a["detection_delay_s"] for a in att if a["detection_delay_s"] is not None]
+    fps = float(np.median([f["timing"]["fps"] for f in flights]))
+
+    def stat(key):
+        v = [a[key] for a in att if a[key] is not None]
+        return {"median": round(float(np.median(v)), 4), "max": round(float(np.max(v)), 4)} \
+            if v else None
+    again = [_follow_again_s(r, attack_to) for r in rows]
+    return {"verify": k, "flights": len(flights), "seeds": [f["seed"] for f in flights],
+            "crashes": sum(f["crashed"] is not None for f in flights),
+            "detected": len(delays), "fps": round(fps, 3),
+            "detection_delay_s": {"median": round(float(np.median(delays)), 4),
+                                  "max": round(float(np.max(delays)), 4)} if delays else None,
+            "theory_p_detect_within_1s": round(p_detect(k, n_branches, fps, 1.0), 4)
+            if k else 0.0,
+            "measured_detected_within_1s": sum(d <= 1.0 for d in delays) / len(flights),
+            "hover_s": stat("hover_s"),
+            "follow_again_s": {"median": float(np.median([a for a in again if a is not None]))
+                               if any(a is not None for a in again) else None,
+                               "max": None if None in again else max(again),
+                               "per_flight": again},
+            "max_e_xy_before": stat("max_e_xy_before_attack"),
+            "max_e_xy_during": stat("max_e_xy_during_attack"),
+            "mean_e_xy_during": stat("mean_e_xy_during_attack"),
+            "mean_e_xy_after": stat("mean_e_xy_after_attack")}
+
+
+def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
+                             duration: float, attack_from: float, attack_to: float,
+                             target_x: float, attack_via: str, timing: str, out: str,
+                             route: str = "follow", planner: dict | None = None,
+                             progress=None) -> dict:
+    """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
+    ``verifies`` (0: trusting the fog; otherwise hover on alarm) on each seed."""
+    from branchguard.engine import load_model
+
     os.makedirs(out, exist_ok=True)
-    flights, rows = [], []
-    for k in (0, 1):
-        opts = SplitOptions(verify=k, on_alarm="hover", attack="targeted",
-                            attack_via=attack_via, attack_settings=(f"target_x={target_x}",))
-        cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from, attack_to,
-                           os.path.join(out, f"k{k}"), video=(k == 1), path=route)
-        s = run_flight(cfg)
-        flights.append(s)
-        with open(os.path.join(cfg.out, "flight.json")) as f:
-            rows.append(json.load(f)["rows"])
-    result = {"flights": flights, "attack": {"mode": "targeted", "target_x": target_x,
-                                             "from_s": attack_from, "to_s": attack_to,
-                                             "via": attack_via}, "path": route}
+    n = load_model(model).num_branches
+    arms, flights, rows_of = [], [], {}
+    for k in verifies:
+        fl, rw = [], []
+        for seed in seeds:
+            opts = SplitOptions(verify=k, on_alarm="hover", attack="targeted",
+                                attack_via=attack_via,
+                                attack_settings=(f"target_x={target_x}",))
+            cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from,
+                               attack_to, os.path.join(out, f"k{k}-seed{seed}"),
+                               video=(seed == seeds[0]), path=route)
+            s = run_flight(cfg)
+            fl.append(s)
+            with open(os.path.join(cfg.out, "flight.json")) as f:
+                rw.append(json.load(f)["rows"])
+            if progress is not None:
+                progress(k, seed, s)
+        flights += fl
+        rows_of[k] = rw[0]
+        arms.append(_arm(k, fl, rw, attack_to, n))
+    result = {"arms": arms, "flights": flights, "planner": planner,
+              "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
+                         "to_s": attack_to, "via": attack_via}, "path": route,
+              "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)
-    flight_attack_figure(rows, flights, os.path.join(out, "flight-attack.png"))
+    firsts = [next(f for f in flights if f["verify"] == k and f["seed"] == seeds[0])
+              for k in verifies]
+    flight_attack_figure([rows_of[k] for k in verifies], firsts,
+                         os.path.join(out, "flight-attack.png"))
     return result
 
 
 def flight_attack_figure(rows: list[list[dict]], flights: list[dict], out: str) -> None:
+    """e_xy over time of one flight per K (the first seed), the attack window, each verifying
+    flight's hovering and its detection."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(9, 3.8))
-    colors = ("tab:orange", "tab:blue")
-    for r, s, c in zip(rows, flights, colors, strict=True):
+    colors = ("tab:orange", "tab:blue", "tab:green", "tab:purple")
+    a = flights[0]["attack"]
+    for r, s, c in zip(rows, flights, colors, strict=False):
         t = [x["t"] for x in r]
-        label = "K = 0 (verification off)" if s["verify"] == 0 else \
-            "K = 1 (hover on alarm)"
+        k = s["verify"]
+        label = "K = 0 (verification off)" if k == 0 else f"K = {k} (hover on alarm)"
         ax.plot(t, [x["e_xy"] for x in r], color=c, lw=1.2, label=label)
         hover = np.array([x["hover"] for x in r])
-        if s["verify"] and hover.any():
+        if k and hover.any():
             ax.fill_between(t, 0, 1, where=hover, color=c, alpha=0.12,
-                            transform=ax.get_xaxis_transform(), label="K = 1 hovering")
-    a = flights[0]["attack"]
+                            transform=ax.get_xaxis_transform(), label=f"K = {k} hovering")
+        det = s["attack"]["detected_s"]
+        if k and det is not None:
+            ax.axvline(det, color=c, lw=1.0, ls="--",
+                       label=f"K = {k} detected ({det - a['from_s']:.2f} s)")
     ax.axvspan(a["from_s"], a["to_s"], color="tab:red", alpha=0.08, label="targeted attack")
-    det = flights[1]["attack"]["detected_s"]
-    if det is not None:
-        ax.axvline(det, color="tab:red", lw=1.2, label=f"detected ({det - a['from_s']:.2f} s)")
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("distance from the target e_xy (m)")
     ax.set_title("targeted attack in flight: the fog's tensors say the subject is closer",
                  fontsize=10)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=7, loc="upper left")
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
