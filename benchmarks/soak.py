@@ -68,7 +68,10 @@ def _edges(model_path, port_file, n_edges, frames, reconnect_every, conn, progre
                          backoff_s=(0.01, 0.2), backend="fast")
         edge = EdgeRuntime(qm, cfg)
         edge.connect()
-        e2e, alarms, mismatches, no_fog, reconnects = [], 0, 0, 0, 0
+        # preallocated: a list of 10^6 floats would itself grow the edge's RSS by ~3 MB per
+        # 10^5 frames, as much as a leak the soak is there to find
+        e2e = np.zeros(mine, np.float64)
+        alarms, mismatches, no_fog, reconnects = 0, 0, 0, 0
         for i in range(mine):
             if i and i % reconnect_every == 0:
                 edge.close()
@@ -78,7 +81,7 @@ def _edges(model_path, port_file, n_edges, frames, reconnect_every, conn, progre
             mismatches += r.match is False
             alarms += r.state == "ALARM"
             no_fog += r.source != "fog"
-            e2e.append(r.ms.get("e2e", 0.0))
+            e2e[i] = r.ms.get("e2e", 0.0)
             progress[k] = i + 1
         edge.close()
         results[k] = {"frames": mine, "mismatches": mismatches, "alarms": alarms,
