@@ -144,6 +144,8 @@ def main() -> None:
                 try:
                     f_rss, f_fd = _proc_stats(fog.proc.pid)
                     e_rss, e_fd = _proc_stats(edges.pid)
+                    if not (f_rss and e_rss):  # exiting (a zombie has no VmRSS): no sample
+                        raise ProcessLookupError
                     samples.append({"frames": done, "t": round(time.time() - t0, 2),
                                     "fog_rss_mb": f_rss, "fog_fds": f_fd, "edge_rss_mb": e_rss,
                                     "edge_fds": e_fd, "fog": 0 if restarted is None else 1})
