@@ -23,7 +23,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 
 test: lint
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist worksteal --durations=25
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadgroup --durations=25
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache .ruff_cache
