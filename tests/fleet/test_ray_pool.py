@@ -4,6 +4,7 @@ Ray runs on this machine only (a local cluster with ray.cluster_utils.Cluster); 
 is bounded. Skipped when the fleet extra (ray[serve]) is not installed.
 """
 
+import contextlib
 import time
 
 import numpy as np
@@ -39,6 +40,16 @@ def cluster():
     yield c
     ray.shutdown()
     c.shutdown()
+
+
+def _delete(app: str) -> None:
+    """Remove a Serve application an earlier test left; none at all (no Serve controller on
+    the cluster: the last gateway's pool stopped it) is as good."""
+    from ray import serve
+    from ray.serve.exceptions import RayServeException
+
+    with contextlib.suppress(RayServeException):
+        serve.delete(app)
 
 
 def frames(edge, n, sleep=0.0):
@@ -120,7 +131,7 @@ def test_a_replica_of_another_model_is_never_used(cluster, tiny_model_file):
     from branchguard.fleet.ray_pool import APP_PREFIX, RayPool
 
     ours = load_model(str(tiny_model_file(seed=0)))
-    serve.delete(APP_PREFIX + ours.fingerprint[:16])  # no deployment of ours is running
+    _delete(APP_PREFIX + ours.fingerprint[:16])  # no deployment of ours is running
     # a node whose file differs from the gateway's: its replica refuses to start
     with pytest.raises(BranchguardError, match="did not start|fingerprint"):
         RayPool(str(tiny_model_file(seed=1)), ours.fingerprint, 1, "fast",
@@ -131,11 +142,10 @@ def test_a_replica_of_another_model_is_never_used(cluster, tiny_model_file):
 @pytest.mark.slow
 def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
     model = load_model(str(tiny_model_file()))
-    from ray import serve
 
     from branchguard.fleet.ray_pool import APP_PREFIX
 
-    serve.delete(APP_PREFIX + model.fingerprint[:16])  # whatever an earlier test left
+    _delete(APP_PREFIX + model.fingerprint[:16])  # whatever an earlier test left
     args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "fast")
     first = start_fog(tiny_model_file(), *args)
     second = start_fog(tiny_model_file(), *args)
