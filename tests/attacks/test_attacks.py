@@ -79,16 +79,18 @@ def test_every_mode_is_handled(model_file, tmp_path, where):
         key = tmp_path / "k.key"
         write_key(str(key))
     # K = N: every altered branch is caught on its first frame, so the test cannot be flaky
-    # the NumPy backend: its fog starts in half the time of int8's (torch, Numba)
-    run = dict(frames=8, verify=8, fog_args=("--backend", "fast"))
+    # the native backend: its fog starts in half the time of NumPy's, a fifth of int8's
+    run = dict(frames=8, verify=8, fog_args=("--backend", "native"))
     modes = [m for m in MODES if m != "reorder"] if where == "malicious fog" else list(MODES)
     rows = attack_matrix(str(model_file), str(tmp_path), key_file=key and str(key),
                          modes=modes, where="fog" if where == "malicious fog" else "proxy",
                          **run)
     for r in rows:
         m = r["mode"]
-        if m == "delay":  # 400 ms per reply, past the 250 ms deadline: every frame is late
-            assert r["late"] == r["frames"] and r["fog_output"] == 0 and r["detected"] == 0, r
+        if m == "delay":  # 400 ms per reply, past the 250 ms deadline: every frame is late,
+            # or falls in the reconnect backoff that lateness starts (no connection)
+            assert r["link_lost"] == r["frames"] and r["late"] >= 1, r
+            assert r["fog_output"] == 0 and r["detected"] == 0, r
         elif m == "drop":  # frames go unanswered; nothing altered reaches verification
             assert r["link_lost"] >= 1 and r["detected"] == 0, r
         elif m == "reorder":  # the edge waits for each reply: a held one arrives late and

@@ -92,12 +92,13 @@ def test_native_two_threads_and_every_path_equal_fast(int_model, batch):
     native = _native_or_skip()
     fast, two = Engine(int_model, "fast"), Engine(int_model, "native", threads=2)
     images = frames(4 * batch, 300 + batch)
+    chunks = [images[s:s + batch] for s in range(0, len(images), batch)]
+    want = [stages(fast, x) for x in chunks]  # once: the same bytes for every path
     try:
         for isa in native.supported_isas():
             native.set_isa(isa)
-            for s in range(0, len(images), batch):
-                x = images[s:s + batch]
-                for a, b in zip(stages(fast, x), stages(two, x), strict=True):
+            for x, expected in zip(chunks, want, strict=True):
+                for a, b in zip(expected, stages(two, x), strict=True):
                     assert np.array_equal(a, b), f"path {isa}"
     finally:
         native.set_isa(None)

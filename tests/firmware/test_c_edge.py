@@ -13,7 +13,8 @@ from branchguard.firmware.export import export_c
 from branchguard.sim.launch import fog_process
 
 SHIPPED = "models/mbv2-8.bgm"
-pytestmark = [pytest.mark.slow,
+# one worker builds the exported edge (~40 s of compiling) and runs every test of the module
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("c-edge"),
               pytest.mark.skipif(shutil.which("gcc") is None or shutil.which("make") is None,
                                  reason="needs gcc and make")]
 
@@ -113,7 +114,7 @@ def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tm
     model = load_model(SHIPPED)
     engine = Engine(model, "fast")
     images = _frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--malicious", "tamper-all",
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--malicious", "tamper-all",
                      "--set", "magnitude=lsb", "--from-frame", "4", "--to-frame", "7") as fog:
         # a generous deadline: on a loaded machine a late reply would shift the fog's
         # session frame numbers (a reconnect restarts them) and with them the attacked frames
@@ -132,7 +133,7 @@ def test_c_edge_catches_a_tampering_fog_on_exactly_the_attacked_frames(built, tm
 
 def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
     _frames(tmp_path / "frames.u8", 3)
-    with fog_process(str(model_file), str(tmp_path), "--backend", "fast") as fog:
+    with fog_process(str(model_file), str(tmp_path), "--backend", "native") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8")
     assert r.returncode == 3 and "model fingerprint mismatch" in r.stderr
     assert rep["refusals"] >= 1 and rep["fallback_frames"] == 3     # it flew on its fallback
@@ -140,7 +141,7 @@ def test_c_edge_refused_by_a_fog_of_another_model(built, tmp_path, model_file):
 
 def test_c_edge_over_cpx(built, tmp_path):
     _frames(tmp_path / "frames.u8", 4)
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--transport", "cpx") as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--transport", "cpx") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx")
         assert r.returncode == 0, r.stderr
         # a C edge speaking plain TCP to a CPX fog is told so and flies on its fallback
@@ -170,7 +171,7 @@ def test_c_edge_over_tcp_equal_to_the_python_edge(built, tmp_path):
 
     model = load_model(SHIPPED)
     images = _mixed_frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast") as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native") as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--deadline-ms", "2000")
     assert r.returncode == 0, r.stderr
     n = INTEROP_FRAMES
@@ -187,7 +188,7 @@ def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
     """A fog that alters one branch per reply from frame 30 to 59: caught (never outside the
     window), flown on the fallback, trusted again after it stops; over CPX."""
     _mixed_frames(tmp_path / "frames.u8")
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--transport", "cpx",
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--transport", "cpx",
                      "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
                      "--to-frame", "60") as fog:
         # K = N: every altered reply is caught (with K = 1 a one-branch change escaped all 30
@@ -228,9 +229,9 @@ def test_c_edge_refuses_model_tables_with_an_unknown_step_kind(built, tmp_path):
     data = (broken / "bg_model_data.c").read_text()
     assert ".kind = BG_CONV" in data
     (broken / "bg_model_data.c").write_text(data.replace(".kind = BG_CONV", ".kind = 42", 1))
-    for f in broken.glob("*.o"):
-        f.unlink()
-    subprocess.run(["make", "-s", "-B", "-C", str(broken), "CFLAGS=-std=c99 -O2"], check=True)
+    (broken / "bg_model_data.o").unlink()  # only the tables and the edge are built again
+    subprocess.run(["make", "-s", "-C", str(broken), "bg_edge", "CFLAGS=-std=c99 -O2"],
+                   check=True)
     _frames(tmp_path / "frames.u8", 1)
     r = subprocess.run([str(broken / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
                         str(tmp_path / "frames.u8")], capture_output=True, text=True, timeout=60)
@@ -251,7 +252,7 @@ def test_c_edge_authenticated_against_the_python_fog(built, tmp_path):
     n = INTEROP_FRAMES
     _mixed_frames(tmp_path / "frames.u8", n)
     key, other = _key(tmp_path / "a.key"), _key(tmp_path / "b.key")
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--key-file", str(key)) as fog:
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--key-file", str(key)) as fog:
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--key-file", str(key),
                            "--verify", "8", "--deadline-ms", "5000")
         assert r.returncode == 0, r.stderr
@@ -276,7 +277,7 @@ def test_c_edge_authenticated_through_a_tampering_proxy(built, tmp_path):
 
     _mixed_frames(tmp_path / "frames.u8", 60)
     key = _key(tmp_path / "a.key")
-    with fog_process(SHIPPED, str(tmp_path), "--backend", "fast", "--key-file",
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--key-file",
                      str(key)) as fog, \
             ServerProcess(["attack", "proxy", "--listen", "127.0.0.1:0", "--upstream",
                            f"127.0.0.1:{fog.port}", "--mode", "tamper-one", "--from-frame",

@@ -65,7 +65,7 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
                                                              start_fog):
     model = load_model(str(tiny_model_file()))
     fog = start_fog(tiny_model_file(), "--pool", "ray", "--replicas", "1", "--ray-address",
-                    cluster.address, "--backend", "fast", "--metrics-port", "0")
+                    cluster.address, "--backend", "native", "--metrics-port", "0")
     assert fog.ready["pool"] == "RayPool" and fog.ready["replicas"] == 1
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000,
                                          backoff_s=(0.05, 0.2)))
@@ -146,7 +146,7 @@ def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
     from branchguard.fleet.ray_pool import APP_PREFIX
 
     _delete(APP_PREFIX + model.fingerprint[:16])  # whatever an earlier test left
-    args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "fast")
+    args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "native")
     first = start_fog(tiny_model_file(), *args)
     second = start_fog(tiny_model_file(), *args)
     # the first gateway deploys the pool, the second finds it and shares it

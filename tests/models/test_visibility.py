@@ -128,7 +128,7 @@ def test_the_python_edge_reports_no_subject_as_no_pose(vis_model, tmp_path, star
 
     model = forced(vis_model, subject)
     save_model(model, str(tmp_path / "m.bgm"))
-    fog = start_fog(tmp_path / "m.bgm", "--backend", "fast", "--budget-ms", "5000")
+    fog = start_fog(tmp_path / "m.bgm", "--backend", "native", "--budget-ms", "5000")
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=5000, verify=2))
     edge.connect()
     recs = [edge.step(im) for im in np.zeros((3, 96, 160), np.uint8)]
@@ -153,10 +153,10 @@ def test_the_c_edge_and_library_on_a_five_output_model(vis_model, tmp_path):
     save_model(model, str(tmp_path / "m.bgm"))
     out = tmp_path / "c"
     export_c(model, str(out))
-    subprocess.run(["make", "-s", "-C", str(out), "CFLAGS=-std=c99 -O2 -Wall -Wextra -Werror"],
-                   check=True)
+    subprocess.run(["make", "-s", "-C", str(out), "bg_edge",
+                    "CFLAGS=-std=c99 -O2 -Wall -Wextra -Werror"], check=True)
     images.tofile(tmp_path / "frames.u8")
-    with fog_process(str(tmp_path / "m.bgm"), str(tmp_path), "--backend", "fast") as fog:
+    with fog_process(str(tmp_path / "m.bgm"), str(tmp_path), "--backend", "native") as fog:
         r = subprocess.run([str(out / "bg_edge"), "--fog", f"127.0.0.1:{fog.port}", "--frames",
                             str(tmp_path / "frames.u8"), "--json", str(tmp_path / "r.json")],
                            capture_output=True, text=True, timeout=60)

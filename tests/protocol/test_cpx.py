@@ -47,7 +47,7 @@ def test_edge_and_fog_over_cpx_and_bad_cpx_input_closes_only_its_connection(mode
 
     model = load_model(str(model_file))
     images = np.random.default_rng(0).integers(0, 256, (4, 96, 160), dtype=np.uint8)
-    with fog_process(str(model_file), str(tmp_path), "--backend", "fast", "--transport",
+    with fog_process(str(model_file), str(tmp_path), "--backend", "native", "--transport",
                      "cpx") as fog:
         edge = EdgeRuntime(model, EdgeConfig(port=fog.port, transport="cpx",
                                              deadline_ms=2000))

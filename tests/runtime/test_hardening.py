@@ -137,7 +137,7 @@ def test_sigterm_on_a_loaded_fog_closes_every_session_cleanly(int_model, model_f
 
 
 def test_max_sessions_refuses_busy_and_the_edge_flies_on(int_model, model_file, start_fog):
-    fog = start_fog(model_file, "--backend", "fast", "--max-sessions", "1")
+    fog = start_fog(model_file, "--backend", "native", "--max-sessions", "1")
     first = RawEdge(fog.port, int_model)
     edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=500,
                                              backoff_s=(0.05, 0.1)))
@@ -185,7 +185,7 @@ def test_edge_memory_is_flat_over_ten_thousand_frames(tiny_model_file, start_fog
     """The report is streamed: 10,000 frames through a fog use no more memory than 1,000
     (keeping the records grew RSS by ~1.7 KB per frame before)."""
     model = tiny_model_file()
-    fog = start_fog(model, "--backend", "fast")
+    fog = start_fog(model, "--backend", "native")
     data = noise_dataset(16)
     rss = {}
     for n in (1000, 10_000):
@@ -265,17 +265,19 @@ def test_refusal_names_every_difference_end_to_end(tiny_model_file, start_fog):
     assert "branch count mismatch" in fog.wait_for("refused")["reason"]
 
 
-def test_fog_default_backend_is_the_fastest_installed(tiny_model_file, start_fog):
+def test_fog_default_backend_is_the_fastest_installed(tiny_model_file, tmp_path):
     """The fog's default is the measured choice for its model and thread count (cached:
     the fog and this process agree), and its listening event names the native path."""
     from branchguard.engine import choose, native
+    from branchguard.sim.launch import fog_process
 
-    fog = start_fog(tiny_model_file())
+    with fog_process(tiny_model_file(), tmp_path) as fog:  # no --backend (start_fog adds one)
+        ready = fog.ready
     c = choose.choose(load_model(str(tiny_model_file())), 1)
-    assert fog.ready["backend"] == c.backend and c.cached
-    if fog.ready["backend"] == "native":
-        assert fog.ready["native_isa"] == native.isa()
-    assert fog.ready["frame_ms"] > 0
+    assert ready["backend"] == c.backend and c.cached
+    if ready["backend"] == "native":
+        assert ready["native_isa"] == native.isa()
+    assert ready["frame_ms"] > 0
 
 
 def test_bad_input_is_one_line_exit_2_before_any_work(tiny_model_file, tmp_path):

@@ -22,7 +22,7 @@ def scrape(port: int) -> dict:
 
 def test_metrics_count_frames_sessions_refusals_and_batches(tiny_model_file, start_fog):
     model = load_model(str(tiny_model_file()))
-    fog = start_fog(tiny_model_file(), "--metrics-port", "0", "--backend", "fast")
+    fog = start_fog(tiny_model_file(), "--metrics-port", "0", "--backend", "native")
     port = fog.ready["metrics_port"]
     assert port and fog.ready["pool"] == "LocalPool"
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=2000))

@@ -16,7 +16,7 @@ from branchguard.runtime.top import Scrape, metrics_url, quantile, view
 
 def test_fog_top_shows_frames_per_second_while_an_edge_runs(tiny_model_file, start_fog):
     model = load_model(str(tiny_model_file()))
-    fog = start_fog(tiny_model_file(), "--metrics-port", "0", "--backend", "fast")
+    fog = start_fog(tiny_model_file(), "--metrics-port", "0", "--backend", "native")
     port = fog.ready["metrics_port"]
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=2000,
                                          name="drone-7"))

@@ -74,11 +74,11 @@ def test_fly_record_on_a_bad_path_is_one_line_before_the_flight(tmp_path, where,
 def test_edge_run_record_has_one_camera_and_trust_message_per_frame(tmp_path, tiny_model_file,
                                                                     start_fog):
     model = tiny_model_file()
-    fog = start_fog(model, "--backend", "fast")
+    fog = start_fog(model, "--backend", "native")
     rec, report = tmp_path / "run.mcap", tmp_path / "run.json"
     out = subprocess.run([sys.executable, "-m", "branchguard", "edge", "run", "--model",
                           str(model), "--fog", f"127.0.0.1:{fog.port}", "--frames", "12",
-                          "--backend", "fast", "--deadline-ms", "2000", "--record", str(rec),
+                          "--backend", "native", "--deadline-ms", "2000", "--record", str(rec),
                           "--json", str(report)], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     frames = json.loads(report.read_text())["frames"]

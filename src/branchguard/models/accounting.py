@@ -1,7 +1,8 @@
 """MAC, parameter and tensor-size accounting measured on the modules by forward hooks.
 
 Nothing here is a hand-kept table: every number comes from running the module on a
-tensor of the right shape (on the meta device, so no arithmetic happens).
+tensor of the right shape (on the meta device where the module is there, so no arithmetic
+happens; on the CPU a forward pass of zeros, which is faster than the meta one).
 """
 
 from __future__ import annotations
@@ -29,6 +30,13 @@ class LayerCost:
 def layer_costs(module: nn.Module, in_shape: tuple[int, ...],
                 device: str = "meta") -> list[LayerCost]:
     """Per-layer costs of ``module`` on one input of shape ``in_shape`` (C, H, W)."""
+    return _measure(module, in_shape, device)[0]
+
+
+def _measure(module: nn.Module, in_shape: tuple[int, ...],
+             device: str) -> tuple[list[LayerCost], tuple[int, ...]]:
+    """The layer costs and the output shape (CHW), from one forward pass (on the meta
+    device a pass of a MobileNetV2 branch takes ~0.3 s: the planner makes dozens)."""
     costs: list[LayerCost] = []
     hooks = []
 
@@ -59,11 +67,11 @@ def layer_costs(module: nn.Module, in_shape: tuple[int, ...],
     try:
         with torch.no_grad():
             module.eval()
-            module(torch.zeros((1, *in_shape), device=device))
+            out = module(torch.zeros((1, *in_shape), device=device))
     finally:
         for h in hooks:
             h.remove()
-    return costs
+    return costs, tuple(out.shape[1:])
 
 
 @dataclass(frozen=True)
@@ -77,19 +85,24 @@ class StageSummary:
 
 def _stage(module: nn.Module, in_shape: tuple[int, ...]) -> StageSummary:
     params = sum(p.numel() for p in module.parameters())
-    meta = _to_meta(module)
-    layers = layer_costs(meta, in_shape)
-    with torch.no_grad():
-        out = tuple(meta(torch.zeros((1, *in_shape), device="meta")).shape[1:])
+    layers, out = _measure_here(module, in_shape)
     return StageSummary(sum(c.macs for c in layers), params, in_shape, out, tuple(layers))
 
 
-def _to_meta(module: nn.Module) -> nn.Module:
+def _measure_here(module: nn.Module, in_shape: tuple[int, ...]):
+    """On the module's own device: a module on the meta device costs no arithmetic, one on
+    the CPU a forward pass of zeros (a few ms for these networks, faster than a meta pass);
+    one on a GPU is measured on a meta copy. The module's train/eval mode is kept."""
     import copy
 
-    if any(p.device.type != "meta" for p in module.parameters()):
-        module = copy.deepcopy(module).to("meta")
-    return module
+    device = next((p.device.type for p in module.parameters()), "meta")
+    if device not in ("meta", "cpu"):
+        module, device = copy.deepcopy(module).to("meta"), "meta"
+    training = module.training
+    try:
+        return _measure(module, in_shape, device)
+    finally:
+        module.train(training)
 
 
 def _nbytes(shape: tuple[int, ...]) -> int:

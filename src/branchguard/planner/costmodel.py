@@ -37,13 +37,16 @@ class StageCosts:
 @functools.cache
 def stage_costs(branches: int, trunk_cut: int, head_cut: int,
                 branch_width: str = "budget", visibility: bool = False) -> StageCosts:
-    """Layer costs measured on the model's modules (meta device, no arithmetic);
+    """Layer costs measured on the model's modules (models/accounting.py);
     ``visibility``: the head's fifth output (docs/models.md)."""
     import torch
 
     from branchguard.models import MultiBranchMobileNetV2, summarize
 
-    with torch.device("meta"):
+    # built and measured on the CPU: ~3x faster than on the meta device, whose
+    # initialisation and forward passes go through Python decompositions; the global RNG is
+    # left as it was
+    with torch.random.fork_rng(devices=[]), torch.no_grad():
         model = MultiBranchMobileNetV2(branches, trunk_cut, head_cut, branch_width,
                                        visibility=visibility)
     s = summarize(model)

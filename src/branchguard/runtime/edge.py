@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from branchguard.engine import Engine, IntegerModel
+from branchguard.engine.choose import installed
 from branchguard.errors import BranchguardError
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
@@ -79,7 +80,9 @@ class EdgeConfig:
     on_alarm: OnAlarm = OnAlarm.FALLBACK
     recovery_frames: int = 30       # verified frames since the last alarm before trust returns
     key: bytes | None = None        # pre-shared key: authenticated mode
-    backend: str = "fast"
+    backend: str = field(default_factory=lambda: installed()[0])  # native where it builds:
+                                    # the edge verifies in time on any CPU (the CLI passes
+                                    # the measured choice, engine/choose.py)
     name: str = "edge"
     backoff_s: tuple[float, float] = (0.1, 2.0)  # reconnect backoff: first, max
     max_payload: int = DEFAULT_MAX_PAYLOAD
