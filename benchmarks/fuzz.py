@@ -109,11 +109,27 @@ def build_c(work: str) -> str | None:
              os.path.join(c, "hacl", "karamel", "krmllib", "dist", "minimal")]
     hacl = sorted(os.path.join(c, "hacl", f) for f in os.listdir(os.path.join(c, "hacl"))
                   if f.endswith(".c"))
-    crypto = [os.path.join(c, "bg_protocol.c"), os.path.join(c, "bg_crypto.c"), *hacl]
+    # the libraries are compiled once (instrumented, without libFuzzer's main) and linked into
+    # each target: HACL* under ASan + UBSan is most of the build
+    lib_flags = [f.replace("fuzzer,", "fuzzer-no-link,") for f in flags]
+
+    def obj(src: str) -> str:
+        o = os.path.join(out, os.path.basename(src)[:-2] + ".o")
+        subprocess.run([cc, *lib_flags, "-c", "-o", o, src], check=True, capture_output=True,
+                       text=True)
+        return o
+
+    from concurrent.futures import ThreadPoolExecutor
+
+    sources = [os.path.join(c, "bg_protocol.c"), os.path.join(c, "bg_crypto.c"), *hacl,
+               os.path.join(c, "bg_cpx.c")]
+    with ThreadPoolExecutor(min(4, os.cpu_count() or 1)) as pool:
+        objs = list(pool.map(obj, sources))
+    crypto, cpx = objs[:-1], objs[-1:]
     for name, src, libs, extra in (
             ("c-protocol", "protocol.c", crypto, []),
             ("c-protocol-auth", "protocol.c", crypto, ["-DBG_FUZZ_AUTH"]),
-            ("c-cpx", "cpx.c", [os.path.join(c, "bg_cpx.c")], [])):
+            ("c-cpx", "cpx.c", cpx, [])):
         subprocess.run([cc, *flags, *extra, "-o", os.path.join(out, name),
                         os.path.join(c, "fuzz", src), *libs],
                        check=True, capture_output=True, text=True)

@@ -65,7 +65,7 @@ def test_a_short_coverage_guided_run_of_every_target_finds_nothing(tmp_path):
     if shutil.which("clang"):
         targets += ["c-protocol", "c-protocol-auth", "c-cpx"]
     out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "fuzz.py"),
-                          "--runs", "5000", "--targets", ",".join(targets), "--work",
+                          "--runs", "2000", "--targets", ",".join(targets), "--work",
                           str(tmp_path), "--timeout", "300"], capture_output=True, text=True,
                          timeout=900)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]

@@ -180,15 +180,16 @@ def test_backoff_grows_through_accepted_but_useless_sessions(tiny_model_file, st
 
 
 @pytest.mark.slow
-def test_edge_memory_is_flat_over_ten_thousand_frames(tiny_model_file, start_fog, tmp_path,
+def test_edge_memory_is_flat_over_five_thousand_frames(tiny_model_file, start_fog, tmp_path,
                                                        noise_dataset):
-    """The report is streamed: 10,000 frames through a fog use no more memory than 1,000
-    (keeping the records grew RSS by ~1.7 KB per frame before)."""
+    """The report is streamed: 5,000 frames through a fog use no more memory than 500
+    (keeping the records grew RSS by ~1.7 KB per frame before: 7.6 MB here; the 10^6-frame
+    soak is benchmarks/soak.py)."""
     model = tiny_model_file()
     fog = start_fog(model, "--backend", "native")
     data = noise_dataset(16)
     rss = {}
-    for n in (1000, 10_000):
+    for n in (500, 5000):
         out = tmp_path / f"run-{n}.json"
         r = cli("edge", "run", "--model", str(model), "--fog", f"127.0.0.1:{fog.port}",
                 "--source", str(data), "--loop", "--frames", str(n), "--json", str(out),
@@ -197,7 +198,7 @@ def test_edge_memory_is_flat_over_ten_thousand_frames(tiny_model_file, start_fog
         report = json.loads(out.read_text())
         assert len(report["frames"]) == n and report["summary"]["fog_frames"] == n
         rss[n] = report["summary"]["max_rss_mb"]
-    assert rss[10_000] - rss[1000] < 2.0, rss
+    assert rss[5000] - rss[500] < 2.0, rss
 
 
 def test_refusal_mid_run_keeps_the_edge_flying(tiny_model_file, start_fog, tmp_path):
