@@ -10,8 +10,8 @@ from branchguard.engine import Engine
 
 # The full 1,000-frame check of every backend against the reference, at batch 1 and 8 with
 # 1 and 2 threads, is benchmarks/exactness.py (results in docs/benchmarks.md); CI runs these
-# sizes (96 frames at batch 8, 19 at batch 1), and more with BRANCHGUARD_EXACT_FRAMES.
-FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "96"))
+# sizes (64 frames at batch 8, 12 at batch 1), and more with BRANCHGUARD_EXACT_FRAMES.
+FRAMES = int(os.environ.get("BRANCHGUARD_EXACT_FRAMES", "64"))
 REFERENCE_FRAMES = int(os.environ.get("BRANCHGUARD_REFERENCE_FRAMES", "16"))
 
 

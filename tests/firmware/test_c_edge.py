@@ -19,8 +19,8 @@ pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("c-edge"),
                                  reason="needs gcc and make")]
 
 
-@pytest.fixture(scope="module")
-def built(tmp_path_factory):
+@pytest.fixture(scope="session")  # a module fixture is built again whenever the worker
+def built(tmp_path_factory):       # comes back to this module from another one
     out = tmp_path_factory.mktemp("c-edge")
     export_c(load_model(SHIPPED), str(out))
     subprocess.run(["make", "-s", "-C", str(out),

@@ -73,7 +73,7 @@ def _fly(tmp_path, name, **kw):
     from branchguard.flightsim.predictors import SplitOptions
 
     split = kw.pop("split", SplitOptions())
-    split.fog_backend = "fast"          # the NumPy fog starts faster; the bytes are the same
+    split.fog_backend = "native"        # not the measured default: no timing of every backend
     cfg = FlightConfig(name, SHIPPED, out=str(tmp_path / name), video=False, progress=False,
                        split=split, **kw)
     return run_flight(cfg), cfg.out

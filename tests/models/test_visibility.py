@@ -17,7 +17,7 @@ from branchguard.errors import BranchguardError
 from branchguard.models.config import ModelConfig
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")  # quantized once per worker, not per visit of the module
 def vis_model():
     from branchguard.models import Frontnet, MultiBranchMobileNetV2
     from branchguard.quant import quantize_models

@@ -46,7 +46,7 @@ def _deployment(gpus: float = 0):
                       ray_actor_options={"num_cpus": 1, "num_gpus": gpus, "runtime_env": {
                           "env_vars": {"RAY_SERVE_RUN_USER_CODE_IN_SEPARATE_THREAD": "0"}}},
                       logging_config={"enable_access_log": False},
-                      max_ongoing_requests=32, max_constructor_retry_count=2,
+                      max_ongoing_requests=32, max_constructor_retry_count=1,
                       health_check_period_s=1.0, health_check_timeout_s=10.0,
                       graceful_shutdown_timeout_s=1.0)
     class BranchReplica:
