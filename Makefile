@@ -22,8 +22,11 @@ demo: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 
+# --dist loadfile: each test file runs on one worker, so a file's fixtures (a Ray cluster,
+# the exported C edge) are built once; --dist loadgroup would group by marks, but with
+# pytest 9.2 it silently does not (pytest-dev/pytest-xdist#1386)
 test: lint
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadgroup --durations=25
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadfile --durations=25
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache .ruff_cache

@@ -14,7 +14,8 @@ from branchguard.sim.launch import fog_process
 
 SHIPPED = "models/mbv2-8.bgm"
 # one worker builds the exported edge (~40 s of compiling) and runs every test of the module
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("c-edge"),
+# (make test: --dist loadfile)
+pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(shutil.which("gcc") is None or shutil.which("make") is None,
                                  reason="needs gcc and make")]
 

@@ -13,10 +13,9 @@ import pytest
 ray = pytest.importorskip("ray")
 pytest.importorskip("ray.serve")
 
-# one worker runs the whole module (make test: --dist loadgroup): split across two xdist
+# one worker runs the whole module (make test: --dist loadfile): split across two xdist
 # workers, each built its own local cluster, and one module's Serve controller died under
 # the other's tests (CI, 2026-12-17)
-pytestmark = pytest.mark.xdist_group("ray")
 
 from branchguard.engine import load_model  # noqa: E402
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime  # noqa: E402
