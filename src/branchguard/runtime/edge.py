@@ -22,8 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from branchguard.engine import Engine, IntegerModel
-from branchguard.engine.choose import installed
+from branchguard.engine import Engine, IntegerModel, fastest_cpu_backend
 from branchguard.errors import BranchguardError
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
@@ -80,7 +79,7 @@ class EdgeConfig:
     on_alarm: OnAlarm = OnAlarm.FALLBACK
     recovery_frames: int = 30       # verified frames since the last alarm before trust returns
     key: bytes | None = None        # pre-shared key: authenticated mode
-    backend: str = field(default_factory=lambda: installed()[0])  # native where it builds:
+    backend: str = field(default_factory=fastest_cpu_backend)  # no model: native where it builds:
                                     # the edge verifies in time on any CPU (the CLI passes
                                     # the measured choice, engine/choose.py)
     name: str = "edge"
