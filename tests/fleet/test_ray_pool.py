@@ -70,7 +70,9 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
                                          backoff_s=(0.05, 0.2)))
     edge.connect()
     before = frames(edge, 60)
-    assert all(r.source == "fog" and r.match for r in before)
+    assert all(r.source == "fog" and r.match for r in before), \
+        [(i, r.source, r.error, r.ms.get("e2e")) for i, r in enumerate(before)
+         if r.source != "fog" or not r.match]
     # kill the replica: Serve starts a new one; meanwhile the edge flies on its fallback
     from ray import serve
 

@@ -202,6 +202,16 @@ class RayPool:
             self._fast = handle.options(_by_reference=False)
         return self._fast
 
+    async def warm(self, x: np.ndarray) -> None:
+        """One batch through the frames' path before the fog says it listens: its router and
+        gRPC channel are made on the first call (a second or more on a loaded machine), which
+        would otherwise cost the first edge its first frames. Not counted in the metrics."""
+        observe, self.observe = self.observe, None
+        try:
+            await self.compute(x)
+        finally:
+            self.observe = observe
+
     async def compute(self, x: np.ndarray) -> np.ndarray:
         """One batch's branches; raises (the gateway declines the batch) when a replica
         fails or does not answer within ``timeout_s`` (a killed replica or node)."""

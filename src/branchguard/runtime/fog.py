@@ -299,6 +299,9 @@ class FogServer:
         is called with the port once serving. Stopping closes the listener, sends CLOSE to
         every open session and ends without a traceback."""
         self.scheduler = Scheduler(self.pool, self.cost, self.cfg.max_batch, self.metrics)
+        warm = getattr(self.pool, "warm", None)  # a pool whose first call sets up a transport
+        if warm is not None:
+            await warm(np.zeros((1, *self.trunk_shape), np.int8))
         batch_task = asyncio.create_task(self.scheduler.run())
         server = await asyncio.start_server(self.handle, sock=sock)
         host, bound = sock.getsockname()[:2]

@@ -1,9 +1,9 @@
 """Where the fog's branches are computed: its own engine in a worker thread (LocalPool). The
 fleet package has a Ray Serve pool with the same interface: ``compute(x)`` (an awaitable of
 the branches of a batch), ``compute_blocking(x)``, ``concurrency``, ``replicas``,
-``close()``, and ``observe``: None, or ``observe(replica, seconds)`` called for each batch
-computed, with the replica's name and its own compute time (no transport), for the fog's
-per-replica metrics."""
+``close()``, optionally ``warm(x)`` (awaited once before the fog listens), and ``observe``:
+None, or ``observe(replica, seconds)`` called for each batch computed, with the replica's
+name and its own compute time (no transport), for the fog's per-replica metrics."""
 
 from __future__ import annotations
 
