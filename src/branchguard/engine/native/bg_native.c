@@ -78,7 +78,7 @@ enum { ISA_PORTABLE = 0, ISA_AVX2 = 1, ISA_AVX512BW = 2, ISA_AVXVNNI = 3, ISA_VN
 
 static int isa = ISA_PORTABLE;
 typedef void (*gemm_fn)(const bg_op *, int, const uint8_t *, long, int, uint8_t *, long,
-                        int32_t *);
+                        int32_t *, int16_t *);
 typedef void (*dw_fn)(const bg_op *, const uint8_t *, int, int, uint8_t *);
 /* 1 while the threads of a parallel region share each op (run_ops with par = 1): share()
  * gives each its part of a loop and run_ops puts a barrier after every op */
@@ -113,7 +113,8 @@ static inline uint8_t rq_u8(int32_t acc, int64_t m, int64_t r, int64_t s, int lo
  * of a block are one inner loop of independent uint32 sums, which compilers vectorise with
  * whatever SIMD the build targets (the last resort of a CPU with none of the paths below). */
 static void gemm_rows_c(const bg_op *op, int g, const uint8_t *x, long ldx, int rows,
-                        uint8_t *y, long ldy, int32_t *y32) {
+                        uint8_t *y, long ldy, int32_t *y32, int16_t *scratch) {
+    (void)scratch;
     const int8_t *wg = op->wp + (long)g * op->nblk * op->kpad * 16;
     int kq = op->kpad / 4;
     for (int r = 0; r < rows; r++) {
@@ -158,7 +159,13 @@ static dw_fn dw_row = dw_row_c;
 
 /* a convolution that is a matrix product (pointwise, grouped, k x k through im2col) or the
  * linear layer (h = w = 1, cin = features) */
+/* the rows of one micro-kernel call rewritten for the paths that need it (as int16, or as
+ * v = u - 128), one per thread; looked up once per op (a thread-local in a shared library
+ * costs a call each time it is named) and passed down */
+static _Thread_local int16_t SCRATCH16[RB * KMAX + 32];
+
 static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, int32_t *y32) {
+    int16_t *scratch = SCRATCH16;
     long pix = (long)op->ho * op->wo, rows = batch * pix;
     long nblocks = (rows + RB - 1) / RB;
     int direct = op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0;
@@ -172,7 +179,8 @@ long blk0, blk1;
             uint8_t *yo = y ? y + r0 * op->cout + (long)g * op->nc : NULL;
             int32_t *yo32 = y32 ? y32 + r0 * op->cout : NULL;
             if (direct) {
-                gemm_rows(op, g, x + r0 * op->cin + (long)g * cg, op->cin, n, yo, op->cout, yo32);
+                gemm_rows(op, g, x + r0 * op->cin + (long)g * cg, op->cin, n, yo, op->cout, yo32,
+                          scratch);
                 continue;
             }
             uint8_t col[RB * KMAX];
@@ -243,7 +251,7 @@ long blk0, blk1;
                 }
                 for (; k < op->kpad; k++) cr[k] = 128;
             }
-            gemm_rows(op, g, col, op->kpad, n, yo, op->cout, yo32);
+            gemm_rows(op, g, col, op->kpad, n, yo, op->cout, yo32, scratch);
         }
     }
 }
@@ -266,6 +274,9 @@ static void dw_taps(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
             tap[t] = (row == NULL || jj < 0 || jj >= op->w) ? PAD128 : row + jj * c_n;
     }
 }
+
+static void res_px_c(const bg_op *op, const uint8_t *x, const uint8_t *f, uint8_t *y, long p0,
+                     long p1, int c0);
 
 /* ---------------------------------------------------------------- SIMD paths ----------- */
 #ifdef BG_X86
@@ -337,15 +348,14 @@ long r0, r1;
     for (long r = r0; r < r1; r++) dw_row(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
 }
 
-/* section 5: y = clamp((x Mx + f Mb + 2^(S-1)) >> S, -128, 127), all biased bytes */
-static void op_residual(const bg_op *op, int batch, const uint8_t *x, const uint8_t *f,
-                        uint8_t *y) {
-    long pix = (long)batch * op->h * op->w;
+/* section 5: y = clamp((x Mx + f Mb + 2^(S-1)) >> S, -128, 127), all biased bytes; pixels
+ * p0..p1 - 1 (the SIMD paths do 8 or 4 channels a step in int64 lanes and call this for the
+ * rest of a pixel's channels, from channel c0 on) */
+static void res_px_c(const bg_op *op, const uint8_t *x, const uint8_t *f, uint8_t *y, long p0,
+                     long p1, int c0) {
     int c_n = op->cout;
-long p0, p1;
-    share(pix, &p0, &p1);
     for (long p = p0; p < p1; p++) {
-        for (int c = 0; c < c_n; c++) {
+        for (int c = c0; c < c_n; c++) {
             long i = p * c_n + c;
             int64_t v = ((int64_t)x[i] - 128) * op->mx[c] + ((int64_t)f[i] - 128) * op->mb[c]
                         + op->rnd[c];
@@ -354,6 +364,22 @@ long p0, p1;
             y[i] = (uint8_t)(v + 128);
         }
     }
+}
+
+static void res_rows_c(const bg_op *op, const uint8_t *x, const uint8_t *f, uint8_t *y,
+                       long p0, long p1) {
+    res_px_c(op, x, f, y, p0, p1, 0);
+}
+
+typedef void (*res_fn)(const bg_op *, const uint8_t *, const uint8_t *, uint8_t *, long, long);
+static res_fn res_rows = res_rows_c;
+
+static void op_residual(const bg_op *op, int batch, const uint8_t *x, const uint8_t *f,
+                        uint8_t *y) {
+    long pix = (long)batch * op->h * op->w;
+    long p0, p1;
+    share(pix, &p0, &p1);
+    res_rows(op, x, f, y, p0, p1);
 }
 
 static void op_maxpool(const bg_op *op, int batch, const uint8_t *x, uint8_t *y) {
@@ -497,12 +523,19 @@ int bg_native_init(int which) {
     if (which >= ISA_COUNT || !bg_native_supported(which)) return -1;
     gemm_rows = gemm_rows_c;
     dw_row = dw_row_c;
+    res_rows = res_rows_c;
     switch (which) {
 #ifdef BG_X86
-    case ISA_VNNI: gemm_rows = gemm_rows_vnni; dw_row = dw_row_vnni; break;
-    case ISA_AVX512BW: gemm_rows = gemm_rows_avx512bw; dw_row = dw_row_avx512bw; break;
-    case ISA_AVXVNNI: gemm_rows = gemm_rows_avxvnni; dw_row = dw_row_avxvnni; break;
-    case ISA_AVX2: gemm_rows = gemm_rows_avx2; dw_row = dw_row_avx2; break;
+    case ISA_VNNI:
+        gemm_rows = gemm_rows_vnni; dw_row = dw_row_vnni; res_rows = res_rows_vnni; break;
+    case ISA_AVX512BW:
+        gemm_rows = gemm_rows_avx512bw; dw_row = dw_row_avx512bw;
+        res_rows = res_rows_avx512bw;
+        break;
+    case ISA_AVXVNNI:
+        gemm_rows = gemm_rows_avxvnni; dw_row = dw_row_avxvnni; res_rows = res_rows_avxvnni;
+        break;
+    case ISA_AVX2: gemm_rows = gemm_rows_avx2; dw_row = dw_row_avx2; res_rows = res_rows_avx2; break;
 #endif
 #ifdef BG_ARM
     case ISA_NEONDOT: gemm_rows = gemm_rows_neondot; dw_row = dw_row_neondot; break;

@@ -109,7 +109,9 @@ BG_TGT static inline __attribute__((always_inline)) void BGN(gemm_block)(
 }
 
 BG_TGT static void BGN(gemm_rows)(const bg_op *op, int g, const uint8_t *x, long ldx,
-                                  int rows, uint8_t *y, long ldy, int32_t *y32) {
+                                  int rows, uint8_t *y, long ldy, int32_t *y32,
+                                  int16_t *scratch) {
+    (void)scratch;
 #if BG_DOT
     enum { RN = 4 };
 #else

@@ -134,12 +134,13 @@ BG_TGT static inline __attribute__((always_inline)) void BGY(gemm_block)(
 }
 
 BG_TGT static void BGY(gemm_rows)(const bg_op *op, int g, const uint8_t *x8, long ldx8,
-                                  int rows, uint8_t *y, long ldy, int32_t *y32) {
+                                  int rows, uint8_t *y, long ldy, int32_t *y32,
+                                  int16_t *x16) {
+    (void)x16;  /* used by the BG_WIDE copies only */
     const char *x = (const char *)x8;
     long ldx = ldx8;
     int mode = 0;
 #if BG_WIDE
-    static _Thread_local int16_t x16[RB * KMAX + 32];
     if (op->nonneg) {  /* v = u - 128 (0..127) for VPMADDUBSW; reads up to 28 bytes of slack */
         uint8_t *xv = (uint8_t *)x16;
         for (int i = 0; i < rows; i++) {
@@ -229,3 +230,35 @@ BG_TGT static void BGY(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi,
 #undef BGY_STEPS
 #undef BGY_W
 #undef BGY_WBLK
+
+/* Residual add (section 5) 4 channels a step, the 512-bit kernels' arithmetic in 4 int64
+ * lanes (srav64 above for the arithmetic shift); the pixel's last channels in scalar code */
+BG_TGT static void BGY(res_rows)(const bg_op *op, const uint8_t *x, const uint8_t *f,
+                                 uint8_t *y, long p0, long p1) {
+    int c_n = op->cout, c4 = c_n & ~3;
+    const __m256i k128 = _mm256_set1_epi64x(128), lo = _mm256_set1_epi64x(-128),
+                  hi = _mm256_set1_epi64x(127), low32 = _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0);
+    for (long p = p0; p < p1; p++) {
+        const uint8_t *xp = x + p * c_n, *fp = f + p * c_n;
+        uint8_t *yp = y + p * c_n;
+        for (int c = 0; c < c4; c += 4) {
+            int32_t xw, fw;
+            memcpy(&xw, xp + c, 4);
+            memcpy(&fw, fp + c, 4);
+            __m256i xv = _mm256_sub_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(xw)), k128);
+            __m256i fv = _mm256_sub_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(fw)), k128);
+            __m256i v = _mm256_add_epi64(
+                _mm256_add_epi64(
+                    _mm256_mul_epi32(xv, _mm256_loadu_si256((const __m256i *)(op->mx + c))),
+                    _mm256_mul_epi32(fv, _mm256_loadu_si256((const __m256i *)(op->mb + c)))),
+                _mm256_loadu_si256((const __m256i *)(op->rnd + c)));
+            v = BGY(srav64)(v, _mm256_loadu_si256((const __m256i *)(op->shift + c)));
+            v = _mm256_add_epi64(BGY(clamp64)(v, lo, hi), k128);  /* 0..255 per lane */
+            __m128i w = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(v, low32));
+            w = _mm_packus_epi16(_mm_packus_epi32(w, w), w);
+            int32_t out = _mm_cvtsi128_si32(w);
+            memcpy(yp + c, &out, 4);
+        }
+        if (c4 < c_n) res_px_c(op, x, f, y, p, p + 1, c4);
+    }
+}

@@ -141,12 +141,13 @@ BG_TGT static inline __attribute__((always_inline)) void BGX(gemm_block2)(
 }
 
 BG_TGT static void BGX(gemm_rows)(const bg_op *op, int g, const uint8_t *x8, long ldx8,
-                                  int rows, uint8_t *y, long ldy, int32_t *y32) {
+                                  int rows, uint8_t *y, long ldy, int32_t *y32,
+                                  int16_t *x16) {
+    (void)x16;  /* used by the BG_WIDE copies only */
     const char *x = (const char *)x8;
     long ldx = ldx8;
     int mode = 0;
 #if BG_WIDE
-    static _Thread_local int16_t x16[RB * KMAX + 32];
     if (op->nonneg) {  /* the rows as v = u - 128 (0..127), for VPMADDUBSW */
         uint8_t *xv = (uint8_t *)x16;
         for (int i = 0; i < rows; i++) {
@@ -235,13 +236,22 @@ BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p
 }
 
 BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int oi,
-                                   uint8_t *y) {
+                                   uint8_t *y, long c_end) {
     long c_n = op->cout;
     uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
     const uint8_t *tap[9];
+    int st = op->stride, i0 = oi * st - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
+    const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
     for (int oj = 0; oj < op->wo; oj++) {
-        dw_taps(op, x, b, oi, oj, tap);
-        for (long c0 = 0, chunk = 0; c0 < c_n; c0 += 64, chunk++) {
+        int j0 = oj * st - op->pad;
+        if (rows_in && j0 >= 0 && j0 + 2 < op->w) {  /* inside: three rows at fixed offsets */
+            const uint8_t *p = r0 + (long)j0 * c_n;
+            for (int di = 0; di < 3; di++, p += (long)op->w * c_n)
+                for (int dj = 0; dj < 3; dj++) tap[3 * di + dj] = p + dj * c_n;
+        } else {
+            dw_taps(op, x, b, oi, oj, tap);
+        }
+        for (long c0 = 0, chunk = 0; c0 < c_end; c0 += 64, chunk++) {
             long nlane = c_n - c0;
             __mmask64 m = nlane >= 64 ? ~0ULL : ((1ULL << nlane) - 1);
             const int8_t *w = op->wd4 + chunk * 3 * 256;
@@ -270,13 +280,16 @@ BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int
 #endif
 
 BG_TGT static void BGX(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
+    long c_n = op->cout, c_start = 0;
 #if BG_WIDE
     if (op->nonneg && op->wd4 && op->kh * op->kw == 9) {
-        BGX(dw_row_ubs)(op, x, b, oi, y);
-        return;
+        /* whole chunks of 64 channels four taps a step; the rest (a part chunk, where most
+         * of the 64 lanes would be idle) by the 16-lane widening code below */
+        c_start = c_n & ~63L;
+        BGX(dw_row_ubs)(op, x, b, oi, y, c_start);
+        if (c_start == c_n) return;
     }
 #endif
-    long c_n = op->cout;
     int taps = op->kh * op->kw, st = op->stride;
     uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
     /* 3 x 3 pixels whose window lies inside the image read three rows at constant offsets;
@@ -293,7 +306,7 @@ BG_TGT static void BGX(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi,
             inner[j] = rows_in && j0 >= 0 && j0 + 2 < op->w;
             if (!inner[j]) dw_taps(op, x, b, oi, js + j, tap[j]);
         }
-        for (long c0 = 0; c0 < c_n; c0 += 16) {
+        for (long c0 = c_start; c0 < c_n; c0 += 16) {
             int nlane = (int)(c_n - c0);
             __mmask16 mask = nlane >= 16 ? 0xFFFF : (__mmask16)((1u << nlane) - 1);
             __m512i bias = _mm512_maskz_loadu_epi32(mask, op->bias + c0);
@@ -332,6 +345,35 @@ BG_TGT static void BGX(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi,
                 _mm_mask_storeu_epi8(yo + (js + j) * c_n + c0, mask, BGX(rq16)(acc, &q));
             }
         }
+    }
+}
+
+/* Residual add (section 5) 8 channels a step: bytes widened to int64 lanes, v = u - 128
+ * times M (VPMULDQ: the low int32 of each lane, |v| <= 128 and 0 <= M < 2^31, exact in
+ * int64), the rounding term, the arithmetic shift (VPSRAVQ), the clamp, u = v + 128 back to
+ * bytes (VPMOVQB); the pixel's last channels (a count not a multiple of 8) in scalar code. */
+BG_TGT static void BGX(res_rows)(const bg_op *op, const uint8_t *x, const uint8_t *f,
+                                 uint8_t *y, long p0, long p1) {
+    int c_n = op->cout, c8 = c_n & ~7;
+    const __m512i k128 = _mm512_set1_epi64(128), lo = _mm512_set1_epi64(-128),
+                  hi = _mm512_set1_epi64(127);
+    for (long p = p0; p < p1; p++) {
+        const uint8_t *xp = x + p * c_n, *fp = f + p * c_n;
+        uint8_t *yp = y + p * c_n;
+        for (int c = 0; c < c8; c += 8) {
+            __m512i xv = _mm512_sub_epi64(_mm512_cvtepu8_epi64(
+                _mm_loadl_epi64((const __m128i *)(xp + c))), k128);
+            __m512i fv = _mm512_sub_epi64(_mm512_cvtepu8_epi64(
+                _mm_loadl_epi64((const __m128i *)(fp + c))), k128);
+            __m512i v = _mm512_add_epi64(
+                _mm512_add_epi64(_mm512_mul_epi32(xv, _mm512_loadu_si512(op->mx + c)),
+                                 _mm512_mul_epi32(fv, _mm512_loadu_si512(op->mb + c))),
+                _mm512_loadu_si512(op->rnd + c));
+            v = _mm512_srav_epi64(v, _mm512_loadu_si512(op->shift + c));
+            v = _mm512_add_epi64(_mm512_min_epi64(_mm512_max_epi64(v, lo), hi), k128);
+            _mm_storel_epi64((__m128i *)(yp + c), _mm512_cvtepi64_epi8(v));
+        }
+        if (c8 < c_n) res_px_c(op, x, f, y, p, p + 1, c8);
     }
 }
 
