@@ -80,22 +80,47 @@ static int isa = ISA_PORTABLE;
 typedef void (*gemm_fn)(const bg_op *, int, const uint8_t *, long, int, uint8_t *, long,
                         int32_t *, int16_t *);
 typedef void (*dw_fn)(const bg_op *, const uint8_t *, int, int, uint8_t *);
-/* 1 while the threads of a parallel region share each op (run_ops with par = 1): share()
- * gives each its part of a loop and run_ops puts a barrier after every op */
+/* 1 while the threads of a parallel region share each op (run_ops with par = 1). Then an
+ * op's loop is cut into chunks that the threads claim one at a time from a counter of the
+ * op's own (an atomic add), and each thread goes on to the next op once every chunk of this
+ * one is finished: a thread that starts late (its core taken by another process, or woken
+ * late from sleep) takes fewer chunks instead of holding the others at a barrier, as a static
+ * split would. Which thread computes an output changes nothing in it. */
 static _Thread_local int par_mode = 0;
+#ifdef _OPENMP
+#define CHUNKS_PER_THREAD 3
+static _Thread_local atomic_long *cur_claim, *cur_fin;  /* the op in progress */
+static _Thread_local long cur_chunks;                   /* its chunk count */
+#endif
 
-static void share(long n, long *start, long *end) {
+/* The next part [*start, *end) of an op's loop over n items for this thread: returns 0 when
+ * there is none left. *state is 0 before the first call of an op. Without par_mode the whole
+ * loop is one part. Every op calls it (through FOR_PARTS) exactly once per op, in a loop. */
+static int next_part(long n, long *state, long *start, long *end) {
 #ifdef _OPENMP
     if (par_mode) {
-        int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        *start = n * t / nt;
-        *end = n * (t + 1) / nt;
-        return;
+        if (*state == 0) {
+            long most = (long)omp_get_num_threads() * CHUNKS_PER_THREAD;
+            cur_chunks = n < most ? n : most;
+        } else {
+            atomic_fetch_add(cur_fin, 1);  /* the part this thread claimed last is done */
+        }
+        *state = 1;
+        long c = atomic_fetch_add(cur_claim, 1);
+        if (c >= cur_chunks) return 0;
+        *start = n * c / cur_chunks;
+        *end = n * (c + 1) / cur_chunks;
+        return 1;
     }
 #endif
+    if (*state) return 0;
+    *state = 1;
     *start = 0;
     *end = n;
+    return 1;
 }
+
+#define FOR_PARTS(n, s, e) for (long s = 0, e = 0, s##_state = 0; next_part((n), &s##_state, &s, &e);)
 
 /* ---------------------------------------------------------------- portable path -------- */
 
@@ -170,11 +195,10 @@ static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, in
     long nblocks = (rows + RB - 1) / RB;
     int direct = op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0;
     int cg = op->cin / op->groups;
-    for (int g = 0; g < op->groups; g++) {
-long blk0, blk1;
-        share(nblocks, &blk0, &blk1);
-        for (long blk = blk0; blk < blk1; blk++) {
-            long r0 = blk * RB;
+    FOR_PARTS(op->groups * nblocks, i0, i1) {
+        for (long i = i0; i < i1; i++) {
+            int g = (int)(i / nblocks);
+            long blk = i % nblocks, r0 = blk * RB;
             int n = rows - r0 < RB ? (int)(rows - r0) : RB;
             uint8_t *yo = y ? y + r0 * op->cout + (long)g * op->nc : NULL;
             int32_t *yo32 = y32 ? y32 + r0 * op->cout : NULL;
@@ -343,9 +367,8 @@ static void dw_row_c(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *
 
 static void op_depthwise(const bg_op *op, int batch, const uint8_t *x, uint8_t *y) {
     long rows = (long)batch * op->ho;
-long r0, r1;
-    share(rows, &r0, &r1);
-    for (long r = r0; r < r1; r++) dw_row(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
+    FOR_PARTS(rows, r0, r1)
+        for (long r = r0; r < r1; r++) dw_row(op, x, (int)(r / op->ho), (int)(r % op->ho), y);
 }
 
 /* section 5: y = clamp((x Mx + f Mb + 2^(S-1)) >> S, -128, 127), all biased bytes; pixels
@@ -377,17 +400,13 @@ static res_fn res_rows = res_rows_c;
 static void op_residual(const bg_op *op, int batch, const uint8_t *x, const uint8_t *f,
                         uint8_t *y) {
     long pix = (long)batch * op->h * op->w;
-    long p0, p1;
-    share(pix, &p0, &p1);
-    res_rows(op, x, f, y, p0, p1);
+    FOR_PARTS(pix, p0, p1) res_rows(op, x, f, y, p0, p1);
 }
 
 static void op_maxpool(const bg_op *op, int batch, const uint8_t *x, uint8_t *y) {
     long rows = (long)batch * op->ho;
     int c_n = op->cout;
-long r0, r1;
-    share(rows, &r0, &r1);
-    for (long r = r0; r < r1; r++) {
+    FOR_PARTS(rows, r0, r1) for (long r = r0; r < r1; r++) {
         long b = r / op->ho;
         int oi = (int)(r % op->ho);
         for (int oj = 0; oj < op->wo; oj++) {
@@ -407,9 +426,7 @@ long r0, r1;
 static void op_gap(const bg_op *op, int batch, const uint8_t *x, uint8_t *y) {
     long hw = (long)op->h * op->w;
     int c_n = op->cout;
-long b0, b1;
-    share(batch, &b0, &b1);
-    for (long b = b0; b < b1; b++) {
+    FOR_PARTS(batch, b0, b1) for (long b = b0; b < b1; b++) {
         for (int c = 0; c < c_n; c++) {
             int64_t s = 0;
             for (long p = 0; p < hw; p++) s += (int64_t)x[(b * hw + p) * c_n + c] - 128;
@@ -424,41 +441,42 @@ long b0, b1;
 static void op_flatten(const bg_op *op, int batch, const uint8_t *x, uint8_t *y) {
     long hw = (long)op->h * op->w;
     int c_n = op->cin;
-    long b0, b1;
-    share(batch, &b0, &b1);
-    for (long b = b0; b < b1; b++)
+    FOR_PARTS(batch, b0, b1) for (long b = b0; b < b1; b++)
         for (long p = 0; p < hw; p++)
             for (int c = 0; c < c_n; c++)
                 y[(b * c_n + c) * hw + p] = x[(b * hw + p) * c_n + c];
 }
 
 #ifdef _OPENMP
-/* The barrier after each shared op: a generation counter, spinning briefly and then yielding
- * the core. OpenMP's own barrier waits by its wait policy: spinning for milliseconds (the
- * default) starves a partner that another process preempted, sleeping costs a wake-up per
- * op; this one never sleeps within a call and gives the core up while it waits. One per
- * call, so concurrent calls never share it. */
-typedef struct { atomic_uint count, gen; } bg_bar;
-
-static void bar_wait(bg_bar *b, int nt) {
-    unsigned g = atomic_load(&b->gen);
-    if (atomic_fetch_add(&b->count, 1) == (unsigned)nt - 1) {
-        atomic_store(&b->count, 0);
-        atomic_fetch_add(&b->gen, 1);
-        return;
-    }
-    for (int spins = 0; atomic_load(&b->gen) == g; spins++)
+/* Waiting for the other threads' chunks of an op: spinning briefly, then yielding the core.
+ * OpenMP's own barrier waits by its wait policy: spinning for milliseconds (the default)
+ * starves a partner that another process preempted, sleeping costs a wake-up per op; this
+ * never sleeps within a call and gives the core up while it waits. */
+static void wait_parts(void) {
+    for (int spins = 0; atomic_load(cur_fin) < cur_chunks; spins++)
         if (spins > 200) sched_yield();
 }
 #endif
 
+/* par = 1: ``fin`` and ``claim`` hold a counter per op (the chunks claimed and finished),
+ * shared by the threads of the call */
 static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
-                    int par, void *bar) {
+                    int par, void *claim, void *fin) {
     par_mode = par;
     for (int i = 0; i < n_ops; i++) {
         const bg_op *op = &ops[i];
         const uint8_t *x = buf[op->src];
         uint8_t *y = op->dst >= 0 ? buf[op->dst] : NULL;
+#ifdef _OPENMP
+        if (par) {
+            cur_claim = (atomic_long *)claim + i;
+            cur_fin = (atomic_long *)fin + i;
+            cur_chunks = 0;
+        }
+#else
+        (void)claim;
+        (void)fin;
+#endif
         switch (op->kind) {
         case OP_GEMM: op_gemm(op, batch, x, y, op->out32 ? out32 : NULL); break;
         case OP_DEPTHWISE: op_depthwise(op, batch, x, y); break;
@@ -469,10 +487,7 @@ static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
         default: break;
         }
 #ifdef _OPENMP
-        if (par) bar_wait((bg_bar *)bar, omp_get_num_threads());  /* the next op reads what
-                                                                  * every thread wrote */
-#else
-        (void)bar;
+        if (par) wait_parts();  /* the next op reads what every thread wrote */
 #endif
     }
 }
@@ -553,23 +568,25 @@ int bg_native_kmax(void) { return KMAX; }
 int bg_native_cmax(void) { return (int)sizeof PAD128; }  /* widest depthwise layer */
 
 /* The stage input is biased NHWC in buf[0]; the result is in buf[ops[n_ops-1].dst], or in
- * out32 for an int32 final layer. threads > 1: the threads share every op (one barrier
- * after each). */
+ * out32 for an int32 final layer. threads > 1: the threads share every op, claiming its
+ * chunks (next_part). */
 void bg_native_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
                    int threads) {
 #ifdef _OPENMP
     if (threads > 1) {
-        bg_bar bar;
-        atomic_init(&bar.count, 0);
-        atomic_init(&bar.gen, 0);
+        atomic_long *counts = malloc(2 * (size_t)(n_ops > 0 ? n_ops : 1) * sizeof *counts);
+        if (counts != NULL) {
+            for (int i = 0; i < 2 * n_ops; i++) atomic_init(&counts[i], 0);
 #pragma omp parallel num_threads(threads)
-        run_ops(ops, n_ops, batch, buf, out32, 1, &bar);
-        return;
+            run_ops(ops, n_ops, batch, buf, out32, 1, counts, counts + n_ops);
+            free(counts);
+            return;
+        }  /* no memory for the counters: one thread */
     }
 #else
     (void)threads;
 #endif
-    run_ops(ops, n_ops, batch, buf, out32, 0, NULL);
+    run_ops(ops, n_ops, batch, buf, out32, 0, NULL, NULL);
 }
 
 /* Sample after sample through the whole stage (its activations stay in the caches):
@@ -580,7 +597,7 @@ static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_
                      int32_t *out32, long n32) {
     for (long j = j0; j < j1; j++) {
         memcpy(buf[0], xin + j * in_elems, in_elems);
-        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0, NULL);
+        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0, NULL, NULL);
         if (!out32) memcpy(yout + j * out_elems, buf[out_buf], out_elems);
     }
 }
