@@ -13,7 +13,7 @@ one (an unsupported one is an error that names what the CPU has); ``set_isa`` do
 in a running process, and ``isa()`` names the path in use.
 Samples run one after another through the whole stage (one sample's activations stay in
 the caches). Threads are OpenMP, exactly ``threads``: a batch of at least ``threads`` samples
-is split between them (no barriers), a smaller one shares every op (its chunks claimed
+is shared by them sample by sample (no barriers), a smaller one shares every op (its chunks claimed
 one at a time, so a thread that starts late takes fewer; each op waits for the last one).
 
 The library is compiled on first use with ``cc`` (or ``$CC``) into a per-user cache

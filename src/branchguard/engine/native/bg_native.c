@@ -602,18 +602,21 @@ static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_
     }
 }
 
-/* The batch split between ``threads`` threads (each with its own buffers, bufs[t * nbuf...]),
- * each running its samples one after another: no barriers. */
+/* The batch shared by ``threads`` threads (each with its own buffers, bufs[t * nbuf...]),
+ * each taking the next sample not yet taken until none is left: no barriers. */
 void bg_native_run_each(const bg_op *ops, int n_ops, int batch, const uint8_t *xin,
                         long in_elems, uint8_t *yout, long out_elems, int out_buf,
                         uint8_t **bufs, int nbuf, int32_t *out32, long n32, int threads) {
 #ifdef _OPENMP
     if (threads > 1) {
+        atomic_long next;  /* the next sample to take: a thread held back takes fewer */
+        atomic_init(&next, 0);
 #pragma omp parallel num_threads(threads)
         {
-            int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            run_each(ops, n_ops, (long)batch * t / nt, (long)batch * (t + 1) / nt, xin,
-                     in_elems, yout, out_elems, out_buf, bufs + (long)t * nbuf, out32, n32);
+            int t = omp_get_thread_num();
+            for (long j; (j = atomic_fetch_add(&next, 1)) < batch;)
+                run_each(ops, n_ops, j, j + 1, xin, in_elems, yout, out_elems, out_buf,
+                         bufs + (long)t * nbuf, out32, n32);
         }
         return;
     }
