@@ -62,12 +62,24 @@ def _edges(model_path, port_file, n_edges, frames, reconnect_every, conn, progre
         with open(port_file) as f:
             return int(f.read())
 
+    def connect(edge, seconds: float = 60.0) -> None:
+        """A fog that is (re)starting refuses connections for a moment: retry, bounded."""
+        deadline = time.monotonic() + seconds
+        while True:
+            try:
+                edge.connect()
+                return
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.1)
+
     def fly(k: int) -> None:
         mine = frames // n_edges + (k < frames % n_edges)
         cfg = EdgeConfig("127.0.0.1", port(), verify=qm.num_branches, deadline_ms=2000,
                          backoff_s=(0.01, 0.2), backend="fast")
         edge = EdgeRuntime(qm, cfg)
-        edge.connect()
+        connect(edge)
         # preallocated: a list of 10^6 floats would itself grow the edge's RSS by ~3 MB per
         # 10^5 frames, as much as a leak the soak is there to find
         e2e = np.zeros(mine, np.float64)
@@ -75,7 +87,7 @@ def _edges(model_path, port_file, n_edges, frames, reconnect_every, conn, progre
         for i in range(mine):
             if i and i % reconnect_every == 0:
                 edge.close()
-                edge.connect()
+                connect(edge)
                 reconnects += 1
             r = edge.step(images[(k * 7 + i) % len(images)])
             mismatches += r.match is False
