@@ -34,8 +34,9 @@ def stages(engine, images):
 @pytest.mark.parametrize("batch", [1, 8])
 def test_fast_equals_reference(int_model, batch):
     ref, fast = Engine(int_model, "reference"), Engine(int_model, "fast")
-    # the reference costs ~7 s a frame at batch 1 (2 s at batch 8): a quarter as many there
-    images = frames(REFERENCE_FRAMES if batch == 8 else REFERENCE_FRAMES // 4, batch)
+    # the reference costs ~7 s a frame at batch 1 (2 s at batch 8): an eighth as many there
+    # (batch 1 checks the batch handling; the frames' variety is the batch-8 run's job)
+    images = frames(REFERENCE_FRAMES if batch == 8 else max(1, REFERENCE_FRAMES // 8), batch)
     for s in range(0, len(images), batch):
         x = images[s:s + batch]
         for a, b in zip(stages(ref, x), stages(fast, x), strict=True):

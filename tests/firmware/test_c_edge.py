@@ -13,7 +13,7 @@ from branchguard.firmware.export import export_c
 from branchguard.sim.launch import fog_process
 
 SHIPPED = "models/mbv2-8.bgm"
-# one worker builds the exported edge (~40 s of compiling) and runs every test of the module
+# one worker builds the exported edge (~7 s of compiling) and runs every test of the module
 # (make test: --dist loadfile)
 pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(shutil.which("gcc") is None or shutil.which("make") is None,
@@ -24,7 +24,7 @@ pytestmark = [pytest.mark.slow,
 def built(tmp_path_factory):       # comes back to this module from another one
     out = tmp_path_factory.mktemp("c-edge")
     export_c(load_model(SHIPPED), str(out))
-    subprocess.run(["make", "-s", "-C", str(out),
+    subprocess.run(["make", "-s", "-j2", "-C", str(out),
                     "CFLAGS=-std=c99 -O3 -Wall -Wextra -pedantic -Werror"], check=True)
     return out
 
@@ -158,7 +158,8 @@ def _mixed_frames(path, n=INTEROP_FRAMES):
     from branchguard.sim.sources import synth_sequence
 
     images = np.random.default_rng(9).integers(0, 256, (n, 96, 160), dtype=np.uint8)
-    images[:60] = np.stack([im for im, _ in synth_sequence(60, seed=6)])
+    k = 60 * n // 100  # 60 % rendered, the rest random
+    images[:k] = np.stack([im for im, _ in synth_sequence(k, seed=6)])
     images.tofile(path)
     return images
 
@@ -186,22 +187,23 @@ def test_c_edge_over_tcp_equal_to_the_python_edge(built, tmp_path):
 
 
 def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
-    """A fog that alters one branch per reply from frame 30 to 59: caught (never outside the
+    """A fog that alters one branch per reply from frame 15 to 34: caught (never outside the
     window), flown on the fallback, trusted again after it stops; over CPX."""
-    _mixed_frames(tmp_path / "frames.u8")
+    n = 55  # the window, 10 recovery frames and some trusted ones after (K = 8: ~0.2 s each)
+    _mixed_frames(tmp_path / "frames.u8", n)
     with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--transport", "cpx",
-                     "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", "30",
-                     "--to-frame", "60") as fog:
-        # K = N: every altered reply is caught (with K = 1 a one-branch change escaped all 30
-        # frames with probability (7/8)^30 = 1.8 %, a flaky test)
+                     "--malicious", "tamper-one", "--set", "magnitude=lsb", "--from-frame", "15",
+                     "--to-frame", "35") as fog:
+        # K = N: every altered reply is caught (with K = 1 a one-branch change escaped all 20
+        # frames with probability (7/8)^20 = 7 %, a flaky test)
         r, rep = _run_edge(built, fog.port, tmp_path / "frames.u8", "--transport", "cpx",
                            "--deadline-ms", "10000", "--recovery-frames", "10", "--verify", "8")
     assert r.returncode == 0, r.stderr
     recs = rep["records"]
-    assert rep["frames"] == INTEROP_FRAMES
-    assert all(x["state"] == "TRUSTED" and x["match"] for x in recs[:29])
+    assert rep["frames"] == n
+    assert all(x["state"] == "TRUSTED" and x["match"] for x in recs[:14])
     alarms = [x["seq"] for x in recs if x["state"] == "ALARM"]
-    assert alarms == list(range(30, 60))                       # every frame caught, no other
+    assert alarms == list(range(15, 35))                       # every frame caught, no other
     assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
     assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"
 
@@ -231,7 +233,7 @@ def test_c_edge_refuses_model_tables_with_an_unknown_step_kind(built, tmp_path):
     assert ".kind = BG_CONV" in data
     (broken / "bg_model_data.c").write_text(data.replace(".kind = BG_CONV", ".kind = 42", 1))
     (broken / "bg_model_data.o").unlink()  # only the tables and the edge are built again
-    subprocess.run(["make", "-s", "-C", str(broken), "bg_edge", "CFLAGS=-std=c99 -O2"],
+    subprocess.run(["make", "-s", "-j2", "-C", str(broken), "bg_edge", "CFLAGS=-std=c99 -O2"],
                    check=True)
     _frames(tmp_path / "frames.u8", 1)
     r = subprocess.run([str(broken / "bg_edge"), "--fog", "127.0.0.1:9", "--frames",
@@ -249,8 +251,9 @@ def _key(path):
 def test_c_edge_authenticated_against_the_python_fog(built, tmp_path):
     """bg_edge --key-file against fog serve --key-file: every frame verified with K = N,
     no mismatch, every pose from the fog; with another key it is never served and flies on
-    its fallback; a plain C edge is refused by the authenticated fog."""
-    n = INTEROP_FRAMES
+    its fallback; a plain C edge is refused by the authenticated fog. (30 frames: the 100
+    of test_c_edge_over_tcp_equal_to_the_python_edge cost 0.2 s each here with K = 8.)"""
+    n = 30
     _mixed_frames(tmp_path / "frames.u8", n)
     key, other = _key(tmp_path / "a.key"), _key(tmp_path / "b.key")
     with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--key-file", str(key)) as fog:

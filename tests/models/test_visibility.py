@@ -153,7 +153,7 @@ def test_the_c_edge_and_library_on_a_five_output_model(vis_model, tmp_path):
     save_model(model, str(tmp_path / "m.bgm"))
     out = tmp_path / "c"
     export_c(model, str(out))
-    subprocess.run(["make", "-s", "-C", str(out), "bg_edge",
+    subprocess.run(["make", "-s", "-j2", "-C", str(out), "bg_edge",
                     "CFLAGS=-std=c99 -O2 -Wall -Wextra -Werror"], check=True)
     images.tofile(tmp_path / "frames.u8")
     with fog_process(str(tmp_path / "m.bgm"), str(tmp_path), "--backend", "native") as fog:
