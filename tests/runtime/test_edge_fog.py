@@ -28,20 +28,21 @@ def edge_for(model, port, **kw) -> EdgeRuntime:
 @pytest.mark.parametrize("fog_backend", ["fast", "int8"])
 def test_benign_frames_without_mismatch(int_model, model_file, start_fog, fog_backend):
     """The edge (its default, ``native``) verifies a fog on another backend over real
-    sockets: 0 false alarms in 60 frames, 2 of 8 branches each (1,000 frames:
-    benchmarks/runtime.py; every backend on many more frames: tests/engine)."""
+    sockets: 0 false alarms in 24 frames, 2 of 8 branches each (1,000 frames:
+    benchmarks/runtime.py; every backend on many more frames: tests/engine; a NumPy or
+    int8 fog takes 0.2-0.3 s a frame on a CPU without VNNI)."""
     if fog_backend == "int8":
         pytest.importorskip("numba")
     # a generous budget: on a loaded machine a NumPy batch can exceed the default 200 ms,
     # and this test is about the bytes, not the time (overload: tests/runtime/test_hardening)
     fog = start_fog(model_file, "--backend", fog_backend, "--budget-ms", "5000")
     edge = edge_for(int_model, fog.port, verify=2, deadline_ms=6000)
-    recs = [edge.step(im) for im in images(60)]
+    recs = [edge.step(im) for im in images(24)]
     edge.close()
     assert edge.engine.backend != fog_backend
-    assert sum(r.match is True for r in recs) == 60
+    assert sum(r.match is True for r in recs) == 24
     assert all(r.source == "fog" and r.state == "TRUSTED" for r in recs)
-    assert fog.wait_for("closed", frames=60)["how"] == "Close"
+    assert fog.wait_for("closed", frames=24)["how"] == "Close"
 
 
 def test_attack_switch_follows_the_signals(int_model, model_file, start_fog):
