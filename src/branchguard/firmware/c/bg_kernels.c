@@ -1,8 +1,18 @@
-/* branchguard integer kernels (bg_kernels.h): straightforward loops, the spec's order of
- * terms; integer sums are exact in any order, so nothing here depends on the compiler. */
+/* branchguard integer kernels (bg_kernels.h): plain C99 loops that accumulate a tile of
+ * outputs at a time (so that a host compiler vectorises them and an MCU's inner loop is one
+ * load, multiply and add per MAC); integer sums are exact in any order (docs/integer-spec.md
+ * section 4 bounds every partial sum), so nothing here depends on the compiler. */
 #include "bg_kernels.h"
 
 #include <string.h>
+
+/* the convolution loops are kept apart: inlined into one function, their register pressure
+ * costs RV32IMC (31 registers) spills in the inner loops (docs/firmware.md) */
+#if defined(__GNUC__)
+#define BG_NOINLINE __attribute__((noinline))
+#else
+#define BG_NOINLINE
+#endif
 
 void bg_input(const uint8_t *image, size_t n, int8_t *out) {
     for (size_t i = 0; i < n; i++) out[i] = (int8_t)((int)image[i] - 128);
@@ -33,11 +43,62 @@ static void conv_pointwise(const bg_conv *op, const int8_t *x, int8_t *y) {
     }
 }
 
-void bg_conv2d(const bg_conv *op, const int8_t *x, int8_t *y) {
-    if (op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0) {
-        conv_pointwise(op, x, y);
-        return;
+/* a convolution with one input channel per group (depthwise, or a first layer on the image),
+ * k x k, any stride: one output row at a time, in tiles of TILE outputs; each tap (c, i, j) adds w * x to the tile's int32
+ * accumulators over the outputs whose input column is inside the image (the padding is zero,
+ * so the others get nothing). The inner loop is one multiply-add per output, contiguous at
+ * stride 1 (the compiler vectorises it); rows outside the image are skipped as a whole. On
+ * RV32IMC this costs fewer instructions per MAC than a register sum per output pixel with
+ * its bounds when the window is narrow (docs/firmware.md). */
+BG_NOINLINE static void conv_rows(const bg_conv *op, const int8_t *x, int8_t *y) {
+    enum { TILE = 256 };
+    int32_t acc[TILE];
+    const int cg = op->cin / op->groups, og = op->cout / op->groups, s = op->stride;
+    for (int o = 0; o < op->cout; o++) {
+        const int c0 = (o / og) * cg;
+        const int8_t *wo = op->weight + (size_t)o * cg * op->kh * op->kw;
+        for (int oy = 0; oy < op->ho; oy++) {
+            const int y0 = oy * s - op->pad;     /* rows outside are zero padding */
+            const int i0 = y0 < 0 ? -y0 : 0, i1 = op->h - y0 < op->kh ? op->h - y0 : op->kh;
+            int8_t *yr = y + ((size_t)o * op->ho + oy) * op->wo;
+            for (int t0 = 0; t0 < op->wo; t0 += TILE) {
+                const int t1 = op->wo - t0 < TILE ? op->wo : t0 + TILE;
+                for (int p = t0; p < t1; p++) acc[p - t0] = op->bias[o];
+                for (int c = 0; c < cg; c++) {
+                    const int8_t *xc = x + (size_t)(c0 + c) * op->h * op->w;
+                    const int8_t *wc = wo + (size_t)c * op->kh * op->kw;
+                    for (int i = i0; i < i1; i++) {
+                        const int8_t *xr = xc + (size_t)(y0 + i) * op->w;
+                        for (int j = 0; j < op->kw; j++) {
+                            const int32_t wv = wc[i * op->kw + j];
+                            const int d = j - op->pad;   /* output ox reads column ox*s + d */
+                            /* first and last output whose column is inside: ox*s + d >= 0
+                             * and ox*s + d <= w - 1 */
+                            int lo = d >= 0 ? 0 : (-d + s - 1) / s;
+                            int hi = op->w - 1 - d < 0 ? -1 : (op->w - 1 - d) / s;
+                            if (lo < t0) lo = t0;
+                            if (hi > t1 - 1) hi = t1 - 1;
+                            if (lo > hi) continue;
+                            int32_t *a = acc + (lo - t0);
+                            const int8_t *xs = xr + (lo * s + d);  /* inside: lo * s + d >= 0 */
+                            if (s == 1)
+                                for (int k = 0; k <= hi - lo; k++) a[k] += wv * xs[k];
+                            else
+                                for (int k = 0; k <= hi - lo; k++) a[k] += wv * xs[k * s];
+                        }
+                    }
+                }
+                for (int p = t0; p < t1; p++)
+                    yr[p] = bg_requant(acc[p - t0], op->mult[o], op->shift[o], op->lo, op->hi);
+            }
+        }
     }
+}
+
+/* several input channels per group: per output pixel, the sum of its cg * kh * kw taps in a
+ * register (on RV32IMC fewer instructions per MAC than conv_rows for Frontnet's 3 x 3 layers
+ * on 32-128 channels, whose output rows are short: docs/firmware.md) */
+BG_NOINLINE static void conv_pixels(const bg_conv *op, const int8_t *x, int8_t *y) {
     const int cg = op->cin / op->groups, og = op->cout / op->groups;
     for (int o = 0; o < op->cout; o++) {
         const int c0 = (o / og) * cg;
@@ -63,6 +124,15 @@ void bg_conv2d(const bg_conv *op, const int8_t *x, int8_t *y) {
             }
         }
     }
+}
+
+void bg_conv2d(const bg_conv *op, const int8_t *x, int8_t *y) {
+    if (op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0)
+        conv_pointwise(op, x, y);
+    else if (op->cin != op->groups)  /* several input channels per group */
+        conv_pixels(op, x, y);
+    else
+        conv_rows(op, x, y);
 }
 
 void bg_residual_add(const bg_residual *op, const int8_t *x, const int8_t *f, int8_t *y) {
