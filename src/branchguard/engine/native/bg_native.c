@@ -189,6 +189,44 @@ static dw_fn dw_row = dw_row_c;
  * costs a call each time it is named) and passed down */
 static _Thread_local int16_t SCRATCH16[RB * KMAX + 32];
 
+/* im2col of n rows from output pixel (b, oi, oj) on, for one input channel with K laid out as
+ * (kh, kw4): inside the image each window row is one 32-bit word (kw4 = 4: bytes past kw
+ * meet zero weights, and a read past the row's end the next row or the slack), copied as
+ * such; at the borders byte by byte, u = 128 (v = 0) outside. Its own function: inside
+ * op_gemm the compiler spilled its counters and made each row's copy a memmove call (half
+ * of the first layer's time). */
+__attribute__((noinline)) static void im2col_kw4(const bg_op *op, const uint8_t *x, long b,
+                                                  int oi, int oj, int n, uint8_t *col) {
+    /* every field in a local: a byte store may alias *op, which would reload them */
+    const int kh = op->kh, kw = op->kw, kw4 = op->kw4, st = op->stride, h = op->h, w = op->w,
+              pad = op->pad, kpad = op->kpad, ho = op->ho, wo = op->wo;
+    for (int i = 0; i < n; i++, col += kpad) {
+        int ii0 = oi * st - pad, jj0 = oj * st - pad, k = 0;
+        if (kw4 == 4 && ii0 >= 0 && ii0 + kh <= h && jj0 >= 0 && jj0 + kw <= w) {
+            const uint8_t *src = x + (b * h + ii0) * (long)w + jj0;
+            for (int di = 0; di < kh; di++, k += 4) {
+                uint32_t v;
+                memcpy(&v, src + (long)di * w, 4);
+                memcpy(col + k, &v, 4);
+            }
+        } else {
+            for (int di = 0; di < kh; di++, k += kw4) {
+                int ii = ii0 + di;
+                for (int dj = 0; dj < kw4; dj++) {
+                    int jj = jj0 + dj;
+                    col[k + dj] = (dj < kw && ii >= 0 && ii < h && jj >= 0 && jj < w)
+                                  ? x[(b * h + ii) * (long)w + jj] : 128;
+                }
+            }
+        }
+        for (; k < kpad; k++) col[k] = 128;
+        if (++oj == wo) {
+            oj = 0;
+            if (++oi == ho) { oi = 0; b++; }
+        }
+    }
+}
+
 static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, int32_t *y32) {
     int16_t *scratch = SCRATCH16;
     long pix = (long)op->ho * op->wo, rows = batch * pix;
@@ -196,9 +234,24 @@ static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, in
     int direct = op->kh == 1 && op->kw == 1 && op->stride == 1 && op->pad == 0;
     int cg = op->cin / op->groups;
     FOR_PARTS(op->groups * nblocks, i0, i1) {
-        for (long i = i0; i < i1; i++) {
-            int g = (int)(i / nblocks);
-            long blk = i % nblocks, r0 = blk * RB;
+        /* the block's group and its first output pixel (b, pi, pj), divided out once per part
+         * and then stepped: a 64-bit division per block cost 7 % of a K = 16 layer */
+        int g = (int)(i0 / nblocks);
+        long blk = i0 % nblocks, pb = 0;
+        int pi = 0, pj = 0;
+        if (!direct) {
+            long r = blk * RB;
+            pb = r / pix;
+            pi = (int)(r % pix / op->wo);
+            pj = (int)(r % pix % op->wo);
+        }
+        for (long i = i0; i < i1; i++, blk++) {
+            if (blk == nblocks) {  /* the next group starts at row 0 */
+                blk = 0;
+                g++;
+                pb = pi = pj = 0;
+            }
+            long r0 = blk * RB;
             int n = rows - r0 < RB ? (int)(rows - r0) : RB;
             uint8_t *yo = y ? y + r0 * op->cout + (long)g * op->nc : NULL;
             int32_t *yo32 = y32 ? y32 + r0 * op->cout : NULL;
@@ -208,8 +261,17 @@ static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, in
                 continue;
             }
             uint8_t col[RB * KMAX];
-            long b = r0 / pix, p0 = r0 % pix;
-            int oi = (int)(p0 / op->wo), oj = (int)(p0 % op->wo) - 1;
+            long b = pb;
+            int oi = pi, oj = pj - 1;
+            for (pj += RB; pj >= op->wo;) {  /* the next block's first pixel */
+                pj -= op->wo;
+                if (++pi == op->ho) { pi = 0; pb++; }
+            }
+            if (op->kw4) {
+                im2col_kw4(op, x, b, oi, oj + 1, n, col);
+                gemm_rows(op, g, col, op->kpad, n, yo, op->cout, yo32, scratch);
+                continue;
+            }
             for (int i = 0; i < n; i++) {  /* im2col, (i, j, c) order; padding is v = 0 */
                 if (++oj == op->wo) {
                     oj = 0;
@@ -218,29 +280,6 @@ static void op_gemm(const bg_op *op, int batch, const uint8_t *x, uint8_t *y, in
                 uint8_t *cr = col + (long)i * op->kpad;
                 int k = 0;
                 int ii0 = oi * op->stride - op->pad, jj0 = oj * op->stride - op->pad;
-                if (op->kw4) {  /* one input channel: each window row is a word or two */
-                    int inside = ii0 >= 0 && ii0 + op->kh <= op->h && jj0 >= 0 &&
-                                 jj0 + op->kw <= op->w;
-                    for (int di = 0; di < op->kh; di++, k += op->kw4) {
-                        int ii = ii0 + di;
-                        const uint8_t *src = x + (b * op->h + ii) * op->w + jj0;
-                        if (inside) {  /* bytes past kw meet zero weights (and the slack) */
-                            for (int q = 0; q < op->kw4; q += 4) {
-                                uint32_t v;
-                                memcpy(&v, src + q, 4);
-                                memcpy(cr + k + q, &v, 4);
-                            }
-                            continue;
-                        }
-                        for (int dj = 0; dj < op->kw4; dj++) {
-                            int jj = jj0 + dj;
-                            cr[k + dj] = (dj < op->kw && ii >= 0 && ii < op->h && jj >= 0 &&
-                                          jj < op->w) ? src[dj] : 128;
-                        }
-                    }
-                    for (; k < op->kpad; k++) cr[k] = 128;
-                    continue;
-                }
                 if (op->groups == 1 && ii0 >= 0 && ii0 + op->kh <= op->h && jj0 >= 0 &&
                     jj0 + op->kw <= op->w) {
                     /* inside the image, one group: each window row is kw * cin bytes in a
