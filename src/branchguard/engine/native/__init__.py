@@ -58,10 +58,15 @@ SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 
 def _interleaved_taps(wd: np.ndarray) -> np.ndarray:
     """A 3 x 3 depthwise layer's weights (C, 9) in the order of bg_x512.inc's dw_row_ubs:
     [C/64][group of four taps][vector i][lane k][tap in the group], where lane k of vector i
-    is channel 16 (k // 4) + 4 i + k % 4 of its 64; taps 9-11 and channels past C are 0."""
-    chunks = -(-wd.shape[0] // 64)
+    is channel 16 (k // 4) + 4 i + k % 4 of its 64; taps 9-11 and channels past C are 0.
+    Where C leaves 32 channels after its whole chunks (C = 32, 96, ...), the last chunk holds
+    those 32 twice: two pixels of them fill one vector (dw_pair_ubs)."""
+    c = wd.shape[0]
+    chunks = -(-c // 64)
     w = np.zeros((chunks * 64, 12), np.int8)
-    w[:wd.shape[0], :9] = wd
+    w[:c, :9] = wd
+    if c % 64 == 32:
+        w[c:c + 32, :9] = wd[c - 32:]
     ch, q, i, k, t = np.indices((chunks, 3, 4, 16, 4))
     return w[64 * ch + 16 * (k // 4) + 4 * i + k % 4, 4 * q + t]
 
@@ -332,7 +337,7 @@ class NativeStage:
             # outside the image a tap reads u = 128 (v = 0): fold -128 * sum(w) (9.4)
             op.bias = self._arr(_padded(_wrap32(c.bias - 128 * wd.sum(1)), o[0],
                                         np.int32), np.int32)
-            if op.nonneg and wd.shape[1] == 9 and o[0] >= 64:  # VPMADDUBSW (bg_x512.inc)
+            if op.nonneg and wd.shape[1] == 9 and (o[0] >= 64 or o[0] % 64 == 32):  # bg_x512.inc
                 op.wd4 = self._arr(_interleaved_taps(wd), np.int8)
                 op.bias_v = self._arr(_padded(np.asarray(c.bias, np.int32), o[0],
                                               np.int32), np.int32)

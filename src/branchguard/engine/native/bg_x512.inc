@@ -235,6 +235,90 @@ BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p
             _mm512_maddubs_epi16(v[i], _mm512_loadu_si512(w + 64 * i)), ones));
 }
 
+/* The nine tap pointers of output pixel (b, oi, oj) of a 3 x 3 layer: inside the image three
+ * rows at fixed offsets from r0 (rows_in: the window's rows are inside), else dw_taps. */
+BG_TGT static inline void BGX(taps9)(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
+                                     const uint8_t *r0, int rows_in, const uint8_t **tap) {
+    long c_n = op->cout;
+    int j0 = oj * op->stride - op->pad;
+    if (rows_in && j0 >= 0 && j0 + 2 < op->w) {
+        const uint8_t *p = r0 + (long)j0 * c_n;
+        for (int di = 0; di < 3; di++, p += (long)op->w * c_n)
+            for (int dj = 0; dj < 3; dj++) tap[3 * di + dj] = p + dj * c_n;
+    } else {
+        dw_taps(op, x, b, oi, oj, tap);
+    }
+}
+
+/* dw4_group for 32 channels c0..c0+31 of two pixels at once (taps pa, pb): pixel a's bytes
+ * fill the low 256 bits and b's the high 256, against the chunk that holds these 32 channels'
+ * weights twice (_interleaved_taps); after the transpose o[0], o[1] are a's channels and
+ * o[2], o[3] b's. */
+BG_TGT static inline void BGX(dw4_pair)(__m512i acc[4], const uint8_t *const *pa,
+                                        const uint8_t *const *pb, int n, long c0,
+                                        const int8_t *w) {
+    const __m512i flip = _mm512_set1_epi8((char)0x80), ones = _mm512_set1_epi16(1);
+    __m512i t[4];
+    for (int i = 0; i < 4; i++)
+        t[i] = i < n ? _mm512_xor_si512(_mm512_inserti64x4(
+                           _mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)(pa[i] + c0))),
+                           _mm256_loadu_si256((const __m256i *)(pb[i] + c0)), 1), flip)
+                     : _mm512_setzero_si512();
+    __m512i abl = _mm512_unpacklo_epi8(t[0], t[1]), abh = _mm512_unpackhi_epi8(t[0], t[1]);
+    __m512i cdl = _mm512_unpacklo_epi8(t[2], t[3]), cdh = _mm512_unpackhi_epi8(t[2], t[3]);
+    __m512i v[4] = {_mm512_unpacklo_epi16(abl, cdl), _mm512_unpackhi_epi16(abl, cdl),
+                    _mm512_unpacklo_epi16(abh, cdh), _mm512_unpackhi_epi16(abh, cdh)};
+    for (int i = 0; i < 4; i++)
+        acc[i] = _mm512_add_epi32(acc[i], _mm512_madd_epi16(
+            _mm512_maddubs_epi16(v[i], _mm512_loadu_si512(w + 64 * i)), ones));
+}
+
+/* the four accumulators of dw4_group / dw4_pair back in channel order: a 4 x 4 transpose of
+ * 128-bit blocks */
+BG_TGT static inline void BGX(dw4_order)(const __m512i acc[4], __m512i o[4]) {
+    __m512i t0 = _mm512_shuffle_i32x4(acc[0], acc[1], 0x44);
+    __m512i t1 = _mm512_shuffle_i32x4(acc[0], acc[1], 0xEE);
+    __m512i t2 = _mm512_shuffle_i32x4(acc[2], acc[3], 0x44);
+    __m512i t3 = _mm512_shuffle_i32x4(acc[2], acc[3], 0xEE);
+    o[0] = _mm512_shuffle_i32x4(t0, t2, 0x88);
+    o[1] = _mm512_shuffle_i32x4(t0, t2, 0xDD);
+    o[2] = _mm512_shuffle_i32x4(t1, t3, 0x88);
+    o[3] = _mm512_shuffle_i32x4(t1, t3, 0xDD);
+}
+
+/* The last 32 channels (c0 = C - 32, after C's whole chunks of 64) two pixels at a time (the
+ * row's last pixel, if its count is odd, paired with itself and stored once). */
+BG_TGT static void BGX(dw_pair_ubs)(const bg_op *op, const uint8_t *x, int b, int oi,
+                                    uint8_t *y, long c0) {
+    long c_n = op->cout;
+    uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
+    const uint8_t *ta[9], *tb[9];
+    int i0 = oi * op->stride - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
+    const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
+    const int8_t *w = op->wd4 + (c0 / 64) * 3 * 256;
+    BGX(rqv) q[2] = {BGX(rq_load)(op, c0), BGX(rq_load)(op, c0 + 16)};
+    __m512i bias[2] = {_mm512_loadu_si512(op->bias_v + c0),
+                       _mm512_loadu_si512(op->bias_v + c0 + 16)};
+    for (int oj = 0; oj < op->wo; oj += 2) {
+        int two = oj + 1 < op->wo;
+        BGX(taps9)(op, x, b, oi, oj, r0, rows_in, ta);
+        BGX(taps9)(op, x, b, oi, two ? oj + 1 : oj, r0, rows_in, tb);
+        __m512i acc[4] = {_mm512_setzero_si512(), _mm512_setzero_si512(),
+                          _mm512_setzero_si512(), _mm512_setzero_si512()}, o[4];
+        BGX(dw4_pair)(acc, ta, tb, 4, c0, w);
+        BGX(dw4_pair)(acc, ta + 4, tb + 4, 4, c0, w + 256);
+        BGX(dw4_pair)(acc, ta + 8, tb + 8, 1, c0, w + 512);
+        BGX(dw4_order)(acc, o);
+        for (int s = 0; s < 2; s++) {
+            _mm_storeu_si128((__m128i *)(yo + oj * c_n + c0 + 16 * s),
+                             BGX(rq16)(_mm512_add_epi32(o[s], bias[s]), &q[s]));
+            if (two)
+                _mm_storeu_si128((__m128i *)(yo + (oj + 1) * c_n + c0 + 16 * s),
+                                 BGX(rq16)(_mm512_add_epi32(o[2 + s], bias[s]), &q[s]));
+        }
+    }
+}
+
 BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int oi,
                                    uint8_t *y, long c_end) {
     long c_n = op->cout;
@@ -283,10 +367,15 @@ BG_TGT static void BGX(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi,
     long c_n = op->cout, c_start = 0;
 #if BG_WIDE
     if (op->nonneg && op->wd4 && op->kh * op->kw == 9) {
-        /* whole chunks of 64 channels four taps a step; the rest (a part chunk, where most
-         * of the 64 lanes would be idle) by the 16-lane widening code below */
+        /* whole chunks of 64 channels four taps a step; 32 left over, two pixels a vector;
+         * any other rest (a part chunk, where most of the 64 lanes would be idle) by the
+         * 16-lane widening code below */
         c_start = c_n & ~63L;
-        BGX(dw_row_ubs)(op, x, b, oi, y, c_start);
+        if (c_start) BGX(dw_row_ubs)(op, x, b, oi, y, c_start);
+        if (c_n - c_start == 32) {
+            BGX(dw_pair_ubs)(op, x, b, oi, y, c_start);
+            return;
+        }
         if (c_start == c_n) return;
     }
 #endif
