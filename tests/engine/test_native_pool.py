@@ -1,4 +1,4 @@
-"""The native backend's worker pool (bg_native.c, "the thread pool"): at batch < threads every
+"""The native backend's worker pool (bg_pool.inc): at batch < threads every
 op is shared between the caller and workers that join each call while their core is free.
 Whatever joins, and whenever, the bytes are one thread's."""
 

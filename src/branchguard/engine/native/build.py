@@ -15,7 +15,7 @@ from pathlib import Path
 from branchguard.errors import BranchguardError
 
 SOURCE = Path(__file__).with_name("bg_native.c")
-INCLUDES = ("bg_x512.inc", "bg_x256.inc", "bg_neon.inc")
+INCLUDES = ("bg_x512.inc", "bg_x256.inc", "bg_neon.inc", "bg_pool.inc")
 FLAGS = ["-O3", "-std=gnu11", "-fopenmp", "-fPIC", "-shared"]
 
 

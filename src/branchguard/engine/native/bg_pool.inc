@@ -1,0 +1,189 @@
+/* The native backend's worker pool, included by bg_native.c where OpenMP (and with it
+ * pthreads) is on: run_ops, the chunk counters and the ISA macros come from there. */
+
+/* At batch < threads every op is shared (run_ops with par > 1). Between two calls OpenMP's
+ * threads sleep after GOMP_SPINCOUNT rounds, and a sleeping partner, on this kind of VM,
+ * joins the next call late: two threads then cost what one does. ONNX Runtime's pool spins
+ * between calls (~45 ms of CPU in a 100 ms pause, measured); spinning by a fixed count,
+ * though, takes the core from another process that needs it, and a partner preempted while
+ * it holds a chunk holds up the call (4.7x slower beside a CPU burner, GOMP_SPINCOUNT
+ * 300,000). So these workers spin while the core is theirs:
+ *   - after a call for at most spin_ns (BRANCHGUARD_NATIVE_SPIN_MS, default 50), then sleep
+ *     on a condition variable;
+ *   - only while the machine has a core to spare (free_core: no more runnable threads than
+ *     CPUs, sampled every millisecond of spinning and on waking): a worker that finds the
+ *     cores taken sleeps, and skips each job it is woken for until they are free again
+ *     (measuring its own CPU time against the wall clock instead missed a CPU burner: the
+ *     scheduler gives each of the two a whole slice in turn, so half the windows look free);
+ *   - a worker takes part in a job only by joining it (a CAS on the job's slot) while the job
+ *     is open; the caller closes the job when its own share is done and waits only for the
+ *     workers that joined, so a sleeping or preempted worker never holds up a call.
+ * One caller at a time (busy); a concurrent caller gets an OpenMP team as before. */
+#define POOL_MAX 64
+#define SLOT_CLOSED (1L << 19)  /* slot: (job number << 20) | closed | workers joined */
+#define SLOT_GEN(v) ((v) >> 20)
+#define SLOT_JOINED(v) ((int)((v) & (SLOT_CLOSED - 1)))
+static struct {
+    pthread_mutex_t busy, m;
+    pthread_cond_t wake;
+    atomic_long slot;
+    atomic_int finished, sleepers;  /* joined workers done with the job; workers asleep */
+    int started;                    /* workers running (ids 1..started), never stopped */
+    long gen0;                      /* the job number when the last workers were started */
+    long ncpu;                      /* CPUs online */
+    long spin_ns;
+    struct { const bg_op *ops; int n_ops, batch, threads; uint8_t **buf; int32_t *out32;
+             atomic_long *counts; } job;
+} pool = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER,
+          SLOT_CLOSED, 0, 0, 0, 0, 0, 50000000L, {0}};
+
+static long clock_ns(clockid_t id) {
+    struct timespec t;
+    clock_gettime(id, &t);
+    return t.tv_sec * 1000000000L + t.tv_nsec;
+}
+
+static inline void cpu_relax(void) {
+#if defined(BG_X86)
+    _mm_pause();
+#elif defined(BG_ARM)
+    __asm__ __volatile__("yield");
+#endif
+}
+
+/* 1 unless more threads are runnable on this machine than it has CPUs (Linux's
+ * /proc/stat "procs_running", which counts this thread): then another process needs the core
+ * this worker would spin or compute on. Without /proc/stat, 1. ~30 us. */
+static int free_core(void) {
+    long ncpu = pool.ncpu;
+    int fd = open("/proc/stat", O_RDONLY);
+    if (fd < 0) return 1;
+    char buf[16384];
+    const char *key = "procs_running ";
+    long running = -1;
+    size_t keep = 0;
+    for (;;) {  /* in chunks, each after the last 63 bytes of the one before */
+        ssize_t n = read(fd, buf + keep, sizeof buf - 1 - keep);
+        if (n <= 0) break;
+        size_t len = keep + (size_t)n;
+        buf[len] = 0;
+        const char *p = strstr(buf, key);
+        if (p != NULL && strchr(p, '\n') != NULL) {
+            running = atol(p + strlen(key));
+            break;
+        }
+        keep = len < 63 ? len : 63;
+        memmove(buf, buf + len - keep, keep);
+    }
+    close(fd);
+    return running < 0 || ncpu <= 0 || running <= ncpu;
+}
+
+typedef struct { int hot; long last; } bg_worker;  /* free_core() when last sampled */
+
+/* the number of the next job after ``seen``: spinning while the core is free (sampled each
+ * millisecond), for at most spin_ns; then asleep, sampling once more on waking */
+static long pool_wait(bg_worker *me, long seen) {
+    long w0 = clock_ns(CLOCK_MONOTONIC);
+    for (long i = 1; me->hot; i++) {
+        long v = atomic_load(&pool.slot);
+        if (SLOT_GEN(v) != seen) return SLOT_GEN(v);
+        cpu_relax();
+        if (i % 256) continue;
+        long w = clock_ns(CLOCK_MONOTONIC);
+        if (w - w0 >= pool.spin_ns) break;
+        if (w - me->last >= 1000000L) {
+            me->hot = free_core();
+            me->last = w;
+        }
+    }
+    pthread_mutex_lock(&pool.m);
+    atomic_fetch_add(&pool.sleepers, 1);
+    while (SLOT_GEN(atomic_load(&pool.slot)) == seen) pthread_cond_wait(&pool.wake, &pool.m);
+    atomic_fetch_sub(&pool.sleepers, 1);
+    pthread_mutex_unlock(&pool.m);
+    me->hot = free_core();
+    me->last = clock_ns(CLOCK_MONOTONIC);
+    return SLOT_GEN(atomic_load(&pool.slot));
+}
+
+/* join job ``gen`` if it is still open */
+static int pool_join(long gen) {
+    long v = atomic_load(&pool.slot);
+    while (SLOT_GEN(v) == gen && !(v & SLOT_CLOSED))
+        if (atomic_compare_exchange_weak(&pool.slot, &v, v + 1)) return 1;
+    return 0;
+}
+
+static void *pool_worker(void *arg) {
+    int id = (int)(intptr_t)arg;
+    bg_worker me = {free_core(), clock_ns(CLOCK_MONOTONIC)};
+    long seen = pool.gen0;  /* not the slot: this thread may first run after a job is posted */
+    for (;;) {
+        seen = pool_wait(&me, seen);
+        if (!me.hot || !pool_join(seen)) continue;  /* a busy core: leave the job to others */
+        if (id < pool.job.threads)  /* the job's fields hold until it is finished */
+            run_ops(pool.job.ops, pool.job.n_ops, pool.job.batch, pool.job.buf, pool.job.out32,
+                    pool.job.threads, pool.job.counts, pool.job.counts + pool.job.n_ops);
+        atomic_fetch_add(&pool.finished, 1);
+    }
+    return NULL;
+}
+
+static void pool_after_fork(void) {  /* the child has none of the workers */
+    pthread_mutex_init(&pool.busy, NULL);
+    pthread_mutex_init(&pool.m, NULL);
+    pthread_cond_init(&pool.wake, NULL);
+    atomic_store(&pool.sleepers, 0);
+    atomic_store(&pool.slot, SLOT_CLOSED);
+    pool.started = 0;
+}
+
+/* 1: the call ran on the pool; 0: the caller runs it another way */
+static int pool_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
+                    atomic_long *counts, int threads) {
+    if (threads - 1 > POOL_MAX || pthread_mutex_trylock(&pool.busy) != 0) return 0;
+    if (pool.started == 0) {
+        static int registered = 0;
+        if (!registered) registered = pthread_atfork(NULL, NULL, pool_after_fork) == 0;
+        const char *e = getenv("BRANCHGUARD_NATIVE_SPIN_MS");
+        if (e != NULL && *e) pool.spin_ns = (long)(atof(e) * 1e6);
+        pool.ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    }
+    pool.gen0 = SLOT_GEN(atomic_load(&pool.slot));
+    while (pool.started < threads - 1) {
+        pthread_t t;
+        pthread_attr_t a;
+        pthread_attr_init(&a);
+        pthread_attr_setdetachstate(&a, PTHREAD_CREATE_DETACHED);
+        int r = pthread_create(&t, &a, pool_worker, (void *)(intptr_t)(pool.started + 1));
+        pthread_attr_destroy(&a);
+        if (r != 0) break;
+        pool.started++;
+    }
+    if (pool.started < threads - 1) {
+        pthread_mutex_unlock(&pool.busy);
+        return 0;
+    }
+    pool.job.ops = ops;
+    pool.job.n_ops = n_ops;
+    pool.job.batch = batch;
+    pool.job.threads = threads;
+    pool.job.buf = buf;
+    pool.job.out32 = out32;
+    pool.job.counts = counts;
+    atomic_store(&pool.finished, 0);
+    /* open the next job, none joined (after its fields: a worker that joins sees them) */
+    atomic_store(&pool.slot, (SLOT_GEN(atomic_load(&pool.slot)) + 1) << 20);
+    if (atomic_load(&pool.sleepers) > 0) {
+        pthread_mutex_lock(&pool.m);
+        pthread_cond_broadcast(&pool.wake);
+        pthread_mutex_unlock(&pool.m);
+    }
+    run_ops(ops, n_ops, batch, buf, out32, threads, counts, counts + n_ops);
+    int joined = SLOT_JOINED(atomic_fetch_or(&pool.slot, SLOT_CLOSED));
+    for (int s = 0; atomic_load(&pool.finished) < joined; s++)
+        if (s > 200) sched_yield();
+    pthread_mutex_unlock(&pool.busy);
+    return 1;
+}
