@@ -219,13 +219,9 @@ BG_TGT static inline __m512i BGX(dw_tap)(__m512i acc, const uint8_t *p, __mmask1
  * [3][4][16][4] int8: vector i, lane k holds channel 16 (k / 4) + 4 i + k % 4), and the four
  * accumulators are put back in channel order (a 4 x 4 transpose of 128-bit blocks) before
  * the layer's own bias and the requantization. */
-BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p, int n,
-                                         long c0, __mmask64 m, const int8_t *w) {
-    const __m512i flip = _mm512_set1_epi8((char)0x80), ones = _mm512_set1_epi16(1);
-    __m512i t[4];
-    for (int i = 0; i < 4; i++)
-        t[i] = i < n ? _mm512_xor_si512(_mm512_maskz_loadu_epi8(m, p[i] + c0), flip)
-                     : _mm512_setzero_si512();
+/* four taps' bytes t (v = u - 128, or zero) interleaved and multiplied into acc */
+BG_TGT static inline void BGX(dw4_madd)(__m512i acc[4], const __m512i t[4], const int8_t *w) {
+    const __m512i ones = _mm512_set1_epi16(1);
     __m512i abl = _mm512_unpacklo_epi8(t[0], t[1]), abh = _mm512_unpackhi_epi8(t[0], t[1]);
     __m512i cdl = _mm512_unpacklo_epi8(t[2], t[3]), cdh = _mm512_unpackhi_epi8(t[2], t[3]);
     __m512i v[4] = {_mm512_unpacklo_epi16(abl, cdl), _mm512_unpackhi_epi16(abl, cdl),
@@ -233,6 +229,16 @@ BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p
     for (int i = 0; i < 4; i++)
         acc[i] = _mm512_add_epi32(acc[i], _mm512_madd_epi16(
             _mm512_maddubs_epi16(v[i], _mm512_loadu_si512(w + 64 * i)), ones));
+}
+
+BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p, int n,
+                                         long c0, __mmask64 m, const int8_t *w) {
+    const __m512i flip = _mm512_set1_epi8((char)0x80);
+    __m512i t[4];
+    for (int i = 0; i < 4; i++)
+        t[i] = i < n ? _mm512_xor_si512(_mm512_maskz_loadu_epi8(m, p[i] + c0), flip)
+                     : _mm512_setzero_si512();
+    BGX(dw4_madd)(acc, t, w);
 }
 
 /* The nine tap pointers of output pixel (b, oi, oj) of a 3 x 3 layer: inside the image three
@@ -257,20 +263,14 @@ BG_TGT static inline void BGX(taps9)(const bg_op *op, const uint8_t *x, int b, i
 BG_TGT static inline void BGX(dw4_pair)(__m512i acc[4], const uint8_t *const *pa,
                                         const uint8_t *const *pb, int n, long c0,
                                         const int8_t *w) {
-    const __m512i flip = _mm512_set1_epi8((char)0x80), ones = _mm512_set1_epi16(1);
+    const __m512i flip = _mm512_set1_epi8((char)0x80);
     __m512i t[4];
     for (int i = 0; i < 4; i++)
         t[i] = i < n ? _mm512_xor_si512(_mm512_inserti64x4(
                            _mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)(pa[i] + c0))),
                            _mm256_loadu_si256((const __m256i *)(pb[i] + c0)), 1), flip)
                      : _mm512_setzero_si512();
-    __m512i abl = _mm512_unpacklo_epi8(t[0], t[1]), abh = _mm512_unpackhi_epi8(t[0], t[1]);
-    __m512i cdl = _mm512_unpacklo_epi8(t[2], t[3]), cdh = _mm512_unpackhi_epi8(t[2], t[3]);
-    __m512i v[4] = {_mm512_unpacklo_epi16(abl, cdl), _mm512_unpackhi_epi16(abl, cdl),
-                    _mm512_unpacklo_epi16(abh, cdh), _mm512_unpackhi_epi16(abh, cdh)};
-    for (int i = 0; i < 4; i++)
-        acc[i] = _mm512_add_epi32(acc[i], _mm512_madd_epi16(
-            _mm512_maddubs_epi16(v[i], _mm512_loadu_si512(w + 64 * i)), ones));
+    BGX(dw4_madd)(acc, t, w);
 }
 
 /* the four accumulators of dw4_group / dw4_pair back in channel order: a 4 x 4 transpose of
@@ -324,32 +324,20 @@ BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int
     long c_n = op->cout;
     uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
     const uint8_t *tap[9];
-    int st = op->stride, i0 = oi * st - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
+    int i0 = oi * op->stride - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
     const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
     for (int oj = 0; oj < op->wo; oj++) {
-        int j0 = oj * st - op->pad;
-        if (rows_in && j0 >= 0 && j0 + 2 < op->w) {  /* inside: three rows at fixed offsets */
-            const uint8_t *p = r0 + (long)j0 * c_n;
-            for (int di = 0; di < 3; di++, p += (long)op->w * c_n)
-                for (int dj = 0; dj < 3; dj++) tap[3 * di + dj] = p + dj * c_n;
-        } else {
-            dw_taps(op, x, b, oi, oj, tap);
-        }
+        BGX(taps9)(op, x, b, oi, oj, r0, rows_in, tap);
         for (long c0 = 0, chunk = 0; c0 < c_end; c0 += 64, chunk++) {
             long nlane = c_n - c0;
             __mmask64 m = nlane >= 64 ? ~0ULL : ((1ULL << nlane) - 1);
             const int8_t *w = op->wd4 + chunk * 3 * 256;
             __m512i acc[4] = {_mm512_setzero_si512(), _mm512_setzero_si512(),
-                              _mm512_setzero_si512(), _mm512_setzero_si512()};
+                              _mm512_setzero_si512(), _mm512_setzero_si512()}, o[4];
             BGX(dw4_group)(acc, tap, 4, c0, m, w);
             BGX(dw4_group)(acc, tap + 4, 4, c0, m, w + 256);
             BGX(dw4_group)(acc, tap + 8, 1, c0, m, w + 512);
-            __m512i t0 = _mm512_shuffle_i32x4(acc[0], acc[1], 0x44);
-            __m512i t1 = _mm512_shuffle_i32x4(acc[0], acc[1], 0xEE);
-            __m512i t2 = _mm512_shuffle_i32x4(acc[2], acc[3], 0x44);
-            __m512i t3 = _mm512_shuffle_i32x4(acc[2], acc[3], 0xEE);
-            __m512i o[4] = {_mm512_shuffle_i32x4(t0, t2, 0x88), _mm512_shuffle_i32x4(t0, t2, 0xDD),
-                            _mm512_shuffle_i32x4(t1, t3, 0x88), _mm512_shuffle_i32x4(t1, t3, 0xDD)};
+            BGX(dw4_order)(acc, o);
             for (int s = 0; s < 4 && 16 * s < nlane; s++) {
                 long c = c0 + 16 * s;
                 __mmask16 mk = nlane - 16 * s >= 16 ? 0xFFFF
