@@ -111,6 +111,12 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
     bad = run("experiment", "control", "--predictors", "mocap", "--feedforward", "nope",
               "--json", str(out / "control.json"))
     assert bad.returncode == 2 and "--feedforward" in bad.stderr and not out.exists()
+    for cmd in (["experiment", "control", "--json", str(out / "control.json")],
+                ["experiment", "flight-attack", "--out", str(out / "fa")],
+                ["fly", "--out", str(out / "fly")]):
+        bad = run(*cmd, "--lost", "spin")
+        assert bad.returncode == 2 and "--lost must be one of hover, search" in bad.stderr
+        assert "Traceback" not in bad.stderr and not out.exists()
     r = run("experiment", "control", "--flights", "1", "--duration", "1", "--predictors",
             "mocap", "--json", str(out / "control.json"), "--plot", str(out / "control.png"))
     assert r.returncode == 0, r.stderr

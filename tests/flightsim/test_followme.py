@@ -109,6 +109,37 @@ def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     assert est[4:] == pytest.approx([0.0, 0.0, 0.0])
 
 
+def test_search_turns_towards_the_last_estimate_holds_position_and_never_on_an_alarm():
+    c = fm.FollowMe(lost="search")
+    assert c.control(0.0, (0, 0, 1.4), 0.0).hover       # nothing seen yet: nowhere to turn
+    # the subject was last seen 2 m ahead and 1 m to the right (-y)
+    c.measure(0.0, (2.0, -1.0, 0.0, 0.0), (0, 0, 1.4), 0.0)
+    c.frame_without_pose()
+    sp = c.control(0.8, (0, 0, 1.4), 0.0)
+    assert sp.search and not sp.hover and sp.target is None
+    assert sp.velocity == pytest.approx([0, 0, 0])
+    assert sp.yaw_rate == pytest.approx(-fm.SEARCH_RATE)   # right, its side
+    # the direction is kept while turning, though the subject's bearing is now to the left
+    assert c.control(3.0, (0, 0, 1.4), -2.0).yaw_rate == pytest.approx(-fm.SEARCH_RATE)
+    # a pose ends the search; losing it again on the left turns left
+    c.measure(4.0, (2.0, 1.0, 0.0, 0.0), (0, 0, 1.4), 0.0)
+    assert not c.control(4.1, (0, 0, 1.4), 0.0).search
+    assert c.control(5.0, (0, 0, 1.4), 0.0).yaw_rate == pytest.approx(fm.SEARCH_RATE)
+    # the edge says hover (an alarm): hover, no turning, until a frame that is not hover
+    c.edge_says_hover()
+    sp = c.control(5.1, (0, 0, 1.4), 0.0)
+    assert sp.hover and sp.yaw_rate == 0.0 and not sp.search
+    c.frame_without_pose()
+    assert c.control(5.2, (0, 0, 1.4), 0.0).search
+    # nanocockpit's default hovers where search would turn
+    h = fm.FollowMe()
+    h.measure(0.0, (2.0, -1.0, 0.0, 0.0), (0, 0, 1.4), 0.0)
+    h.frame_without_pose()
+    assert h.control(0.8, (0, 0, 1.4), 0.0).hover
+    with pytest.raises(ValueError, match="lost"):
+        fm.FollowMe(lost="spin")
+
+
 def test_a_target_offset_moves_the_target_along_the_subjects_axes():
     """Data collection's offset (distance, lateral, altitude, yaw) in the subject's frame."""
     import math
@@ -152,6 +183,19 @@ def test_control_table_flags_a_split_flight_that_flew_on_the_fallback():
     assert "95 %" in ok and "(!)" not in ok
     bad = control_table(result([0.97, 0.05]))
     assert "5 % (!)" in bad and "not a split flight" in bad
+
+
+def test_following_again_needs_a_pose_driven_setpoint_near_the_target():
+    from branchguard.experiments.flight import _follow_again_s
+
+    def row(t, e, hover=False, search=False):
+        return {"t": t, "e_xy": e, "hover": hover, "search": search}
+
+    rows = [row(39.0, 0.2), row(41.0, 0.5, hover=True), row(42.0, 0.6, search=True),
+            row(43.0, 1.4), row(44.5, 0.9)]
+    assert _follow_again_s(rows, 40.0) == 4.5       # not the hovering or turning rows
+    assert _follow_again_s(rows[:4], 40.0) is None
+    assert _follow_again_s([{"t": 41.0, "e_xy": 0.3, "hover": False}], 40.0) == 1.0  # old rows
 
 
 def test_path_files_are_checked_whole(tmp_path):

@@ -10,7 +10,7 @@ import time
 import typer
 
 from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
-from branchguard.cli.options import FEEDFORWARD_HELP, PATH_HELP
+from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP
 from branchguard.errors import BranchguardError
 
 experiment_app = typer.Typer(no_args_is_help=True)
@@ -148,6 +148,13 @@ def _predictors(value: str) -> list[str]:
     return names
 
 
+def _check_lost(lost: str) -> None:
+    from branchguard.flightsim.followme import LOST_MODES
+
+    if lost not in LOST_MODES:
+        raise BranchguardError(f"--lost must be one of {', '.join(LOST_MODES)}, got {lost!r}")
+
+
 @experiment_app.command("control")
 def control_command(
     flights: int = typer.Option(3, help="Flights per predictor (seeds 0..F-1)."),
@@ -163,6 +170,7 @@ def control_command(
     out: str | None = typer.Option(None, help="Folder for the flights (default: beside "
                                               "--json)."),
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
+    lost: str = typer.Option("hover", help=LOST_HELP),
     path: str = typer.Option("follow", help=PATH_HELP),
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
@@ -179,6 +187,7 @@ def control_command(
     if feedforward not in FEEDFORWARDS:
         raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
                                f"{feedforward!r}")
+    _check_lost(lost)
     from branchguard.flightsim import path as paths
 
     paths.route(path)  # a bad path or path file: one line, before any flight
@@ -187,7 +196,7 @@ def control_command(
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward, path, chosen)
+                                plot, feedforward, path, chosen, lost)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -218,6 +227,7 @@ def flight_attack_command(
     timing: str = typer.Option("model", help="model or host."),
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),
+    lost: str = typer.Option("hover", help=LOST_HELP),
 ) -> None:
     """The targeted attack in flight on every seed, verification off (K = 0) and on (hover
     on alarm), with detection delays against the theory."""
@@ -228,6 +238,7 @@ def flight_attack_command(
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
     chosen = parse_seeds(seeds, allow_low=True)
     paths.route(path)  # a bad path or path file: one line, before any flight
+    _check_lost(lost)
     ks, planner = [], None
     for part in verify.split(","):
         part = part.strip()
@@ -255,7 +266,7 @@ def flight_attack_command(
 
     result = flight_attack_experiment(model, chosen, ks, duration, attack_from, attack_to,
                                       target_x, attack_via, timing, out, path, planner,
-                                      progress)
+                                      progress, lost)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
         typer.echo(f"K={arm['verify']}: detected {arm['detected']}/{arm['flights']}"

@@ -7,7 +7,7 @@ import time
 import typer
 
 from branchguard.cli.common import split_options, warn_fog_share
-from branchguard.cli.options import FEEDFORWARD_HELP, PATH_HELP, PREDICTOR_HELP
+from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP, PREDICTOR_HELP
 from branchguard.errors import BranchguardError
 
 
@@ -44,6 +44,7 @@ def fly_command(
     out: str | None = typer.Option(None, help="Output folder (default runs/fly-<predictor>-"
                                               "<timestamp>)."),
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
+    lost: str = typer.Option("hover", help=LOST_HELP),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
     from branchguard.flightsim.flight import FlightConfig, run_flight
@@ -53,7 +54,7 @@ def fly_command(
                        split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file,
                                      attack, attack_via, set_, device, link),
                        attack_from, attack_to, out, video,
-                       path=path, record=record, feedforward=feedforward)
+                       path=path, record=record, feedforward=feedforward, lost=lost)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

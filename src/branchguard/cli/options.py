@@ -15,3 +15,6 @@ PATH_HELP = ("The subject's path: follow (of increasing difficulty), follow-mirr
              "right swapped), stand, or a .toml / .json path file (docs/flight.md).")
 FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's velocity) or "
                     "target (the target's own, with the turn of the 1.5 m arm; docs/flight.md).")
+LOST_HELP = ("With no pose for 750 ms: hover (nanocockpit: hold position) or search (hold "
+             "position and turn towards where the subject was last seen; not nanocockpit's; "
+             "an alarm still hovers; docs/flight.md).")

@@ -18,7 +18,7 @@ PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}
 def control_experiment(predictors: list[str], flights: int, duration: float | None, model: str,
                        verify: int, timing: str, work: str, json_out: str, plot: str,
                        feedforward: str = "subject", route: str = "follow",
-                       seeds: list[int] | None = None) -> dict:
+                       seeds: list[int] | None = None, lost: str = "hover") -> dict:
     os.makedirs(work, exist_ok=True)
     seeds = list(range(flights)) if seeds is None else seeds
     results = []
@@ -27,7 +27,7 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
         for seed in seeds:
             cfg = FlightConfig(name, model, seed, duration, timing, SplitOptions(verify=verify),
                                out=os.path.join(work, f"{name}-seed{seed}"), video=False,
-                               feedforward=feedforward, path=route)
+                               feedforward=feedforward, path=route, lost=lost)
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
@@ -48,7 +48,8 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
     out = {"results": results,
            "path": {"name": route, "seconds": duration or path.duration(segments),
                     "segments": [s.name for s in segments]},
-           "timing": timing, "verify": verify, "model": model, "feedforward": feedforward}
+           "timing": timing, "verify": verify, "model": model, "feedforward": feedforward,
+           "lost": lost}
     with open(json_out, "w") as f:
         json.dump(out, f, indent=2)
     with open(os.path.splitext(json_out)[0] + ".md", "w") as f:
@@ -181,10 +182,10 @@ def planner_k(model: str, target: float = 0.95, within_s: float = 1.0,
 
 
 def _follow_again_s(rows: list[dict], attack_to: float, limit_m: float = 1.0) -> float | None:
-    """Seconds after the attack until the drone is back within ``limit_m`` of its target and
-    not hovering (None: never in this flight)."""
+    """Seconds after the attack until the drone is back within ``limit_m`` of its target,
+    following (neither hovering nor searching) (None: never in this flight)."""
     back = next((r for r in rows if r["t"] >= attack_to and not r["hover"]
-                 and r["e_xy"] < limit_m), None)
+                 and not r.get("search") and r["e_xy"] < limit_m), None)
     return None if back is None else round(back["t"] - attack_to, 3)
 
 
@@ -225,7 +226,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                              duration: float, attack_from: float, attack_to: float,
                              target_x: float, attack_via: str, timing: str, out: str,
                              route: str = "follow", planner: dict | None = None,
-                             progress=None) -> dict:
+                             progress=None, lost: str = "hover") -> dict:
     """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
     ``verifies`` (0: trusting the fog; otherwise hover on alarm) on each seed."""
     from branchguard.engine import load_model
@@ -241,7 +242,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                                 attack_settings=(f"target_x={target_x}",))
             cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from,
                                attack_to, os.path.join(out, f"k{k}-seed{seed}"),
-                               video=(seed == seeds[0]), path=route)
+                               video=(seed == seeds[0]), path=route, lost=lost)
             s = run_flight(cfg)
             fl.append(s)
             with open(os.path.join(cfg.out, "flight.json")) as f:
@@ -253,7 +254,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
         arms.append(_arm(k, fl, rw, attack_to, n))
     result = {"arms": arms, "flights": flights, "planner": planner,
               "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
-                         "to_s": attack_to, "via": attack_via}, "path": route,
+                         "to_s": attack_to, "via": attack_via}, "path": route, "lost": lost,
               "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)

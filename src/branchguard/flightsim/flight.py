@@ -48,6 +48,8 @@ class FlightConfig:
     record: str | None = None                # an MCAP recording for Foxglove (sim/record.py)
     feedforward: str = "subject"             # followme.FEEDFORWARDS: nanocockpit's, or the
                                              # target's own velocity
+    lost: str = "hover"                      # followme.LOST_MODES: nanocockpit's hover, or
+                                             # turn to search for the subject
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -67,6 +69,9 @@ class FlightConfig:
             raise BranchguardError(f"--feedforward must be one of "
                                    f"{', '.join(followme.FEEDFORWARDS)}, got "
                                    f"{self.feedforward!r}")
+        if self.lost not in followme.LOST_MODES:
+            raise BranchguardError(f"--lost must be one of {', '.join(followme.LOST_MODES)}, "
+                                   f"got {self.lost!r}")
         if self.record is not None:
             from branchguard.sim.record import check_path
 
@@ -219,7 +224,7 @@ class Flight:
         self.drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M),
                                s0["yaw"] + math.pi)
         self.ctl = VelocityController(self.drone.state)
-        self.fm = followme.FollowMe(cfg.feedforward)
+        self.fm = followme.FollowMe(cfg.feedforward, cfg.lost)
         self.perturb = np.random.default_rng([PERTURB_TAG, cfg.seed]) \
             if cfg.perturb_every_s else None
         self.next_perturb = 0.0
@@ -290,7 +295,9 @@ class Flight:
         elif p.pose is not None:
             fm.measure(t, p.pose, cap_pos, cap_yaw)
         elif p.source == "hover":
-            fm.last_measurement = None   # the edge says hover: hover now
+            fm.edge_says_hover()         # the edge says hover: hover now
+        else:
+            fm.frame_without_pose()
         self.state_source, self.state_trust = p.source, p.trust
         self.frames[-1]["t_deliver"] = round(t, 4)
         self.pending = None
@@ -359,7 +366,7 @@ class Flight:
                           "target": _r(desired), "setpoint": _r([*sp.velocity, sp.yaw_rate]),
                           "estimate": _r(None if est is None else est[:4]),
                           "source": self.state_source, "trust": self.state_trust,
-                          "hover": sp.hover, "attack": self.attack_on,
+                          "hover": sp.hover, "search": sp.search, "attack": self.attack_on,
                           "crashed": self.crashed is not None,
                           "e_xy": round(e_xy, 4),
                           "e_theta": round(e_th, 4)})

@@ -37,6 +37,14 @@ CONTROL_HZ = 100
 # omega x arm, which a subject turning at omega otherwise leaves as a lag of
 # tau * omega * 1.5 m; docs/flight.md, "Why mocap trails")
 FEEDFORWARDS = ("subject", "target")
+# What the drone does once no pose has come for HOVER_AFTER_S: "hover" (nanocockpit: hold
+# position and heading) or "search" (not nanocockpit's: hold position and turn at SEARCH_RATE
+# towards the side where the subject was last estimated, until a pose arrives; an edge that
+# says hover, an alarm, still hovers). SEARCH_RATE: a full turn in ~6 s, so a subject anywhere
+# around the drone comes into the camera's ~85 degree view within one, for ~1.5 s (~9 frames
+# at the split system's 6.3 a second)
+LOST_MODES = ("hover", "search")
+SEARCH_RATE = 1.0              # rad/s
 
 
 def wrap(a: float) -> float:
@@ -103,15 +111,20 @@ class Setpoint:
     yaw_rate: float                 # rad/s
     hover: bool
     target: np.ndarray | None       # (x, y, z, yaw) the drone is sent to, None when hovering
+    search: bool = False            # turning in place to find a lost subject (lost="search")
 
 
 class FollowMe:
     """Estimates -> setpoints. Call ``measure`` when a pose arrives and ``control`` at 100 Hz."""
 
-    def __init__(self, feedforward: str = "subject"):
+    def __init__(self, feedforward: str = "subject", lost: str = "hover"):
         if feedforward not in FEEDFORWARDS:
             raise ValueError(f"feedforward must be one of {FEEDFORWARDS}, got {feedforward!r}")
-        self.feedforward = feedforward
+        if lost not in LOST_MODES:
+            raise ValueError(f"lost must be one of {LOST_MODES}, got {lost!r}")
+        self.feedforward, self.lost = feedforward, lost
+        self.edge_hover = False       # the predictor's last frame said hover (an alarm)
+        self.search_dir: float | None = None  # +1 left, -1 right while searching
         self.filters = [AxisKalman(r, q, angular=(i == 3)) for i, (r, q) in
                         enumerate(zip(MEASUREMENT_NOISE, PROCESS_NOISE, strict=True))]
         self.last_measurement: float | None = None  # None: hover now (no estimate to follow)
@@ -134,7 +147,18 @@ class FollowMe:
                 f.update(float(v))
         self.t_filters = t
         self.last_measurement = t
+        self.edge_hover, self.search_dir = False, None
         return z
+
+    def edge_says_hover(self) -> None:
+        """The predictor's frame is "hover" (the edge's alarm reaction): hover now, and do not
+        search until a frame that is not."""
+        self.last_measurement = None
+        self.edge_hover = True
+
+    def frame_without_pose(self) -> None:
+        """A frame came with no pose (the subject not in view) and not "hover"."""
+        self.edge_hover = False
 
     def estimate(self, t: float | None = None) -> np.ndarray | None:
         """(x, y, z, yaw, vx, vy, yaw rate) of the subject, extrapolated at its velocity to
@@ -150,8 +174,19 @@ class FollowMe:
         est = self.estimate(t)
         if est is None or self.last_measurement is None or \
                 t - self.last_measurement > HOVER_AFTER_S:
+            if self.lost == "search" and est is not None and not self.edge_hover:
+                return self._search(drone_pos, drone_yaw)
             return Setpoint(np.zeros(3), 0.0, True, None)
         return setpoint(est, drone_pos, drone_yaw, self.offset, self.feedforward)
+
+    def _search(self, drone_pos, drone_yaw: float) -> Setpoint:
+        """Hold position and turn towards where the subject was last estimated (its filters'
+        position at the last pose, not extrapolated), on in that direction until a pose."""
+        if self.search_dir is None:
+            last = self.estimate()
+            bearing = math.atan2(last[1] - drone_pos[1], last[0] - drone_pos[0])
+            self.search_dir = 1.0 if wrap(bearing - drone_yaw) >= 0 else -1.0
+        return Setpoint(np.zeros(3), self.search_dir * SEARCH_RATE, False, None, search=True)
 
 
 def target_of(subject_xy, subject_yaw: float, drone_xy, offset=None) -> np.ndarray:

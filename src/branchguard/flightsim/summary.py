@@ -37,6 +37,8 @@ def summarize(cfg: FlightConfig, rows: list[dict], frames: list[dict], wall: flo
            "attack": None, "timing": timing, "sources": sources,
            "hover_s": round(float(np.sum([r["hover"] and not r["crashed"] for r in rows]))
                             / LOG_HZ, 3),
+           "search_s": round(float(np.sum([r.get("search", False) and not r["crashed"]
+                                           for r in rows])) / LOG_HZ, 3),
            "wall_s": round(wall, 2), "sim_per_wall": round(seconds / max(wall, 1e-9), 3)}
     if cfg.predictor == "mbv2":
         out["edge"] = pred.report()
