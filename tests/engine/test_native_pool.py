@@ -1,6 +1,7 @@
 """The native backend's worker pool (bg_pool.inc): at batch < threads every
-op is shared between the caller and workers that join each call while their core is free.
-Whatever joins, and whenever, the bytes are one thread's."""
+op is shared between the caller and workers that join each call while their core is free; at
+batch >= threads each takes whole samples. Whatever joins, and whenever, the bytes are one
+thread's."""
 
 import os
 import threading
@@ -34,6 +35,19 @@ def test_many_calls_at_batch_one_equal_one_thread(int_model):
     assert np.array_equal(two.branches(t), one.branches(t))
 
 
+def test_batches_of_samples_on_the_pool_equal_one_thread(int_model):
+    one, two = _native(int_model, 1), _native(int_model, 2)
+    images = _images(7, 3)
+    want_t = one.trunk(images)
+    want_b = one.branches(want_t)
+    for batch in (2, 3, 7):  # every sample taken once, by whichever thread got there first
+        for _ in range(6):
+            assert np.array_equal(two.trunk(images[:batch]), want_t[:batch])
+    for _ in range(3):
+        assert np.array_equal(two.branches(want_t), want_b)
+        assert np.array_equal(two.trunk(images[:1]), want_t[:1])  # shared ops between
+
+
 def test_callers_on_several_threads_at_once(int_model):
     """ctypes lets go of the GIL: a second caller while the pool is busy gets an OpenMP team,
     and every caller still gets its own bytes (an engine per caller: an engine's buffers are
@@ -49,6 +63,10 @@ def test_callers_on_several_threads_at_once(int_model):
             for i in range(k, len(images), 3):
                 if not np.array_equal(engines[k].trunk(images[i][None]), want[i]):
                     bad.append(i)
+            pair = [k, (k + 3) % len(images)]  # a batch: samples on the pool or OpenMP
+            if not np.array_equal(engines[k].trunk(images[pair]), np.stack([want[i][0]
+                                                                            for i in pair])):
+                bad.append(pair)
 
     threads = [threading.Thread(target=run, args=(k,)) for k in range(3)]
     for t in threads:

@@ -535,6 +535,19 @@ static void run_ops(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
     }
 }
 
+/* Sample after sample through the whole stage (its activations stay in the caches):
+ * sample j's biased input is xin + j * in_elems and its output goes to yout + j * out_elems
+ * (or out32 + j * n32 for an int32 final layer); buf holds one sample. */
+static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_t *xin,
+                     long in_elems, uint8_t *yout, long out_elems, int out_buf, uint8_t **buf,
+                     int32_t *out32, long n32) {
+    for (long j = j0; j < j1; j++) {
+        memcpy(buf[0], xin + j * in_elems, in_elems);
+        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0, NULL, NULL);
+        if (!out32) memcpy(yout + j * out_elems, buf[out_buf], out_elems);
+    }
+}
+
 /* ---------------------------------------------------------------- the thread pool ----- */
 #ifdef _OPENMP
 #include "bg_pool.inc"
@@ -640,19 +653,6 @@ void bg_native_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_
     run_ops(ops, n_ops, batch, buf, out32, 0, NULL, NULL);
 }
 
-/* Sample after sample through the whole stage (its activations stay in the caches):
- * sample j's biased input is xin + j * in_elems and its output goes to yout + j * out_elems
- * (or out32 + j * n32 for an int32 final layer); buf holds one sample. */
-static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_t *xin,
-                     long in_elems, uint8_t *yout, long out_elems, int out_buf, uint8_t **buf,
-                     int32_t *out32, long n32) {
-    for (long j = j0; j < j1; j++) {
-        memcpy(buf[0], xin + j * in_elems, in_elems);
-        run_ops(ops, n_ops, 1, buf, out32 ? out32 + j * n32 : NULL, 0, NULL, NULL);
-        if (!out32) memcpy(yout + j * out_elems, buf[out_buf], out_elems);
-    }
-}
-
 /* The batch shared by ``threads`` threads (each with its own buffers, bufs[t * nbuf...]),
  * each taking the next sample not yet taken until none is left: no barriers. */
 void bg_native_run_each(const bg_op *ops, int n_ops, int batch, const uint8_t *xin,
@@ -662,6 +662,9 @@ void bg_native_run_each(const bg_op *ops, int n_ops, int batch, const uint8_t *x
     if (threads > 1) {
         atomic_long next;  /* the next sample to take: a thread held back takes fewer */
         atomic_init(&next, 0);
+        if (pool_run_each(ops, n_ops, batch, xin, in_elems, yout, out_elems, out_buf, bufs,
+                          nbuf, out32, n32, &next, threads))
+            return;
 #pragma omp parallel num_threads(threads)
         {
             int t = omp_get_thread_num();

@@ -1,7 +1,9 @@
 /* The native backend's worker pool, included by bg_native.c where OpenMP (and with it
  * pthreads) is on: run_ops, the chunk counters and the ISA macros come from there. */
 
-/* At batch < threads every op is shared (run_ops with par > 1). Between two calls OpenMP's
+/* Two kinds of job: at batch < threads every op is shared (run_ops with par > 1); at
+ * batch >= threads each thread takes whole samples (run_each, its own buffers). Between two
+ * calls OpenMP's
  * threads sleep after GOMP_SPINCOUNT rounds, and a sleeping partner, on this kind of VM,
  * joins the next call late: two threads then cost what one does. ONNX Runtime's pool spins
  * between calls (~45 ms of CPU in a 100 ms pause, measured); spinning by a fixed count,
@@ -33,7 +35,10 @@ static struct {
     long ncpu;                      /* CPUs online */
     long spin_ns;
     struct { const bg_op *ops; int n_ops, batch, threads; uint8_t **buf; int32_t *out32;
-             atomic_long *counts; } job;
+             atomic_long *counts;
+             /* sample jobs (each = 1): buf holds nbuf buffers per thread */
+             int each, out_buf, nbuf; const uint8_t *xin; uint8_t *yout;
+             long in_elems, out_elems, n32; atomic_long *next; } job;
 } pool = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER,
           SLOT_CLOSED, 0, 0, 0, 0, 0, 50000000L, {0}};
 
@@ -115,6 +120,19 @@ static int pool_join(long gen) {
     return 0;
 }
 
+/* thread ``id``'s part of the job (the caller is 0) */
+static void pool_share(int id) {
+    if (pool.job.each) {  /* the next sample not yet taken, until none is left */
+        for (long j; (j = atomic_fetch_add(pool.job.next, 1)) < pool.job.batch;)
+            run_each(pool.job.ops, pool.job.n_ops, j, j + 1, pool.job.xin, pool.job.in_elems,
+                     pool.job.yout, pool.job.out_elems, pool.job.out_buf,
+                     pool.job.buf + (long)id * pool.job.nbuf, pool.job.out32, pool.job.n32);
+    } else {
+        run_ops(pool.job.ops, pool.job.n_ops, pool.job.batch, pool.job.buf, pool.job.out32,
+                pool.job.threads, pool.job.counts, pool.job.counts + pool.job.n_ops);
+    }
+}
+
 static void *pool_worker(void *arg) {
     int id = (int)(intptr_t)arg;
     bg_worker me = {free_core(), clock_ns(CLOCK_MONOTONIC)};
@@ -122,9 +140,7 @@ static void *pool_worker(void *arg) {
     for (;;) {
         seen = pool_wait(&me, seen);
         if (!me.hot || !pool_join(seen)) continue;  /* a busy core: leave the job to others */
-        if (id < pool.job.threads)  /* the job's fields hold until it is finished */
-            run_ops(pool.job.ops, pool.job.n_ops, pool.job.batch, pool.job.buf, pool.job.out32,
-                    pool.job.threads, pool.job.counts, pool.job.counts + pool.job.n_ops);
+        if (id < pool.job.threads) pool_share(id);  /* the job's fields hold until it ends */
         atomic_fetch_add(&pool.finished, 1);
     }
     return NULL;
@@ -139,9 +155,10 @@ static void pool_after_fork(void) {  /* the child has none of the workers */
     pool.started = 0;
 }
 
-/* 1: the call ran on the pool; 0: the caller runs it another way */
-static int pool_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
-                    atomic_long *counts, int threads) {
+/* The pool for a call of ``threads`` threads, its workers started: 1, and the pool is this
+ * caller's until pool_go; 0: busy (another caller) or no threads, the caller runs it another
+ * way */
+static int pool_begin(int threads) {
     if (threads - 1 > POOL_MAX || pthread_mutex_trylock(&pool.busy) != 0) return 0;
     if (pool.started == 0) {
         static int registered = 0;
@@ -165,13 +182,13 @@ static int pool_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
         pthread_mutex_unlock(&pool.busy);
         return 0;
     }
-    pool.job.ops = ops;
-    pool.job.n_ops = n_ops;
-    pool.job.batch = batch;
     pool.job.threads = threads;
-    pool.job.buf = buf;
-    pool.job.out32 = out32;
-    pool.job.counts = counts;
+    return 1;
+}
+
+/* Run the job whose fields pool_begin's caller has set: open it, do the caller's share,
+ * close it, wait for the workers that joined, give the pool back. */
+static void pool_go(void) {
     atomic_store(&pool.finished, 0);
     /* open the next job, none joined (after its fields: a worker that joins sees them) */
     atomic_store(&pool.slot, (SLOT_GEN(atomic_load(&pool.slot)) + 1) << 20);
@@ -180,10 +197,48 @@ static int pool_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32
         pthread_cond_broadcast(&pool.wake);
         pthread_mutex_unlock(&pool.m);
     }
-    run_ops(ops, n_ops, batch, buf, out32, threads, counts, counts + n_ops);
+    pool_share(0);
     int joined = SLOT_JOINED(atomic_fetch_or(&pool.slot, SLOT_CLOSED));
     for (int s = 0; atomic_load(&pool.finished) < joined; s++)
         if (s > 200) sched_yield();
     pthread_mutex_unlock(&pool.busy);
+}
+
+/* bg_native_run's shared ops on the pool: 1 if it ran there */
+static int pool_run(const bg_op *ops, int n_ops, int batch, uint8_t **buf, int32_t *out32,
+                    atomic_long *counts, int threads) {
+    if (!pool_begin(threads)) return 0;
+    pool.job.each = 0;
+    pool.job.ops = ops;
+    pool.job.n_ops = n_ops;
+    pool.job.batch = batch;
+    pool.job.buf = buf;
+    pool.job.out32 = out32;
+    pool.job.counts = counts;
+    pool_go();
+    return 1;
+}
+
+/* bg_native_run_each's samples on the pool: 1 if it ran there */
+static int pool_run_each(const bg_op *ops, int n_ops, int batch, const uint8_t *xin,
+                         long in_elems, uint8_t *yout, long out_elems, int out_buf,
+                         uint8_t **bufs, int nbuf, int32_t *out32, long n32, atomic_long *next,
+                         int threads) {
+    if (!pool_begin(threads)) return 0;
+    pool.job.each = 1;
+    pool.job.ops = ops;
+    pool.job.n_ops = n_ops;
+    pool.job.batch = batch;
+    pool.job.buf = bufs;
+    pool.job.nbuf = nbuf;
+    pool.job.out32 = out32;
+    pool.job.xin = xin;
+    pool.job.in_elems = in_elems;
+    pool.job.yout = yout;
+    pool.job.out_elems = out_elems;
+    pool.job.out_buf = out_buf;
+    pool.job.n32 = n32;
+    pool.job.next = next;
+    pool_go();
     return 1;
 }
