@@ -102,22 +102,27 @@ BG_TGT static inline __attribute__((always_inline)) void BGY(gemm_block)(
     const int32_t *bias = MODE ? op->bias_v : op->bias;
     __m256i b0 = _mm256_loadu_si256((const __m256i *)(bias + c0));
     __m256i b1 = _mm256_loadu_si256((const __m256i *)(bias + c0 + 8));
-    __m256i a0[4], a1[4];
-    for (int i = 0; i < R; i++) {
-        a0[i] = b0;
-        a1[i] = b1;
-    }
+    /* named accumulators, not arrays: with arrays gcc 12 renamed each one through a move per
+     * step of the k loop and kept a copy on the stack (~30 % more instructions there) */
+    __m256i a00 = b0, a01 = b1, a10 = b0, a11 = b1, a20 = b0, a21 = b1, a30 = b0, a31 = b1;
+#define BGY_ROW(i, acc0, acc1)                                                   \
+    do {                                                                        \
+        int32_t xv;                                                             \
+        memcpy(&xv, x + (i) * ldx + 4 * k, 4);                                   \
+        __m256i xb = _mm256_set1_epi32(xv);                                     \
+        acc0 = MODE ? BGY_UBS(acc0, xb, w0) : BGY_DOT(acc0, xb, w0);            \
+        acc1 = MODE ? BGY_UBS(acc1, xb, w1) : BGY_DOT(acc1, xb, w1);            \
+    } while (0)
     for (int k = 0; k < kq; k++) {
         __m256i w0 = _mm256_loadu_si256((const __m256i *)(wb + k * 64));
         __m256i w1 = _mm256_loadu_si256((const __m256i *)(wb + k * 64 + 32));
-        for (int i = 0; i < R; i++) {
-            int32_t xv;
-            memcpy(&xv, x + i * ldx + 4 * k, 4);
-            __m256i xb = _mm256_set1_epi32(xv);
-            a0[i] = MODE ? BGY_UBS(a0[i], xb, w0) : BGY_DOT(a0[i], xb, w0);
-            a1[i] = MODE ? BGY_UBS(a1[i], xb, w1) : BGY_DOT(a1[i], xb, w1);
-        }
+        BGY_ROW(0, a00, a01);
+        if (R > 1) BGY_ROW(1, a10, a11);
+        if (R > 2) BGY_ROW(2, a20, a21);
+        if (R > 3) BGY_ROW(3, a30, a31);
     }
+#undef BGY_ROW
+    __m256i a0[4] = {a00, a10, a20, a30}, a1[4] = {a01, a11, a21, a31};
     if (op->out32) {
         for (int i = 0; i < R; i++) {
             int32_t tmp[16];

@@ -74,6 +74,20 @@ BG_TGT static inline __m128i BGX(rq16)(__m512i acc, const BGX(rqv) *q) {
 #define BGX_WBLK(op) ((long)(op)->kpad * 16)
 #endif
 
+/* STEP(i) for each row i < R (R a constant: the tests fold away), RB = 8 rows at most */
+#define BGX_EACH_ROW(STEP)                                                          \
+    do {                                                                           \
+        STEP(0);                                                                   \
+        if (R > 1) STEP(1);                                                        \
+        if (R > 2) STEP(2);                                                        \
+        if (R > 3) STEP(3);                                                        \
+        if (R > 4) STEP(4);                                                        \
+        if (R > 5) STEP(5);                                                        \
+        if (R > 6) STEP(6);                                                        \
+        if (R > 7) STEP(7);                                                        \
+    } while (0)
+_Static_assert(RB == 8, "BGX_EACH_ROW names 8 rows");
+
 /* rows (<= RB) x 16 outputs of N-block nb: R is a constant in every call below, so the
  * loops unroll and the accumulators stay in registers. x: R rows of steps, ldx bytes apart. */
 BG_TGT static inline __attribute__((always_inline)) void BGX(gemm_block)(
@@ -85,17 +99,22 @@ BG_TGT static inline __attribute__((always_inline)) void BGX(gemm_block)(
     int nlane = op->nc - nb * 16;
     __mmask16 mask = nlane >= 16 ? 0xFFFF : (__mmask16)((1u << nlane) - 1);
     __m512i b = _mm512_maskz_loadu_epi32(mask, (MODE ? op->bias_v : op->bias) + c0);
-    __m512i acc[RB];
-    for (int i = 0; i < R; i++) acc[i] = b;
+    /* named accumulators (BGX_EACH_ROW), not an array: with arrays gcc 12 moved each one to
+     * another register at every step of the k loop */
+    __m512i a_0 = b, a_1 = b, a_2 = b, a_3 = b, a_4 = b, a_5 = b, a_6 = b, a_7 = b;
     for (int k = 0; k < kq; k++) {
         __m512i wv = _mm512_loadu_si512(wb + k * 64);
-        for (int i = 0; i < R; i++) {
-            int32_t xv;
-            memcpy(&xv, x + i * ldx + 4 * k, 4);
-            acc[i] = MODE ? BGX_UBS(acc[i], _mm512_set1_epi32(xv), wv)
-                          : BGX_DOT(acc[i], _mm512_set1_epi32(xv), wv);
-        }
+#define BGX_STEP(i)                                                                 \
+        do {                                                                       \
+            int32_t xv;                                                            \
+            memcpy(&xv, x + (i) * ldx + 4 * k, 4);                                  \
+            __m512i xb = _mm512_set1_epi32(xv);                                    \
+            a_##i = MODE ? BGX_UBS(a_##i, xb, wv) : BGX_DOT(a_##i, xb, wv);        \
+        } while (0)
+        BGX_EACH_ROW(BGX_STEP);
+#undef BGX_STEP
     }
+    __m512i acc[RB] = {a_0, a_1, a_2, a_3, a_4, a_5, a_6, a_7};
     if (op->out32) {
         for (int i = 0; i < R; i++)
             _mm512_mask_storeu_epi32(y32 + (long)i * op->cout + c0, mask, acc[i]);
@@ -117,21 +136,23 @@ BG_TGT static inline __attribute__((always_inline)) void BGX(gemm_block2)(
     int kq = MODE ? op->kpad / 4 : BGX_STEPS(op), c0 = g * op->nc + nb * 16;
     const int32_t *bias = MODE ? op->bias_v : op->bias;
     __m512i b0 = _mm512_loadu_si512(bias + c0), b1 = _mm512_loadu_si512(bias + c0 + 16);
-    __m512i acc0[RB], acc1[RB];
-    for (int i = 0; i < R; i++) {
-        acc0[i] = b0;
-        acc1[i] = b1;
-    }
+    __m512i a_0 = b0, a_1 = b0, a_2 = b0, a_3 = b0, a_4 = b0, a_5 = b0, a_6 = b0, a_7 = b0;
+    __m512i c_0 = b1, c_1 = b1, c_2 = b1, c_3 = b1, c_4 = b1, c_5 = b1, c_6 = b1, c_7 = b1;
     for (int k = 0; k < kq; k++) {
         __m512i w0 = _mm512_loadu_si512(wb + k * 64), w1 = _mm512_loadu_si512(wb2 + k * 64);
-        for (int i = 0; i < R; i++) {
-            int32_t xv;
-            memcpy(&xv, x + i * ldx + 4 * k, 4);
-            __m512i xb = _mm512_set1_epi32(xv);
-            acc0[i] = MODE ? BGX_UBS(acc0[i], xb, w0) : BGX_DOT(acc0[i], xb, w0);
-            acc1[i] = MODE ? BGX_UBS(acc1[i], xb, w1) : BGX_DOT(acc1[i], xb, w1);
-        }
+#define BGX_STEP(i)                                                                 \
+        do {                                                                       \
+            int32_t xv;                                                            \
+            memcpy(&xv, x + (i) * ldx + 4 * k, 4);                                  \
+            __m512i xb = _mm512_set1_epi32(xv);                                    \
+            a_##i = MODE ? BGX_UBS(a_##i, xb, w0) : BGX_DOT(a_##i, xb, w0);        \
+            c_##i = MODE ? BGX_UBS(c_##i, xb, w1) : BGX_DOT(c_##i, xb, w1);        \
+        } while (0)
+        BGX_EACH_ROW(BGX_STEP);
+#undef BGX_STEP
     }
+    __m512i acc0[RB] = {a_0, a_1, a_2, a_3, a_4, a_5, a_6, a_7};
+    __m512i acc1[RB] = {c_0, c_1, c_2, c_3, c_4, c_5, c_6, c_7};
     BGX(rqv) q0 = BGX(rq_load)(op, ((long)g * op->nblk + nb) * 16);
     BGX(rqv) q1 = BGX(rq_load)(op, ((long)g * op->nblk + nb + 1) * 16);
     for (int i = 0; i < R; i++) {
@@ -459,3 +480,4 @@ BG_TGT static void BGX(res_rows)(const bg_op *op, const uint8_t *x, const uint8_
 #undef BGX_STEPS
 #undef BGX_W
 #undef BGX_WBLK
+#undef BGX_EACH_ROW
