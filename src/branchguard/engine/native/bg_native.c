@@ -342,6 +342,21 @@ static void dw_taps(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
     }
 }
 
+/* The nine tap pointers of output pixel (b, oi, oj) of a 3 x 3 layer: inside the image three
+ * rows at fixed offsets from r0 (rows_in: the window's rows are inside), else dw_taps. */
+static inline void taps9(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
+                         const uint8_t *r0, int rows_in, const uint8_t **tap) {
+    long c_n = op->cout;
+    int j0 = oj * op->stride - op->pad;
+    if (rows_in && j0 >= 0 && j0 + 2 < op->w) {
+        const uint8_t *p = r0 + (long)j0 * c_n;
+        for (int di = 0; di < 3; di++, p += (long)op->w * c_n)
+            for (int dj = 0; dj < 3; dj++) tap[3 * di + dj] = p + dj * c_n;
+    } else {
+        dw_taps(op, x, b, oi, oj, tap);
+    }
+}
+
 static void res_px_c(const bg_op *op, const uint8_t *x, const uint8_t *f, uint8_t *y, long p0,
                      long p1, int c0);
 

@@ -201,15 +201,84 @@ BG_TGT static inline __m256i BGY(dw_tap)(__m256i acc, const uint8_t *p, __m256i 
     return BGY_DOTW(acc, _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)p)), w);
 }
 
-BG_TGT static void BGY(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
+#if BG_WIDE
+/* Depthwise 3 x 3 after a ReLU (op->nonneg: v = u - 128 is 0..127, so VPMADDUBSW's pairs of
+ * taps cannot saturate, spec section 9), 32 channels at a time: bg_x512.inc's dw_row_ubs at
+ * 256 bits, four taps per VPMADDUBSW + VPMADDWD + VPADDD where the widening form below needs
+ * four of each. The 512-bit interleaved weights (wd4) serve as they are: within a 128-bit
+ * block VPUNPCK* interleave alike at either width, so bytes 32h..32h+31 of each of a 64-channel
+ * chunk's vectors are the 256-bit order of its channels 32h..32h+31 (lane k of vector i:
+ * channel 16 (k / 4) + 4 i + k % 4), and where C leaves 32 after whole chunks, that chunk's
+ * first half holds them. */
+BG_TGT static inline void BGY(dw4_group)(__m256i acc[4], const uint8_t *const *p, int n,
+                                         long c0, const int8_t *w) {
+    const __m256i flip = _mm256_set1_epi8((char)0x80), ones = _mm256_set1_epi16(1);
+    __m256i t[4];
+    for (int i = 0; i < 4; i++)
+        t[i] = i < n ? _mm256_xor_si256(_mm256_loadu_si256((const __m256i *)(p[i] + c0)), flip)
+                     : _mm256_setzero_si256();
+    __m256i abl = _mm256_unpacklo_epi8(t[0], t[1]), abh = _mm256_unpackhi_epi8(t[0], t[1]);
+    __m256i cdl = _mm256_unpacklo_epi8(t[2], t[3]), cdh = _mm256_unpackhi_epi8(t[2], t[3]);
+    __m256i v[4] = {_mm256_unpacklo_epi16(abl, cdl), _mm256_unpackhi_epi16(abl, cdl),
+                    _mm256_unpacklo_epi16(abh, cdh), _mm256_unpackhi_epi16(abh, cdh)};
+    for (int i = 0; i < 4; i++)
+        acc[i] = _mm256_add_epi32(acc[i], _mm256_madd_epi16(_mm256_maddubs_epi16(
+            v[i], _mm256_loadu_si256((const __m256i *)(w + 64 * i))), ones));
+}
+
+/* channels 0 .. c_end - 1 (a multiple of 32) of output row oi */
+BG_TGT static void BGY(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int oi,
+                                   uint8_t *y, long c_end) {
     long c_n = op->cout;
+    uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
+    const uint8_t *tap[9];
+    int i0 = oi * op->stride - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
+    const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
+    for (int oj = 0; oj < op->wo; oj++) {
+        taps9(op, x, b, oi, oj, r0, rows_in, tap);
+        for (long c0 = 0; c0 < c_end; c0 += 32) {
+            const int8_t *w = op->wd4 + (c0 / 64) * 3 * 256 + c0 % 64;
+            __m256i acc[4] = {_mm256_setzero_si256(), _mm256_setzero_si256(),
+                              _mm256_setzero_si256(), _mm256_setzero_si256()};
+            BGY(dw4_group)(acc, tap, 4, c0, w);
+            BGY(dw4_group)(acc, tap + 4, 4, c0, w + 256);
+            BGY(dw4_group)(acc, tap + 8, 1, c0, w + 512);
+            /* lanes back in channel order: acc[i]'s block h holds channels 16 h + 4 i .. + 3 */
+            __m256i o[4] = {_mm256_permute2x128_si256(acc[0], acc[1], 0x20),
+                            _mm256_permute2x128_si256(acc[2], acc[3], 0x20),
+                            _mm256_permute2x128_si256(acc[0], acc[1], 0x31),
+                            _mm256_permute2x128_si256(acc[2], acc[3], 0x31)};
+            for (int s = 0; s < 2; s++) {
+                long c = c0 + 16 * s;
+                BGY(rqv) q = BGY(rq_load)(op, c);
+                __m256i e = _mm256_add_epi32(o[2 * s], _mm256_loadu_si256(
+                                (const __m256i *)(op->bias_v + c)));
+                __m256i f = _mm256_add_epi32(o[2 * s + 1], _mm256_loadu_si256(
+                                (const __m256i *)(op->bias_v + c + 8)));
+                _mm_storeu_si128((__m128i *)(yo + oj * c_n + c),
+                                 BGY(pack16)(BGY(rq8)(e, &q, 0), BGY(rq8)(f, &q, 1)));
+            }
+        }
+    }
+}
+#endif
+
+BG_TGT static void BGY(dw_row)(const bg_op *op, const uint8_t *x, int b, int oi, uint8_t *y) {
+    long c_n = op->cout, c_start = 0;
+#if BG_WIDE
+    if (op->nonneg && op->wd4 && op->kh * op->kw == 9) {  /* whole 32s four taps a step */
+        c_start = c_n & ~31L;
+        if (c_start) BGY(dw_row_ubs)(op, x, b, oi, y, c_start);
+        if (c_start == c_n) return;
+    }
+#endif
     int taps = op->kh * op->kw;
     uint8_t *yo = y + ((long)b * op->ho + oi) * op->wo * c_n;
     const uint8_t *tap[32][64];
     for (int js = 0; js < op->wo; js += 32) {  /* tap pointers for 32 pixels at a time */
         int nj = op->wo - js < 32 ? op->wo - js : 32;
         for (int j = 0; j < nj; j++) dw_taps(op, x, b, oi, js + j, tap[j]);
-        for (long c0 = 0; c0 < c_n; c0 += 16) {
+        for (long c0 = c_start; c0 < c_n; c0 += 16) {
             __m256i b0 = _mm256_loadu_si256((const __m256i *)(op->bias + c0));
             __m256i b1 = _mm256_loadu_si256((const __m256i *)(op->bias + c0 + 8));
             BGY(rqv) q = BGY(rq_load)(op, c0);

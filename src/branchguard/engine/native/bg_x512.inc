@@ -262,21 +262,6 @@ BG_TGT static inline void BGX(dw4_group)(__m512i acc[4], const uint8_t *const *p
     BGX(dw4_madd)(acc, t, w);
 }
 
-/* The nine tap pointers of output pixel (b, oi, oj) of a 3 x 3 layer: inside the image three
- * rows at fixed offsets from r0 (rows_in: the window's rows are inside), else dw_taps. */
-BG_TGT static inline void BGX(taps9)(const bg_op *op, const uint8_t *x, int b, int oi, int oj,
-                                     const uint8_t *r0, int rows_in, const uint8_t **tap) {
-    long c_n = op->cout;
-    int j0 = oj * op->stride - op->pad;
-    if (rows_in && j0 >= 0 && j0 + 2 < op->w) {
-        const uint8_t *p = r0 + (long)j0 * c_n;
-        for (int di = 0; di < 3; di++, p += (long)op->w * c_n)
-            for (int dj = 0; dj < 3; dj++) tap[3 * di + dj] = p + dj * c_n;
-    } else {
-        dw_taps(op, x, b, oi, oj, tap);
-    }
-}
-
 /* dw4_group for 32 channels c0..c0+31 of two pixels at once (taps pa, pb): pixel a's bytes
  * fill the low 256 bits and b's the high 256, against the chunk that holds these 32 channels'
  * weights twice (_interleaved_taps); after the transpose o[0], o[1] are a's channels and
@@ -322,8 +307,8 @@ BG_TGT static void BGX(dw_pair_ubs)(const bg_op *op, const uint8_t *x, int b, in
                        _mm512_loadu_si512(op->bias_v + c0 + 16)};
     for (int oj = 0; oj < op->wo; oj += 2) {
         int two = oj + 1 < op->wo;
-        BGX(taps9)(op, x, b, oi, oj, r0, rows_in, ta);
-        BGX(taps9)(op, x, b, oi, two ? oj + 1 : oj, r0, rows_in, tb);
+        taps9(op, x, b, oi, oj, r0, rows_in, ta);
+        taps9(op, x, b, oi, two ? oj + 1 : oj, r0, rows_in, tb);
         __m512i acc[4] = {_mm512_setzero_si512(), _mm512_setzero_si512(),
                           _mm512_setzero_si512(), _mm512_setzero_si512()}, o[4];
         BGX(dw4_pair)(acc, ta, tb, 4, c0, w);
@@ -348,7 +333,7 @@ BG_TGT static void BGX(dw_row_ubs)(const bg_op *op, const uint8_t *x, int b, int
     int i0 = oi * op->stride - op->pad, rows_in = i0 >= 0 && i0 + 2 < op->h;
     const uint8_t *r0 = x + ((long)b * op->h + (rows_in ? i0 : 0)) * op->w * c_n;
     for (int oj = 0; oj < op->wo; oj++) {
-        BGX(taps9)(op, x, b, oi, oj, r0, rows_in, tap);
+        taps9(op, x, b, oi, oj, r0, rows_in, tap);
         for (long c0 = 0, chunk = 0; c0 < c_end; c0 += 64, chunk++) {
             long nlane = c_n - c0;
             __mmask64 m = nlane >= 64 ? ~0ULL : ((1ULL << nlane) - 1);
