@@ -23,6 +23,19 @@ def per_frame(verify: int, branches: int) -> float:
     return verify / branches
 
 
+def recovery_frames(verify: int, branches: int, confidence: float = 0.95) -> int:
+    """The fewest verified frames in a row after which a one-branch attacker still at work
+    would have been caught with probability ``confidence``: the smallest n with
+    (1 - K/N)^n <= 1 - confidence. Trust that returns after n clean frames has then seen,
+    with that confidence, that the attack stopped (the edge's --recovery-frames)."""
+    if not 0 < confidence < 1:
+        raise BranchguardError(f"confidence must be in (0, 1), got {confidence}")
+    miss = 1.0 - per_frame(verify, branches)
+    if miss == 0.0:
+        return 1
+    return max(1, math.ceil(math.log(1.0 - confidence) / math.log(miss) - 1e-9))
+
+
 def cdf(frames, p: float):
     """P(detected within ``frames`` attacked frames) for per-frame probability ``p``; frames
     may be a number or a NumPy array (it is floored)."""

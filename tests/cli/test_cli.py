@@ -130,10 +130,13 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
 def test_experiment_flight_attack_flies_the_planners_k(tmp_path):
     bad = run("experiment", "flight-attack", "--verify", "0,lots", "--out", str(tmp_path / "x"))
     assert bad.returncode == 2 and "--verify" in bad.stderr and not (tmp_path / "x").exists()
+    bad = run("experiment", "flight-attack", "--recovery-frames", "soon", "--out",
+              str(tmp_path / "x"))
+    assert bad.returncode == 2 and "--recovery-frames must be" in bad.stderr
     out = tmp_path / "fa"
     r = run("experiment", "flight-attack", "--seeds", "0", "--verify", "plan", "--duration",
             "4", "--attack-from", "1", "--attack-to", "2.5", "--path", "stand", "--out",
-            str(out))
+            str(out), "--recovery-frames", "plan")
     assert r.returncode == 0, r.stderr
     assert "the planner picks K = 4 of 8" in r.stdout
     result = json.loads((out / "flight-attack.json").read_text())
@@ -142,4 +145,5 @@ def test_experiment_flight_attack_flies_the_planners_k(tmp_path):
     # the targeted attacker alters at least one branch of every frame; K = 4 of 8 checks half
     assert on["detected"] == 1 and on["detection_delay_s"]["max"] <= 1.0
     assert on["theory_p_detect_within_1s"] == pytest.approx(1 - 0.5 ** 6, abs=1e-4)
+    assert on["recovery_frames"] == 5 and result["recovery"] == "plan"  # (1/2)^5 <= 0.05
     assert (out / "flight-attack.png").stat().st_size > 0

@@ -55,6 +55,20 @@ def test_detection_formula():
         p_detect(5, 4, 10, 1)
 
 
+def test_recovery_frames_are_the_detection_odds_turned_round():
+    from branchguard.detection import recovery_frames
+
+    assert recovery_frames(4, 8, 0.95) == 5      # (1/2)^4 = 0.0625 > 0.05 >= (1/2)^5
+    assert recovery_frames(4, 8, 0.99) == 7      # (1/2)^7 = 0.0078
+    assert recovery_frames(1, 8, 0.95) == 23     # the paper's 23 frames for 95 %
+    assert recovery_frames(8, 8, 0.95) == 1      # every branch checked: one clean frame
+    for k in (1, 2, 3, 5):
+        n = recovery_frames(k, 8, 0.95)
+        assert (1 - k / 8) ** n <= 0.05 < (1 - k / 8) ** (n - 1)
+    with pytest.raises(BranchguardError, match="confidence"):
+        recovery_frames(1, 8, 1.0)
+
+
 def test_profile_validation():
     with pytest.raises(BranchguardError, match="'up_bits_per_s' must be a positive number"):
         link_from_dict({"up_bits_per_s": -5, "down_bits_per_s": 1, "latency_s": 0,

@@ -228,6 +228,11 @@ def flight_attack_command(
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),
     lost: str = typer.Option("hover", help=LOST_HELP),
+    recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
+                                                   "number, or 'plan': per K, the fewest after "
+                                                   "which a one-branch attacker still at work "
+                                                   "would have been caught with "
+                                                   "--target-detect probability."),
 ) -> None:
     """The targeted attack in flight on every seed, verification off (K = 0) and on (hover
     on alarm), with detection delays against the theory."""
@@ -239,6 +244,12 @@ def flight_attack_command(
     chosen = parse_seeds(seeds, allow_low=True)
     paths.route(path)  # a bad path or path file: one line, before any flight
     _check_lost(lost)
+    recovery = recovery_frames.strip()
+    if recovery != "plan" and not (recovery.isdigit() and int(recovery) >= 1):
+        raise BranchguardError(f"--recovery-frames must be a number >= 1 or 'plan', got "
+                               f"{recovery_frames!r}")
+    if not 0 < target_detect < 1:
+        raise BranchguardError(f"--target-detect must be in (0, 1), got {target_detect}")
     ks, planner = [], None
     for part in verify.split(","):
         part = part.strip()
@@ -266,10 +277,13 @@ def flight_attack_command(
 
     result = flight_attack_experiment(model, chosen, ks, duration, attack_from, attack_to,
                                       target_x, attack_via, timing, out, path, planner,
-                                      progress, lost)
+                                      progress, lost,
+                                      recovery if recovery == "plan" else int(recovery),
+                                      target_detect)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
-        typer.echo(f"K={arm['verify']}: detected {arm['detected']}/{arm['flights']}"
+        typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "
+                   f"frames): detected {arm['detected']}/{arm['flights']}"
                    + (f", delay median {d['median']:.2f} s, max {d['max']:.2f} s" if d else "")
                    + f" (theory P(<= 1 s) {arm['theory_p_detect_within_1s']:.3f}); follow "
                    f"again {arm['follow_again_s']['per_flight']} s after; "

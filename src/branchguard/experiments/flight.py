@@ -226,9 +226,13 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                              duration: float, attack_from: float, attack_to: float,
                              target_x: float, attack_via: str, timing: str, out: str,
                              route: str = "follow", planner: dict | None = None,
-                             progress=None, lost: str = "hover") -> dict:
+                             progress=None, lost: str = "hover", recovery: int | str = 30,
+                             confidence: float = 0.95) -> dict:
     """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
-    ``verifies`` (0: trusting the fog; otherwise hover on alarm) on each seed."""
+    ``verifies`` (0: trusting the fog; otherwise hover on alarm) on each seed. ``recovery``:
+    the verified frames before trust returns, or "plan" (detection.recovery_frames of each K
+    at ``confidence``)."""
+    from branchguard.detection import recovery_frames
     from branchguard.engine import load_model
 
     os.makedirs(out, exist_ok=True)
@@ -236,8 +240,11 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
     arms, flights, rows_of = [], [], {}
     for k in verifies:
         fl, rw = [], []
+        rec = recovery if recovery != "plan" else \
+            (recovery_frames(k, n, confidence) if k else 30)
         for seed in seeds:
             opts = SplitOptions(verify=k, on_alarm="hover", attack="targeted",
+                                recovery_frames=rec,
                                 attack_via=attack_via,
                                 attack_settings=(f"target_x={target_x}",))
             cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from,
@@ -251,10 +258,11 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                 progress(k, seed, s)
         flights += fl
         rows_of[k] = rw[0]
-        arms.append(_arm(k, fl, rw, attack_to, n))
+        arms.append({**_arm(k, fl, rw, attack_to, n), "recovery_frames": rec})
     result = {"arms": arms, "flights": flights, "planner": planner,
               "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
                          "to_s": attack_to, "via": attack_via}, "path": route, "lost": lost,
+              "recovery": recovery,
               "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)
