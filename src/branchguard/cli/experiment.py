@@ -228,14 +228,18 @@ def flight_attack_command(
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),
     lost: str = typer.Option("hover", help=LOST_HELP),
+    on_alarm: str = typer.Option("hover", help="What a verifying edge does on an alarm: hover "
+                                               "(the paper's demonstration) or fallback "
+                                               "(Frontnet onboard goes on following)."),
     recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
                                                    "number, or 'plan': per K, the fewest after "
                                                    "which a one-branch attacker still at work "
                                                    "would have been caught with "
                                                    "--target-detect probability."),
 ) -> None:
-    """The targeted attack in flight on every seed, verification off (K = 0) and on (hover
-    on alarm), with detection delays against the theory."""
+    """The targeted attack in flight on every seed, verification off (K = 0) and on (hover,
+    or with --on-alarm fallback Frontnet, on alarm), with detection delays against the
+    theory."""
     from branchguard.experiments.flight import flight_attack_experiment, planner_k
     from branchguard.flightsim import path as paths
 
@@ -244,6 +248,8 @@ def flight_attack_command(
     chosen = parse_seeds(seeds, allow_low=True)
     paths.route(path)  # a bad path or path file: one line, before any flight
     _check_lost(lost)
+    if on_alarm not in ("hover", "fallback"):
+        raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")
     recovery = recovery_frames.strip()
     if recovery != "plan" and not (recovery.isdigit() and int(recovery) >= 1):
         raise BranchguardError(f"--recovery-frames must be a number >= 1 or 'plan', got "
@@ -279,7 +285,7 @@ def flight_attack_command(
                                       target_x, attack_via, timing, out, path, planner,
                                       progress, lost,
                                       recovery if recovery == "plan" else int(recovery),
-                                      target_detect)
+                                      target_detect, on_alarm)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
         typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "

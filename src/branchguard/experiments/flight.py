@@ -227,9 +227,9 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                              target_x: float, attack_via: str, timing: str, out: str,
                              route: str = "follow", planner: dict | None = None,
                              progress=None, lost: str = "hover", recovery: int | str = 30,
-                             confidence: float = 0.95) -> dict:
+                             confidence: float = 0.95, on_alarm: str = "hover") -> dict:
     """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
-    ``verifies`` (0: trusting the fog; otherwise hover on alarm) on each seed. ``recovery``:
+    ``verifies`` (0: trusting the fog; otherwise ``on_alarm``) on each seed. ``recovery``:
     the verified frames before trust returns, or "plan" (detection.recovery_frames of each K
     at ``confidence``)."""
     from branchguard.detection import recovery_frames
@@ -243,7 +243,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
         rec = recovery if recovery != "plan" else \
             (recovery_frames(k, n, confidence) if k else 30)
         for seed in seeds:
-            opts = SplitOptions(verify=k, on_alarm="hover", attack="targeted",
+            opts = SplitOptions(verify=k, on_alarm=on_alarm, attack="targeted",
                                 recovery_frames=rec,
                                 attack_via=attack_via,
                                 attack_settings=(f"target_x={target_x}",))
@@ -262,7 +262,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
     result = {"arms": arms, "flights": flights, "planner": planner,
               "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
                          "to_s": attack_to, "via": attack_via}, "path": route, "lost": lost,
-              "recovery": recovery,
+              "recovery": recovery, "on_alarm": on_alarm,
               "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)
@@ -287,7 +287,7 @@ def flight_attack_figure(rows: list[list[dict]], flights: list[dict], out: str) 
     for r, s, c in zip(rows, flights, colors, strict=False):
         t = [x["t"] for x in r]
         k = s["verify"]
-        label = "K = 0 (verification off)" if k == 0 else f"K = {k} (hover on alarm)"
+        label = "K = 0 (verification off)" if k == 0 else f"K = {k} ({s['on_alarm']} on alarm)"
         ax.plot(t, [x["e_xy"] for x in r], color=c, lw=1.2, label=label)
         hover = np.array([x["hover"] for x in r])
         if k and hover.any():
