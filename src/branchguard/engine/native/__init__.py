@@ -75,10 +75,10 @@ class _Op(ctypes.Structure):
     _fields_ = [(n, ctypes.c_int32) for n in (
         "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
         "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "kw4",
-        "nonneg", "rq32")] + \
+        "nonneg", "rq32", "rqu")] + \
         [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
                                         "rnd2", "shift2", "mx", "mb", "wp16", "bias_v",
-                                        "wd4")]
+                                        "wd4", "rnd2u")]
 
 
 _LIB = {}
@@ -194,6 +194,21 @@ def _fits_rq32(bound: int, mult: np.ndarray, shift: np.ndarray) -> bool:
     return True
 
 
+RQU_BIAS = 1 << 30   # rnd2u = rnd2 + RQU_BIAS * 2^S: the shifted sum is q (+ 128) + RQU_BIAS
+
+
+def _fits_rqu(bound: int, mult: np.ndarray, rnd2: np.ndarray, shift: np.ndarray) -> bool:
+    """Whether ``acc * M + rnd2 + 2^30 * 2^S`` lies in [0, 2^63) and its shift by S in
+    [0, 2^31) for every |acc| <= bound (exact Python integers, per channel): then a logical
+    64-bit shift gives floor(...) exactly and its low 32 bits are q + 2^30 (AVX2's rq8)."""
+    for m, r, s in zip(mult.tolist(), rnd2.tolist(), shift.tolist(), strict=True):
+        lo = r - bound * abs(m) + (RQU_BIAS << s)
+        hi = r + bound * abs(m) + (RQU_BIAS << s)
+        if s > 62 or lo < 0 or hi >= 2**63 or hi >> s >= 2**31:
+            return False
+    return True
+
+
 def _wrap32(a) -> np.ndarray:
     """int64 values modulo 2^32 as int32: the sums wrap the same way (spec section 9)."""
     return np.asarray(a, np.int64).astype(np.uint32).view(np.int32)
@@ -247,19 +262,27 @@ class NativeStage:
         path per chunk of 16 outputs (each group's N padded to chunks) with the 8 even
         channels first, then the 8 odd ones (rqv in bg_native.c). Where every channel
         allows it (rq32), the SIMD rounding term also holds 128 * 2^S: the shift then gives
-        q + 128, and the clamp runs in int32."""
+        q + 128, and the clamp runs in int32. Where the bounds allow it (rqu), rnd2u adds
+        2^30 * 2^S more, for AVX2's logical shift (bg_x256.inc rq8)."""
         nc = n // groups
         nblk = -(-nc // 16)
         mult, shift = np.asarray(rq.mult, np.int64), np.asarray(rq.shift, np.int64)
         rnd = np.asarray(rq.rounding, np.int64)
         op.rq32 = int(_fits_rq32(rq.bound, mult, shift))
         rnd2 = rnd + (np.int64(128) << shift) if op.rq32 else rnd
-        for name, a, a2 in (("mult", mult, mult), ("rnd", rnd, rnd2), ("shift", shift, shift)):
-            setattr(op, name, self._arr(_padded(a, n, np.int64), np.int64))
+        op.rqu = int(_fits_rqu(rq.bound, mult, rnd2, shift))
+        rnd2u = rnd2 + (np.int64(RQU_BIAS) << shift) if op.rqu else rnd2
+        for name, a, a2 in (("mult", mult, mult), ("rnd", rnd, rnd2), ("shift", shift, shift),
+                            ("rnd", None, rnd2u)):
             chunks = np.zeros((groups, nblk * 16), np.int64)
             chunks[:, :nc] = a2.reshape(groups, nc)
             chunks = chunks.reshape(-1, 8, 2).transpose(0, 2, 1)
-            setattr(op, f"{name}2", self._arr(chunks.reshape(-1), np.int64))
+            packed = self._arr(chunks.reshape(-1), np.int64)
+            if a is None:  # rnd2u: only the packed form
+                op.rnd2u = packed
+                continue
+            setattr(op, name, self._arr(_padded(a, n, np.int64), np.int64))
+            setattr(op, f"{name}2", packed)
         op.lo, op.hi = rq.lo, rq.hi
 
     def _gemm(self, op: _Op, weight: np.ndarray, groups: int, bias: np.ndarray, where: str):

@@ -63,6 +63,9 @@ typedef struct {
                                        * 0): VPMADDUBSW on v = u - 128 cannot saturate */
     int32_t rq32;                     /* 1: rnd2 holds 2^(S-1) + 128 * 2^S and q + 128 fits
                                        * int32 for every reachable acc (rq16v) */
+    int32_t rqu;                      /* 1: rnd2u (rnd2 + 2^30 * 2^S) keeps acc * M + rnd2u in
+                                       * [0, 2^63) and its shift in [0, 2^31) for every
+                                       * reachable acc: a logical shift is the floor (AVX2) */
     const int8_t *wp;                 /* GEMM: [g][nblk][kpad/4][16][4] */
     const int32_t *wd;                /* depthwise: [kh*kw][C] int32 weights */
     const int32_t *bias;              /* (cout): GEMM bias - 128*sum(w); depthwise plain */
@@ -74,6 +77,7 @@ typedef struct {
                                        * multiply v = u - 128 (ARM, VPMADDUBSW) */
     const int8_t *wd4;                /* depthwise 3 x 3 after a ReLU, for VPMADDUBSW
                                        * (bg_x512.inc): [C/64][3][4][16][4] */
+    const int64_t *rnd2u;             /* rnd2 + 2^30 * 2^S (rqu), rnd2's order */
 } bg_op;
 
 /* instruction-set paths; the numbers are the Python side's (native/__init__.py) */

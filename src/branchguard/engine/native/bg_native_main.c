@@ -53,7 +53,8 @@ int main(int argc, char **argv) {
                             (const void **)&ops[i].mult2, (const void **)&ops[i].rnd2,
                             (const void **)&ops[i].shift2, (const void **)&ops[i].mx,
                             (const void **)&ops[i].mb, (const void **)&ops[i].wp16,
-                            (const void **)&ops[i].bias_v};
+                            (const void **)&ops[i].bias_v, (const void **)&ops[i].wd4,
+                            (const void **)&ops[i].rnd2u};
         for (unsigned k = 0; k < sizeof p / sizeof p[0]; k++) {
             uintptr_t off = (uintptr_t)*p[k];
             *p[k] = off ? data + off - 1 : NULL;

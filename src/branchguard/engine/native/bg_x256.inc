@@ -7,19 +7,22 @@
  * The same packed weights as the 512-bit kernels: 64 bytes per step and 16 outputs, here
  * two registers of 8 outputs each. 16 registers: at most 4 rows per call. */
 
-typedef struct { __m256i me[2], mo[2], re[2], ro[2], se[2], so[2]; int rq32, lo, hi; } BGY(rqv);
+typedef struct { __m256i me[2], mo[2], re[2], ro[2], se[2], so[2]; int rq32, rqu, lo, hi; }
+    BGY(rqv);
 
 BG_TGT static inline BGY(rqv) BGY(rq_load)(const bg_op *op, long c0) {
     BGY(rqv) q;
+    const int64_t *rnd = op->rqu ? op->rnd2u : op->rnd2;
     for (int h = 0; h < 2; h++) {  /* half h: channels c0 + 8h .. c0 + 8h + 7 */
         q.me[h] = _mm256_loadu_si256((const __m256i *)(op->mult2 + c0 + 4 * h));
         q.mo[h] = _mm256_loadu_si256((const __m256i *)(op->mult2 + c0 + 8 + 4 * h));
-        q.re[h] = _mm256_loadu_si256((const __m256i *)(op->rnd2 + c0 + 4 * h));
-        q.ro[h] = _mm256_loadu_si256((const __m256i *)(op->rnd2 + c0 + 8 + 4 * h));
+        q.re[h] = _mm256_loadu_si256((const __m256i *)(rnd + c0 + 4 * h));
+        q.ro[h] = _mm256_loadu_si256((const __m256i *)(rnd + c0 + 8 + 4 * h));
         q.se[h] = _mm256_loadu_si256((const __m256i *)(op->shift2 + c0 + 4 * h));
         q.so[h] = _mm256_loadu_si256((const __m256i *)(op->shift2 + c0 + 8 + 4 * h));
     }
     q.rq32 = op->rq32;
+    q.rqu = op->rqu;
     q.lo = op->lo;
     q.hi = op->hi;
     return q;
@@ -42,6 +45,17 @@ BG_TGT static inline __m256i BGY(rq8)(__m256i acc, const BGY(rqv) *q, int h) {
     __m256i e = _mm256_add_epi64(_mm256_mul_epi32(acc, q->me[h]), q->re[h]);
     __m256i o = _mm256_add_epi64(_mm256_mul_epi32(_mm256_srli_epi64(acc, 32), q->mo[h]),
                                  q->ro[h]);
+    if (q->rqu) {  /* the sums are >= 0 and their shifts q + 2^30 (+ 128) < 2^31: the logical
+                    * shift is the floor, one instruction where srav64 takes four */
+        __m256i v = _mm256_blend_epi32(_mm256_srlv_epi64(e, q->se[h]),
+                                       _mm256_slli_epi64(_mm256_srlv_epi64(o, q->so[h]), 32),
+                                       0xAA);
+        v = _mm256_sub_epi32(v, _mm256_set1_epi32(1 << 30));
+        int bias = q->rq32 ? 128 : 0;  /* rq32: v is q + 128 already */
+        v = _mm256_max_epi32(v, _mm256_set1_epi32(q->lo + bias));
+        v = _mm256_min_epi32(v, _mm256_set1_epi32(q->hi + bias));
+        return q->rq32 ? v : _mm256_add_epi32(v, _mm256_set1_epi32(128));
+    }
     e = BGY(srav64)(e, q->se[h]);
     o = BGY(srav64)(o, q->so[h]);
     if (q->rq32) {
