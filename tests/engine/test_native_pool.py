@@ -96,4 +96,3 @@ def test_a_forked_child_starts_its_own_workers(int_model):
     os.close(r)
     _, status = os.waitpid(pid, 0)
     assert got == b"1" and os.WEXITSTATUS(status) == 0
-
