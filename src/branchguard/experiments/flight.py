@@ -241,7 +241,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
     for k in verifies:
         fl, rw = [], []
         rec = recovery if recovery != "plan" else \
-            (recovery_frames(k, n, confidence) if k else 30)
+            (recovery_frames(k, n, confidence) if k else SplitOptions().recovery_frames)
         for seed in seeds:
             opts = SplitOptions(verify=k, on_alarm=on_alarm, attack="targeted",
                                 recovery_frames=rec,
