@@ -137,15 +137,17 @@ def test_experiment_flight_attack_flies_the_planners_k(tmp_path):
     assert bad.returncode == 2 and "--on-alarm must be hover or fallback" in bad.stderr
     out = tmp_path / "fa"
     r = run("experiment", "flight-attack", "--seeds", "0", "--verify", "plan", "--duration",
-            "4", "--attack-from", "1", "--attack-to", "2.5", "--path", "stand", "--out",
+            "4", "--attack-from", "1", "--attack-to", "3.5", "--path", "stand", "--out",
             str(out), "--recovery-frames", "plan")
     assert r.returncode == 0, r.stderr
     assert "the planner picks K = 4 of 8" in r.stdout
     result = json.loads((out / "flight-attack.json").read_text())
     [on] = result["arms"]
     assert (on["verify"], result["planner"]["verify"], on["flights"]) == (4, 4, 1)
-    # the targeted attacker alters at least one branch of every frame; K = 4 of 8 checks half
-    assert on["detected"] == 1 and on["detection_delay_s"]["max"] <= 1.0
+    # the targeted attacker alters at least one branch of every frame; K = 4 of 8 checks half,
+    # drawn by the CSPRNG: within 1 s (6 frames) 98.4 % of the time, so that is the theory's
+    # line below; caught within the 2.5 s window (15 frames) fails once in 2^15
+    assert on["detected"] == 1 and on["detection_delay_s"]["max"] <= 2.5
     assert on["theory_p_detect_within_1s"] == pytest.approx(1 - 0.5 ** 6, abs=1e-4)
     assert on["recovery_frames"] == 5 and result["recovery"] == "plan"  # (1/2)^5 <= 0.05
     assert (out / "flight-attack.png").stat().st_size > 0
