@@ -35,6 +35,25 @@ def test_many_calls_at_batch_one_equal_one_thread(int_model):
     assert np.array_equal(two.branches(t), one.branches(t))
 
 
+def test_the_pool_counts_its_jobs_and_what_each_worker_did(int_model):
+    """native.pool_stats: every call of two threads is one job; each job the worker either
+    joined, left to the caller (cold: the cores were taken) or came to late, or it never
+    saw it (asleep cold) - never more than once."""
+    from branchguard.engine import native
+
+    two = _native(int_model, 2)
+    images = _images(12, 5)
+    two.trunk(images[:1])
+    before = native.pool_stats()
+    for im in images:
+        two.trunk(im[None])
+    after = native.pool_stats()
+    d = {k: after[k] - before[k] for k in before}
+    assert d["jobs"] == len(images)
+    assert d["joined"] + d["cold"] + d["late"] <= d["jobs"]
+    assert all(v >= 0 for v in d.values())
+
+
 def test_batches_of_samples_on_the_pool_equal_one_thread(int_model):
     one, two = _native(int_model, 1), _native(int_model, 2)
     images = _images(7, 3)

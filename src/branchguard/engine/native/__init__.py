@@ -113,6 +113,8 @@ def library() -> ctypes.CDLL:
         getattr(lib, f).restype = ctypes.c_int
         getattr(lib, f).argtypes = [ctypes.c_int]
     lib.bg_native_isa.restype = ctypes.c_int
+    lib.bg_native_pool_stats.restype = None
+    lib.bg_native_pool_stats.argtypes = [ctypes.POINTER(ctypes.c_long)]
     lib.bg_native_kmax.restype = ctypes.c_int
     lib.bg_native_cmax.restype = ctypes.c_int
     lib.bg_native_run.restype = None
@@ -157,6 +159,15 @@ def set_isa(name: str | None) -> str:
 def isa() -> str:
     """The path in use: one of ``ISA_IDS``."""
     return ISA_NAMES[library().bg_native_isa()]
+
+
+def pool_stats() -> dict:
+    """The worker pool's counters since this process started (bg_pool.inc): calls it ran
+    (jobs), and how often a worker joined one, left one to the others because the cores were
+    taken by other processes (cold), or came after it had closed (late)."""
+    out = (ctypes.c_long * 4)()
+    library().bg_native_pool_stats(out)
+    return dict(zip(("jobs", "joined", "cold", "late"), out, strict=True))
 
 
 def supported_isas() -> list[str]:

@@ -570,6 +570,8 @@ static void run_each(const bg_op *ops, int n_ops, long j0, long j1, const uint8_
 /* ---------------------------------------------------------------- the thread pool ----- */
 #ifdef _OPENMP
 #include "bg_pool.inc"
+#else
+void bg_native_pool_stats(long *out) { out[0] = out[1] = out[2] = out[3] = 0; }
 #endif
 
 /* ---------------------------------------------------------------- entry points --------- */

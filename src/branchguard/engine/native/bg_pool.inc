@@ -12,11 +12,18 @@
  * 300,000). So these workers spin while the core is theirs:
  *   - after a call for at most spin_ns (BRANCHGUARD_NATIVE_SPIN_MS, default 50), then sleep
  *     on a condition variable;
- *   - only while the machine has a core to spare (free_core: no more runnable threads than
- *     CPUs, sampled every millisecond of spinning and on waking): a worker that finds the
- *     cores taken sleeps, and skips each job it is woken for until they are free again
- *     (measuring its own CPU time against the wall clock instead missed a CPU burner: the
- *     scheduler gives each of the two a whole slice in turn, so half the windows look free);
+ *   - only while the machine has a core to spare (core_free: no more runnable threads than
+ *     CPUs, sampled every millisecond of spinning and on waking, and a "taken" confirmed by
+ *     two more looks within a millisecond, so that another thread's moment on a core does
+ *     not cost calls their second thread: one look left 6 of 30 short calls to the caller
+ *     alone in a benchmark on an idle machine): a worker that finds the cores taken goes
+ *     cold: it leaves every job to the others and is not woken for one (each wake-up beside
+ *     a CPU burner made two threads 1.7-2x slower than one: the caller then shared its core
+ *     with the burner), but looks again every 10 ms (COLD_POLL_NS) while it is cold, for at
+ *     most a second (COLD_POLL_FOR_NS; then it sleeps until a job wakes it), and is hot
+ *     again once the cores are free (measuring its own CPU time against the wall clock
+ *     instead missed a CPU burner: the scheduler gives each of the two a whole slice in
+ *     turn, so half the windows look free);
  *   - a worker takes part in a job only by joining it (a CAS on the job's slot) while the job
  *     is open; the caller closes the job when its own share is done and waits only for the
  *     workers that joined, so a sleeping or preempted worker never holds up a call.
@@ -29,7 +36,11 @@ static struct {
     pthread_mutex_t busy, m;
     pthread_cond_t wake;
     atomic_long slot;
-    atomic_int finished, sleepers;  /* joined workers done with the job; workers asleep */
+    atomic_int finished, sleepers;  /* joined workers done with the job; hot workers asleep
+                                     * (a job wakes these only) */
+    /* since the process started: jobs posted; workers that joined one, that left one to the
+     * others because the cores were taken, that came when it was already closed */
+    atomic_long jobs, joined, cold, late;
     int started;                    /* workers running (ids 1..started), never stopped */
     long gen0;                      /* the job number when the last workers were started */
     long ncpu;                      /* CPUs online */
@@ -39,8 +50,8 @@ static struct {
              /* sample jobs (each = 1): buf holds nbuf buffers per thread */
              int each, out_buf, nbuf; const uint8_t *xin; uint8_t *yout;
              long in_elems, out_elems, n32; atomic_long *next; } job;
-} pool = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER,
-          SLOT_CLOSED, 0, 0, 0, 0, 0, 50000000L, {0}};
+} pool = {.busy = PTHREAD_MUTEX_INITIALIZER, .m = PTHREAD_MUTEX_INITIALIZER,
+          .wake = PTHREAD_COND_INITIALIZER, .slot = SLOT_CLOSED, .spin_ns = 50000000L};
 
 static long clock_ns(clockid_t id) {
     struct timespec t;
@@ -84,10 +95,24 @@ static int free_core(void) {
     return running < 0 || ncpu <= 0 || running <= ncpu;
 }
 
-typedef struct { int hot; long last; } bg_worker;  /* free_core() when last sampled */
+/* free_core(), and where it says the cores are taken, twice more 0.5 ms apart (asleep in
+ * between): 0 only if all three looks saw them taken, as a CPU-bound process keeps them */
+static int core_free(void) {
+    for (int look = 0; look < 3; look++) {
+        if (look) nanosleep(&(struct timespec){0, 500000L}, NULL);
+        if (free_core()) return 1;
+    }
+    return 0;
+}
+
+typedef struct { int hot; long last; } bg_worker;  /* core_free() when last sampled */
+
+#define COLD_POLL_NS 10000000L       /* a cold worker looks at the cores this often ... */
+#define COLD_POLL_FOR_NS 1000000000L  /* ... for at most this long without a job */
 
 /* the number of the next job after ``seen``: spinning while the core is free (sampled each
- * millisecond), for at most spin_ns; then asleep, sampling once more on waking */
+ * millisecond), for at most spin_ns; then asleep: a hot worker until a job wakes it
+ * (sampling once more on waking), a cold one looking at the cores every COLD_POLL_NS */
 static long pool_wait(bg_worker *me, long seen) {
     long w0 = clock_ns(CLOCK_MONOTONIC);
     for (long i = 1; me->hot; i++) {
@@ -98,16 +123,28 @@ static long pool_wait(bg_worker *me, long seen) {
         long w = clock_ns(CLOCK_MONOTONIC);
         if (w - w0 >= pool.spin_ns) break;
         if (w - me->last >= 1000000L) {
-            me->hot = free_core();
-            me->last = w;
+            me->hot = core_free();
+            me->last = clock_ns(CLOCK_MONOTONIC);
         }
     }
+    long cold_since = me->hot ? 0 : clock_ns(CLOCK_MONOTONIC);
     pthread_mutex_lock(&pool.m);
-    atomic_fetch_add(&pool.sleepers, 1);
-    while (SLOT_GEN(atomic_load(&pool.slot)) == seen) pthread_cond_wait(&pool.wake, &pool.m);
-    atomic_fetch_sub(&pool.sleepers, 1);
+    while (SLOT_GEN(atomic_load(&pool.slot)) == seen) {
+        if (me->hot || clock_ns(CLOCK_MONOTONIC) - cold_since >= COLD_POLL_FOR_NS) {
+            /* hot, or cold without a job for a while: until a job wakes it */
+            atomic_fetch_add(&pool.sleepers, 1);
+            pthread_cond_wait(&pool.wake, &pool.m);
+            atomic_fetch_sub(&pool.sleepers, 1);
+            break;  /* woken: sampled below */
+        }
+        pthread_mutex_unlock(&pool.m);  /* cold: not woken by a job, looking again soon */
+        struct timespec d = {0, COLD_POLL_NS};
+        nanosleep(&d, NULL);
+        me->hot = core_free();
+        pthread_mutex_lock(&pool.m);
+    }
     pthread_mutex_unlock(&pool.m);
-    me->hot = free_core();
+    me->hot = core_free();
     me->last = clock_ns(CLOCK_MONOTONIC);
     return SLOT_GEN(atomic_load(&pool.slot));
 }
@@ -135,11 +172,19 @@ static void pool_share(int id) {
 
 static void *pool_worker(void *arg) {
     int id = (int)(intptr_t)arg;
-    bg_worker me = {free_core(), clock_ns(CLOCK_MONOTONIC)};
+    bg_worker me = {core_free(), clock_ns(CLOCK_MONOTONIC)};
     long seen = pool.gen0;  /* not the slot: this thread may first run after a job is posted */
     for (;;) {
         seen = pool_wait(&me, seen);
-        if (!me.hot || !pool_join(seen)) continue;  /* a busy core: leave the job to others */
+        if (!me.hot) {  /* a busy core: leave the job to others */
+            atomic_fetch_add_explicit(&pool.cold, 1, memory_order_relaxed);
+            continue;
+        }
+        if (!pool_join(seen)) {
+            atomic_fetch_add_explicit(&pool.late, 1, memory_order_relaxed);
+            continue;
+        }
+        atomic_fetch_add_explicit(&pool.joined, 1, memory_order_relaxed);
         if (id < pool.job.threads) pool_share(id);  /* the job's fields hold until it ends */
         atomic_fetch_add(&pool.finished, 1);
     }
@@ -190,6 +235,7 @@ static int pool_begin(int threads) {
  * close it, wait for the workers that joined, give the pool back. */
 static void pool_go(void) {
     atomic_store(&pool.finished, 0);
+    atomic_fetch_add_explicit(&pool.jobs, 1, memory_order_relaxed);
     /* open the next job, none joined (after its fields: a worker that joins sees them) */
     atomic_store(&pool.slot, (SLOT_GEN(atomic_load(&pool.slot)) + 1) << 20);
     if (atomic_load(&pool.sleepers) > 0) {
@@ -241,4 +287,12 @@ static int pool_run_each(const bg_op *ops, int n_ops, int batch, const uint8_t *
     pool.job.next = next;
     pool_go();
     return 1;
+}
+
+/* The pool's counters since the process started (jobs, joined, cold, late: see pool) */
+void bg_native_pool_stats(long *out) {
+    out[0] = atomic_load(&pool.jobs);
+    out[1] = atomic_load(&pool.joined);
+    out[2] = atomic_load(&pool.cold);
+    out[3] = atomic_load(&pool.late);
 }
