@@ -13,7 +13,10 @@ Contenders (each in its own process, so no two thread pools share one):
 
 Every round asks each contender in turn for a burst of calls of the same stage and batch,
 so all of them see the same machine state, with a pause before each burst so that the
-previous contender's threads have stopped spinning; each child times its own calls (wall
+previous contender's threads have stopped spinning (``--pause-ms``, and on Linux then until
+no other thread is runnable, at most 1 s more: ONNX Runtime's workers spin ~75 ms after a
+call here, longer when the VM is slow, and took a core from the next contender); each child
+times its own calls (wall
 and CPU time). The table reports the median over rounds of each burst's median, and the
 median CPU/wall ratio, which must be about the thread count (it exposes a backend that
 uses more threads than it was given, or fewer). The integer peak is
@@ -121,12 +124,24 @@ def _contender(name: str, threads: int, args: dict, conn) -> None:
             conn.send((time.process_time() - c0) / (time.perf_counter() - t0))
             continue
         timed, digest = [], None
+        pool0 = _pool_stats(name)
         for _ in range(n):
             t0 = time.perf_counter()
             out = fn()
             timed.append(time.perf_counter() - t0)
             digest = digest or _digest(out)
-        conn.send((timed, digest))
+        pool1 = _pool_stats(name)
+        conn.send((timed, digest, pool0 and {k: pool1[k] - pool0[k] for k in pool0}))
+
+
+def _pool_stats(name: str) -> dict | None:
+    """The native backend's worker-pool counters (how often the second thread really took
+    part), None for every other contender."""
+    if name != "native":
+        return None
+    from branchguard.engine import native
+
+    return native.pool_stats()
 
 
 def _build(name: str, threads: int, args: dict) -> dict:
@@ -220,6 +235,27 @@ def _peak(threads: int, conn) -> None:
     conn.send(2 * n**3 / min(ts) / 1e9)
 
 
+def _runnable() -> int | None:
+    """Linux's count of runnable threads (this one included), None elsewhere."""
+    try:
+        with open("/proc/stat") as f:
+            for line in f:
+                if line.startswith("procs_running"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def _quiet(pause: float, most: float = 1.0) -> None:
+    """``pause`` seconds, then until this thread is the only runnable one (the previous
+    contender's workers have stopped spinning) or ``most`` seconds more have passed."""
+    time.sleep(pause)
+    t0 = time.perf_counter()
+    while (_runnable() or 1) > 1 and time.perf_counter() - t0 < most:
+        time.sleep(0.002)
+
+
 def run_threads(threads: int, args: dict, contenders: list[str], repeat: int,
                 burst: int, pause: float) -> dict:
     ctx = mp.get_context("spawn")
@@ -244,13 +280,13 @@ def run_threads(threads: int, args: dict, contenders: list[str], repeat: int,
     for batch in args["batches"]:
         for stage in STAGES:
             names = [n for n in conns if not n.startswith("ort") or stage in FLOAT_STAGES]
-            digests = {}
+            digests, pools = {}, {}
             times = {n: [] for n in names}
             for _ in range(repeat):
                 for n in names:
                     # a burst of calls back to back after a pause, so that the previous
                     # contender's threads have stopped spinning; the burst's median is warm
-                    time.sleep(pause)
+                    _quiet(pause)
                     conns[n].send(("burst", stage, batch, burst))
                     r = conns[n].recv()
                     if r is None:
@@ -260,6 +296,9 @@ def run_threads(threads: int, args: dict, contenders: list[str], repeat: int,
                         tv = sorted(r[0])
                         times[n].append(tv[len(tv) // 2])
                         digests[n] = r[1]
+                        for k, v in (r[2] or {}).items():
+                            pools.setdefault(n, {}).setdefault(k, 0)
+                            pools[n][k] += v
             cpu = {}
             for n in times:  # the thread check: the kernel's CPU clock of a whole process
                 time.sleep(pause)  # is only exact over many milliseconds, not per call
@@ -275,7 +314,8 @@ def run_threads(threads: int, args: dict, contenders: list[str], repeat: int,
                 rows.append({"threads": threads, "batch": batch, "stage": stage, "contender": n,
                              "ms": ms, "cpu_per_wall": cpu[n],
                              "gops": 2 * macs / (ms / 1000) / 1e9,
-                             "peak_share": 2 * macs / (ms / 1000) / 1e9 / peak})
+                             "peak_share": 2 * macs / (ms / 1000) / 1e9 / peak,
+                             **({"pool": pools[n]} if n in pools and threads > 1 else {})})
             load.append(os.getloadavg()[0])
     for n, c in conns.items():
         c.send(("stop",))
@@ -344,8 +384,15 @@ def main() -> None:
         print(f"{'batch':>5} {'stage':<13} {'contender':<13} {'ms':>8} {'cpu/wall':>8} "
               f"{'GOPS':>7} {'of peak':>8}")
         for r in res["rows"]:
+            pool = r.get("pool")
+            # the share of the bursts' calls each worker joined (1.00: all of them; a cold
+            # worker left them to the caller because another process had the core)
+            joins = "" if not pool or not pool["jobs"] else \
+                f"  pool joined {pool['joined'] / pool['jobs'] / (res['threads'] - 1):.2f}" + \
+                (f", cold {pool['cold']}" if pool["cold"] else "")
             print(f"{r['batch']:>5} {r['stage']:<13} {r['contender']:<13} {r['ms']:>8.3f} "
-                  f"{r['cpu_per_wall']:>8.2f} {r['gops']:>7.1f} {100 * r['peak_share']:>7.2f}%")
+                  f"{r['cpu_per_wall']:>8.2f} {r['gops']:>7.1f} {100 * r['peak_share']:>7.2f}%"
+                  + joins)
     if args.json:
         os.makedirs(os.path.dirname(os.path.abspath(args.json)), exist_ok=True)
         with open(args.json, "w") as f:

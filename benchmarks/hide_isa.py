@@ -65,6 +65,11 @@ def main() -> None:
     with open("/proc/cpuinfo") as f:
         if " cpuid_fault" not in f.read():
             fail("this CPU has no CPUID faulting (no cpuid_fault flag in /proc/cpuinfo)")
+    # the native library is built (or found in the cache) before anything is hidden: a
+    # compiler installs its own SIGSEGV handler, so under faulting CPUID gcc stops with an
+    # "internal compiler error"
+    subprocess.run([sys.executable, "-c", "from branchguard.engine import native; "
+                    "native.available()"], capture_output=True)
     env = dict(os.environ, BG_HIDE_ISA=args.hide,
                LD_PRELOAD=" ".join(filter(None, [build(), os.environ.get("LD_PRELOAD")])))
     probe = subprocess.run(
