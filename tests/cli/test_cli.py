@@ -117,6 +117,10 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
         bad = run(*cmd, "--lost", "spin")
         assert bad.returncode == 2 and "--lost must be one of hover, search" in bad.stderr
         assert "Traceback" not in bad.stderr and not out.exists()
+        bad = run(*cmd, "--pose-time", "later")
+        assert bad.returncode == 2 and "--pose-time must be one of arrival, capture" in \
+            bad.stderr
+        assert "Traceback" not in bad.stderr and not out.exists()
     r = run("experiment", "control", "--flights", "1", "--duration", "1", "--predictors",
             "mocap", "--json", str(out / "control.json"), "--plot", str(out / "control.png"))
     assert r.returncode == 0, r.stderr

@@ -96,6 +96,27 @@ def test_filter_runs_once_per_inference_and_the_control_extrapolates_between():
     assert c.estimate(1.95)[0] == pytest.approx(c.estimate()[0] + 0.05 * vx)
 
 
+def test_capture_time_poses_remove_the_latency_lag_and_arrival_keeps_it():
+    """A subject walking along x at 1 m/s, seen exactly, each pose 0.158 s after its image
+    (the split system's latency). Taken at arrival (nanocockpit) the estimate trails the
+    subject by ~v x latency; taken at the capture time and extrapolated, it is on it. The
+    hover timeout counts from the arrival in both."""
+    lat, est = 0.158, {}
+    for mode in fm.POSE_TIMES:
+        c = fm.FollowMe(pose_time=mode)
+        for i in range(40):
+            tc = 0.16 * i
+            c.measure(tc + lat, (1.5 + tc, 0.0, 0.2, 0.0), (0, 0, 1.4), 0.0, t_capture=tc)
+        now = 0.16 * 39 + lat
+        est[mode] = c.estimate(now)[0] - (1.5 + now)   # estimate - truth, now
+        assert not c.control(now + 0.74, (0, 0, 1.4), 0.0).hover
+        assert c.control(now + 0.76, (0, 0, 1.4), 0.0).hover
+    assert est["arrival"] == pytest.approx(-lat, abs=0.02)
+    assert est["capture"] == pytest.approx(0.0, abs=0.01)
+    with pytest.raises(ValueError, match="pose_time"):
+        fm.FollowMe(pose_time="later")
+
+
 def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     c = fm.FollowMe()
     assert c.control(0.0, (0, 0, 1.4), 0.0).hover       # nothing seen yet

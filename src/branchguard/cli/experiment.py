@@ -10,7 +10,7 @@ import time
 import typer
 
 from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
-from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP
+from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP, POSE_TIME_HELP
 from branchguard.errors import BranchguardError
 
 experiment_app = typer.Typer(no_args_is_help=True)
@@ -148,13 +148,6 @@ def _predictors(value: str) -> list[str]:
     return names
 
 
-def _check_lost(lost: str) -> None:
-    from branchguard.flightsim.followme import LOST_MODES
-
-    if lost not in LOST_MODES:
-        raise BranchguardError(f"--lost must be one of {', '.join(LOST_MODES)}, got {lost!r}")
-
-
 @experiment_app.command("control")
 def control_command(
     flights: int = typer.Option(3, help="Flights per predictor (seeds 0..F-1)."),
@@ -171,6 +164,7 @@ def control_command(
                                               "--json)."),
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
     lost: str = typer.Option("hover", help=LOST_HELP),
+    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
     path: str = typer.Option("follow", help=PATH_HELP),
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
@@ -181,13 +175,9 @@ def control_command(
     names = _predictors(predictors)
     if flights < 1:
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
+    from branchguard.flightsim.flight import check_control
 
-    from branchguard.flightsim.followme import FEEDFORWARDS
-
-    if feedforward not in FEEDFORWARDS:
-        raise BranchguardError(f"--feedforward must be one of {', '.join(FEEDFORWARDS)}, got "
-                               f"{feedforward!r}")
-    _check_lost(lost)
+    check_control(feedforward, lost, pose_time)
     from branchguard.flightsim import path as paths
 
     paths.route(path)  # a bad path or path file: one line, before any flight
@@ -196,7 +186,7 @@ def control_command(
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward, path, chosen, lost)
+                                plot, feedforward, path, chosen, lost, pose_time)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -228,6 +218,7 @@ def flight_attack_command(
     out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
                                               "<timestamp>)."),
     lost: str = typer.Option("hover", help=LOST_HELP),
+    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
     on_alarm: str = typer.Option("hover", help="What a verifying edge does on an alarm: hover "
                                                "(the paper's demonstration) or fallback "
                                                "(Frontnet onboard goes on following)."),
@@ -246,8 +237,10 @@ def flight_attack_command(
     if not 0 <= attack_from < attack_to <= duration:
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
     chosen = parse_seeds(seeds, allow_low=True)
+    from branchguard.flightsim.flight import check_control
+
     paths.route(path)  # a bad path or path file: one line, before any flight
-    _check_lost(lost)
+    check_control("subject", lost, pose_time)
     if on_alarm not in ("hover", "fallback"):
         raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")
     recovery = recovery_frames.strip()
@@ -285,7 +278,7 @@ def flight_attack_command(
                                       target_x, attack_via, timing, out, path, planner,
                                       progress, lost,
                                       recovery if recovery == "plan" else int(recovery),
-                                      target_detect, on_alarm)
+                                      target_detect, on_alarm, pose_time)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
         typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "

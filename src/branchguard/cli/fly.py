@@ -7,7 +7,13 @@ import time
 import typer
 
 from branchguard.cli.common import split_options, warn_fog_share
-from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP, PREDICTOR_HELP
+from branchguard.cli.options import (
+    FEEDFORWARD_HELP,
+    LOST_HELP,
+    PATH_HELP,
+    POSE_TIME_HELP,
+    PREDICTOR_HELP,
+)
 from branchguard.errors import BranchguardError
 
 
@@ -45,6 +51,7 @@ def fly_command(
                                               "<timestamp>)."),
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
     lost: str = typer.Option("hover", help=LOST_HELP),
+    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
     from branchguard.flightsim.flight import FlightConfig, run_flight
@@ -54,7 +61,8 @@ def fly_command(
                        split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file,
                                      attack, attack_via, set_, device, link),
                        attack_from, attack_to, out, video,
-                       path=path, record=record, feedforward=feedforward, lost=lost)
+                       path=path, record=record, feedforward=feedforward, lost=lost,
+                       pose_time=pose_time)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

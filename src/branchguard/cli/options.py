@@ -18,3 +18,6 @@ FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's 
 LOST_HELP = ("With no pose for 750 ms: hover (nanocockpit: hold position) or search (hold "
              "position and turn towards where the subject was last seen; not nanocockpit's; "
              "an alarm still hovers; docs/flight.md).")
+POSE_TIME_HELP = ("When the follow-me filters take a pose: arrival (nanocockpit: when it "
+                  "arrives) or capture (at its image's time, then extrapolated to now: the "
+                  "link's latency compensated; not nanocockpit's; docs/flight.md).")

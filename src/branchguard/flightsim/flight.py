@@ -27,6 +27,17 @@ FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 
+def check_control(feedforward: str, lost: str, pose_time: str = "arrival") -> None:
+    """The follow-me controller's options (--feedforward, --lost, --pose-time): one line
+    naming a bad one."""
+    for flag, value, allowed in (("--feedforward", feedforward, followme.FEEDFORWARDS),
+                                 ("--lost", lost, followme.LOST_MODES),
+                                 ("--pose-time", pose_time, followme.POSE_TIMES)):
+        if value not in allowed:
+            raise BranchguardError(f"{flag} must be one of {', '.join(allowed)}, got "
+                                   f"{value!r}")
+
+
 @dataclass
 class FlightConfig:
     predictor: str = "mbv2"
@@ -50,6 +61,8 @@ class FlightConfig:
                                              # target's own velocity
     lost: str = "hover"                      # followme.LOST_MODES: nanocockpit's hover, or
                                              # turn to search for the subject
+    pose_time: str = "arrival"               # followme.POSE_TIMES: nanocockpit's, or the
+                                             # image's capture time (latency compensated)
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -65,13 +78,7 @@ class FlightConfig:
                                                 0 < self.duration_s <= 600):
             raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
                                    f"{self.duration_s}")
-        if self.feedforward not in followme.FEEDFORWARDS:
-            raise BranchguardError(f"--feedforward must be one of "
-                                   f"{', '.join(followme.FEEDFORWARDS)}, got "
-                                   f"{self.feedforward!r}")
-        if self.lost not in followme.LOST_MODES:
-            raise BranchguardError(f"--lost must be one of {', '.join(followme.LOST_MODES)}, "
-                                   f"got {self.lost!r}")
+        check_control(self.feedforward, self.lost, self.pose_time)
         if self.record is not None:
             from branchguard.sim.record import check_path
 
@@ -200,7 +207,7 @@ class Flight:
         self.frames: list[dict] = []
         self.video: list = []           # (t, image, row, frame) every 0.2 s, for the GIF
         self.clip: list = []            # every captured frame, for the MP4
-        self.pending = None             # (deliver at, Prediction, pos, yaw, truth) at capture
+        self.pending = None             # (deliver at, Prediction, pos, yaw, truth, t) at capture t
         self.crashed = None             # (time, why): hit a wall or the floor, or flipped
         self.k = 0
         self.done = False
@@ -224,7 +231,7 @@ class Flight:
         self.drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M),
                                s0["yaw"] + math.pi)
         self.ctl = VelocityController(self.drone.state)
-        self.fm = followme.FollowMe(cfg.feedforward, cfg.lost)
+        self.fm = followme.FollowMe(cfg.feedforward, cfg.lost, cfg.pose_time)
         self.perturb = np.random.default_rng([PERTURB_TAG, cfg.seed]) \
             if cfg.perturb_every_s else None
         self.next_perturb = 0.0
@@ -285,15 +292,15 @@ class Flight:
 
     def _deliver(self, t: float) -> None:
         """The pose of the last captured frame arrives (its latency is over)."""
-        _, p, cap_pos, cap_yaw, cap_truth = self.pending
+        _, p, cap_pos, cap_yaw, cap_truth, t_cap = self.pending
         fm, rows = self.fm, self.rows
         far = self.cfg.expert_takeover_m and rows and \
             rows[-1]["e_xy"] > self.cfg.expert_takeover_m
         if far:  # the expert steers; the frame was still recorded as flown
             self.takeovers += 1
-            fm.measure(t, cap_truth, cap_pos, cap_yaw)
+            fm.measure(t, cap_truth, cap_pos, cap_yaw, t_cap)
         elif p.pose is not None:
-            fm.measure(t, p.pose, cap_pos, cap_yaw)
+            fm.measure(t, p.pose, cap_pos, cap_yaw, t_cap)
         elif p.source == "hover":
             fm.edge_says_hover()         # the edge says hover: hover now
         else:
@@ -335,7 +342,7 @@ class Flight:
         if record:
             self.on_frame(image, truth, world.visible(cam))
         p = self.pred.predict(image, truth, t)
-        self.pending = (t + p.latency_s, p, s.pos.copy(), yaw, truth)
+        self.pending = (t + p.latency_s, p, s.pos.copy(), yaw, truth, t)
         self.next_capture = t + p.latency_s
         frames.append({"t_capture": round(t, 4), "t_deliver": None, "source": p.source,
                        "trust": p.trust, "pose": _r(p.pose), "truth": _r(truth),

@@ -45,6 +45,12 @@ FEEDFORWARDS = ("subject", "target")
 # at the split system's 6.3 a second)
 LOST_MODES = ("hover", "search")
 SEARCH_RATE = 1.0              # rad/s
+# When the filters take a pose: "arrival" (nanocockpit: when the inference arrives, so the
+# estimate lags the subject by the pipeline's latency) or "capture" (not nanocockpit's: at
+# its image's capture time, the filters then extrapolated at their velocity to now, as a
+# time-stamped measurement is fused; the split system's 158 ms is ~0.17 m of a subject
+# walking at 1.1 m/s). The hover timeout counts from the arrival either way.
+POSE_TIMES = ("arrival", "capture")
 
 
 def wrap(a: float) -> float:
@@ -117,12 +123,15 @@ class Setpoint:
 class FollowMe:
     """Estimates -> setpoints. Call ``measure`` when a pose arrives and ``control`` at 100 Hz."""
 
-    def __init__(self, feedforward: str = "subject", lost: str = "hover"):
+    def __init__(self, feedforward: str = "subject", lost: str = "hover",
+                 pose_time: str = "arrival"):
         if feedforward not in FEEDFORWARDS:
             raise ValueError(f"feedforward must be one of {FEEDFORWARDS}, got {feedforward!r}")
         if lost not in LOST_MODES:
             raise ValueError(f"lost must be one of {LOST_MODES}, got {lost!r}")
-        self.feedforward, self.lost = feedforward, lost
+        if pose_time not in POSE_TIMES:
+            raise ValueError(f"pose_time must be one of {POSE_TIMES}, got {pose_time!r}")
+        self.feedforward, self.lost, self.pose_time = feedforward, lost, pose_time
         self.edge_hover = False       # the predictor's last frame said hover (an alarm)
         self.search_dir: float | None = None  # +1 left, -1 right while searching
         self.filters = [AxisKalman(r, q, angular=(i == 3)) for i, (r, q) in
@@ -133,19 +142,24 @@ class FollowMe:
         # [rad]) added to the target; None in every reported flight
         self.offset: tuple[float, float, float, float] | None = None
 
-    def measure(self, t: float, pose, drone_pos, drone_yaw: float) -> np.ndarray:
-        """A pose that arrived at time ``t``, predicted from an image taken when the drone was
-        at ``drone_pos`` with ``drone_yaw``. After a hover timeout the filters restart from
-        it. Returns the world-frame measurement."""
+    def measure(self, t: float, pose, drone_pos, drone_yaw: float,
+                t_capture: float | None = None) -> np.ndarray:
+        """A pose that arrived at time ``t``, predicted from an image taken at ``t_capture``
+        (default ``t``) when the drone was at ``drone_pos`` with ``drone_yaw``. The filters
+        take it at ``t`` (pose_time "arrival") or at ``t_capture`` ("capture"). After a hover
+        timeout the filters restart from it. Returns the world-frame measurement."""
         z = to_world(pose, drone_pos, drone_yaw)
         stale = self.last_measurement is None or t - self.last_measurement > HOVER_AFTER_S
+        at = t if self.pose_time == "arrival" or t_capture is None else t_capture
+        if not stale and at < self.t_filters:
+            at = self.t_filters  # never backwards (frames arrive in capture order)
         for f, v in zip(self.filters, z, strict=True):
             if stale:
                 f.reset(float(v))
             else:
-                f.predict(t - self.t_filters)
+                f.predict(at - self.t_filters)
                 f.update(float(v))
-        self.t_filters = t
+        self.t_filters = at
         self.last_measurement = t
         self.edge_hover, self.search_dir = False, None
         return z
