@@ -19,8 +19,9 @@
  *     alone in a benchmark on an idle machine): a worker that finds the cores taken goes
  *     cold: it leaves every job to the others and is not woken for one (each wake-up beside
  *     a CPU burner made two threads 1.7-2x slower than one: the caller then shared its core
- *     with the burner), but looks again every 10 ms (COLD_POLL_NS) while it is cold, for at
- *     most a second (COLD_POLL_FOR_NS; then it sleeps until a job wakes it), and is hot
+ *     with the burner), but looks again every millisecond for 20 ms, then every 10 ms
+ *     (COLD_POLL_NS) while it is cold, for at most a second (COLD_POLL_FOR_NS; then it
+ *     sleeps until a job wakes it), and is hot
  *     again once the cores are free (measuring its own CPU time against the wall clock
  *     instead missed a CPU burner: the scheduler gives each of the two a whole slice in
  *     turn, so half the windows look free);
@@ -108,7 +109,9 @@ static int core_free(void) {
 typedef struct { int hot; long last; } bg_worker;  /* core_free() when last sampled */
 
 #define COLD_POLL_NS 10000000L       /* a cold worker looks at the cores this often ... */
-#define COLD_POLL_FOR_NS 1000000000L  /* ... for at most this long without a job */
+#define COLD_POLL_FOR_NS 1000000000L  /* ... for at most this long without a job; */
+#define COLD_FAST_NS 20000000L        /* for its first 20 ms every millisecond (most colds */
+#define COLD_FAST_POLL_NS 1000000L    /* on an idle machine end within a few) */
 
 /* the number of the next job after ``seen``: spinning while the core is free (sampled each
  * millisecond), for at most spin_ns; then asleep: a hot worker until a job wakes it
@@ -138,7 +141,8 @@ static long pool_wait(bg_worker *me, long seen) {
             break;  /* woken: sampled below */
         }
         pthread_mutex_unlock(&pool.m);  /* cold: not woken by a job, looking again soon */
-        struct timespec d = {0, COLD_POLL_NS};
+        int fast = clock_ns(CLOCK_MONOTONIC) - cold_since < COLD_FAST_NS;
+        struct timespec d = {0, fast ? COLD_FAST_POLL_NS : COLD_POLL_NS};
         nanosleep(&d, NULL);
         me->hot = core_free();
         pthread_mutex_lock(&pool.m);
