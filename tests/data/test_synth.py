@@ -111,6 +111,35 @@ def test_the_head_projects_where_it_is_rendered(world):
     world.set_shades({})
 
 
+def test_synth_2_still_renders_its_old_bytes():
+    """synth-3's far subjects add a draw only where they are on: synth-2 files made before
+    (the shipped models' data) are re-made from their seed (code of 2026-12-21)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for images, poses, visible in generate(24, seed=5, workers=1, version="synth-2"):
+        h.update(images.tobytes())
+        h.update(poses.tobytes())
+        h.update(np.asarray(visible).tobytes())
+    assert h.hexdigest() == "a4743e0930fd0e6d07f6f137d77c563479390a81c48d13137d1a320b1d3add9c"
+
+
+def test_synth_3_adds_far_subjects_inside_the_room():
+    from branchguard.data.synth import default_ranges, sample_flight_scene
+
+    r = default_ranges("synth-3")
+    scenes = [sample_flight_scene(0, i, r) for i in range(3000)]
+    dist = np.array([math.hypot(s["subject"].x - s["drone"].x, s["subject"].y - s["drone"].y)
+                     for s in scenes])
+    far = dist > 3.5 + 1e-9
+    assert 0.1 < far.mean() < 0.2 + 0.03  # a fifth drawn far, some cut short by the walls
+    assert dist.max() <= 8.0 + 1e-9 and (dist > 6.0).mean() > 0.02
+    assert max(max(abs(s["subject"].x), abs(s["subject"].y)) for s in scenes) <= 6.5 + 1e-9
+    near = dist[~far]
+    assert 0.35 < ((near > 1.2) & (near < 1.8)).mean() < 0.75  # the rest as synth-2
+    assert metadata(8, 1, version="synth-3")["ranges"]["far_fraction"] == 0.2
+
+
 def test_synth_2_covers_what_a_flight_sees():
     from branchguard.data.synth import FlightRanges, sample_flight_scene
 

@@ -23,7 +23,8 @@ def synth(
     workers: int = typer.Option(2, help="Rendering processes (1 = in this process)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
     generator: str = typer.Option("synth-2", help="synth-2: the states a follow-me flight "
-                                  "visits (docs/data.md); synth-1: the first, uniform "
+                                  "visits (docs/data.md); synth-3: synth-2 with a fifth of "
+                                  "the subjects 3.5-8 m away; synth-1: the first, uniform "
                                   "generator, for files made before 2026-12-16."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""

@@ -25,7 +25,7 @@ from branchguard.data.world import (
 )
 
 GENERATOR_VERSION = "synth-2"  # the default; "synth-1" still renders its old bytes
-GENERATOR_VERSIONS = ("synth-1", "synth-2")
+GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3")
 
 
 @dataclass(frozen=True)
@@ -73,6 +73,11 @@ class FlightRanges:
     blur_probability: float = 0.3
     motion_blur_probability: float = 0.35
     motion_blur_px: tuple[float, float] = (1.0, 5.0)   # yaw rates up to ~2 rad/s
+    # synth-3 only (0 in synth-2, whose draws it leaves as they were): a subject far away,
+    # as one that walked on while the drone hovered (docs/flight.md, the attack in flight)
+    far_fraction: float = 0.0
+    far_distance_m: tuple[float, float] = (3.5, 8.0)
+    room_half_m: float = 6.5                           # a far subject stays inside the walls
 
 
 def _clipped_normal(rng: np.random.Generator, sd: float) -> float:
@@ -150,6 +155,16 @@ def _place_subject(rng: np.random.Generator, r, drone: DroneState, dist: float,
     return subject, shades, _clutter(rng, subject, drone), _light(rng)
 
 
+def _inside(drone: DroneState, bearing: float, half: float) -> float:
+    """How far along ``bearing`` from the drone the square room of half-width ``half``
+    reaches."""
+    reach = math.inf
+    for pos, d in ((drone.x, math.cos(bearing)), (drone.y, math.sin(bearing))):
+        if abs(d) > 1e-9:
+            reach = min(reach, ((half if d > 0 else -half) - pos) / d)
+    return reach
+
+
 def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
     """synth-2: all random choices of sample ``index``, drawn like a follow-me flight."""
     rng = np.random.default_rng([seed, 2, index])
@@ -168,7 +183,10 @@ def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
     drone = DroneState(float(rng.uniform(-a, a)), float(rng.uniform(-a, a)), z, drone_yaw,
                        tilt(), tilt())
     lo, hi = r.distance_m
-    if rng.random() < r.distance_mode_fraction:
+    far = bool(r.far_fraction) and rng.random() < r.far_fraction
+    if far:
+        dist = float(rng.uniform(*r.far_distance_m))
+    elif rng.random() < r.distance_mode_fraction:
         dist = float(np.clip(rng.normal(r.distance_mode_m, r.distance_sd_m), lo, hi))
     else:
         dist = float(rng.uniform(lo, hi))
@@ -185,6 +203,8 @@ def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
     else:
         phi = float(rng.uniform(-math.pi, math.pi))
     bearing = drone_yaw + math.radians(bearing_deg)
+    if far:
+        dist = min(dist, _inside(drone, bearing, r.room_half_m))
     subject, shades, clutter, light = _place_subject(rng, r, drone, dist, bearing, phi)
     motion = rng.random() < r.motion_blur_probability
     camera = {"gain": float(rng.uniform(*r.exposure_gain)), "gamma": float(rng.uniform(*r.gamma)),
@@ -239,7 +259,9 @@ def camera_effects(rgb: np.ndarray, camera: dict) -> np.ndarray:
 def default_ranges(version: str) -> SynthRanges | FlightRanges:
     if version not in GENERATOR_VERSIONS:
         raise ValueError(f"unknown generator {version!r}; one of {', '.join(GENERATOR_VERSIONS)}")
-    return SynthRanges() if version == "synth-1" else FlightRanges()
+    if version == "synth-1":
+        return SynthRanges()
+    return FlightRanges(far_fraction=0.2) if version == "synth-3" else FlightRanges()
 
 
 class SynthRenderer:
