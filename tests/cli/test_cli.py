@@ -121,6 +121,9 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
         assert bad.returncode == 2 and "--pose-time must be one of arrival, capture" in \
             bad.stderr
         assert "Traceback" not in bad.stderr and not out.exists()
+        bad = run(*cmd, "--geofence", "6.5")
+        assert bad.returncode == 2 and "--geofence must be 0 (off)" in bad.stderr
+        assert "Traceback" not in bad.stderr and not out.exists()
     r = run("experiment", "control", "--flights", "1", "--duration", "1", "--predictors",
             "mocap", "--json", str(out / "control.json"), "--plot", str(out / "control.png"))
     assert r.returncode == 0, r.stderr

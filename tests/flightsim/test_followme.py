@@ -117,6 +117,28 @@ def test_capture_time_poses_remove_the_latency_lag_and_arrival_keeps_it():
         fm.FollowMe(pose_time="later")
 
 
+def test_the_geofence_clamps_the_target_and_brakes_towards_the_fence():
+    """A subject 0.5 m from the fence facing it puts nanocockpit's target 1 m beyond; with
+    the fence the target is on it and the speed towards it what reaches it in one tau."""
+    est = np.array([5.8, 0.0, 1.6, 0.0, 1.0, 0.0, 0.0])   # facing +x, walking at 1 m/s
+    free = fm.setpoint(est, (5.0, 0.0, 1.4), 0.0)
+    assert free.target[0] == pytest.approx(7.3)
+    assert free.velocity[0] == pytest.approx((7.3 - 5.0) / fm.TAU_S + 1.0)
+    fenced = fm.setpoint(est, (5.0, 0.0, 1.4), 0.0, fence=6.3)
+    assert fenced.target[0] == pytest.approx(6.3)
+    assert fenced.velocity[0] == pytest.approx((6.3 - 5.0) / fm.TAU_S)
+    at = fm.setpoint(est, (6.4, 0.0, 1.4), 0.0, fence=6.3)   # past it: no speed outwards
+    assert at.velocity[0] == pytest.approx(0.0)
+    back = fm.setpoint(np.array([0.0, 0.0, 1.6, math.pi, 0.0, 0.0, 0.0]), (6.0, 0.0, 1.4), 0.0,
+                       fence=6.3)
+    assert back.velocity[0] < -1.0                          # inwards is never capped
+    c = fm.FollowMe(fence=6.3)
+    c.measure(0.0, (0.8, 0.0, 0.2, math.pi), (5.0, 0.0, 1.4), 0.0)  # subject at 5.8, facing +x
+    assert c.control(0.01, (5.0, 0.0, 1.4), 0.0).target[0] == pytest.approx(6.3)
+    with pytest.raises(ValueError, match="fence"):
+        fm.FollowMe(fence=0.0)
+
+
 def test_hover_after_750_ms_without_an_estimate_and_restart_after_it():
     c = fm.FollowMe()
     assert c.control(0.0, (0, 0, 1.4), 0.0).hover       # nothing seen yet

@@ -10,7 +10,13 @@ import time
 import typer
 
 from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
-from branchguard.cli.options import FEEDFORWARD_HELP, LOST_HELP, PATH_HELP, POSE_TIME_HELP
+from branchguard.cli.options import (
+    FEEDFORWARD_HELP,
+    GEOFENCE_HELP,
+    LOST_HELP,
+    PATH_HELP,
+    POSE_TIME_HELP,
+)
 from branchguard.errors import BranchguardError
 
 experiment_app = typer.Typer(no_args_is_help=True)
@@ -165,6 +171,7 @@ def control_command(
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
+    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
     path: str = typer.Option("follow", help=PATH_HELP),
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
@@ -177,7 +184,7 @@ def control_command(
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
     from branchguard.flightsim.flight import check_control
 
-    check_control(feedforward, lost, pose_time)
+    check_control(feedforward, lost, pose_time, geofence)
     from branchguard.flightsim import path as paths
 
     paths.route(path)  # a bad path or path file: one line, before any flight
@@ -186,7 +193,7 @@ def control_command(
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward, path, chosen, lost, pose_time)
+                                plot, feedforward, path, chosen, lost, pose_time, geofence)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -219,6 +226,7 @@ def flight_attack_command(
                                               "<timestamp>)."),
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
+    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
     on_alarm: str = typer.Option("hover", help="What a verifying edge does on an alarm: hover "
                                                "(the paper's demonstration) or fallback "
                                                "(Frontnet onboard goes on following)."),
@@ -240,7 +248,7 @@ def flight_attack_command(
     from branchguard.flightsim.flight import check_control
 
     paths.route(path)  # a bad path or path file: one line, before any flight
-    check_control("subject", lost, pose_time)
+    check_control("subject", lost, pose_time, geofence)
     if on_alarm not in ("hover", "fallback"):
         raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")
     recovery = recovery_frames.strip()
@@ -278,7 +286,7 @@ def flight_attack_command(
                                       target_x, attack_via, timing, out, path, planner,
                                       progress, lost,
                                       recovery if recovery == "plan" else int(recovery),
-                                      target_detect, on_alarm, pose_time)
+                                      target_detect, on_alarm, pose_time, geofence)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
         typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "

@@ -9,6 +9,7 @@ import typer
 from branchguard.cli.common import split_options, warn_fog_share
 from branchguard.cli.options import (
     FEEDFORWARD_HELP,
+    GEOFENCE_HELP,
     LOST_HELP,
     PATH_HELP,
     POSE_TIME_HELP,
@@ -52,6 +53,7 @@ def fly_command(
     feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
+    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
     from branchguard.flightsim.flight import FlightConfig, run_flight
@@ -62,7 +64,7 @@ def fly_command(
                                      attack, attack_via, set_, device, link),
                        attack_from, attack_to, out, video,
                        path=path, record=record, feedforward=feedforward, lost=lost,
-                       pose_time=pose_time)
+                       pose_time=pose_time, geofence_m=geofence)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

@@ -27,9 +27,16 @@ FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 
-def check_control(feedforward: str, lost: str, pose_time: str = "arrival") -> None:
-    """The follow-me controller's options (--feedforward, --lost, --pose-time): one line
-    naming a bad one."""
+def check_control(feedforward: str, lost: str, pose_time: str = "arrival",
+                  geofence_m: float = 0.0) -> None:
+    """The follow-me controller's options (--feedforward, --lost, --pose-time, --geofence):
+    one line naming a bad one."""
+    from branchguard.data.world import ROOM_HALF_SIZE_M
+
+    if not (math.isfinite(geofence_m) and 0 <= geofence_m <= ROOM_HALF_SIZE_M - 1.0):
+        raise BranchguardError(f"--geofence must be 0 (off) or a margin in (0, "
+                               f"{ROOM_HALF_SIZE_M - 1.0:g}] m inside the walls, got "
+                               f"{geofence_m}")
     for flag, value, allowed in (("--feedforward", feedforward, followme.FEEDFORWARDS),
                                  ("--lost", lost, followme.LOST_MODES),
                                  ("--pose-time", pose_time, followme.POSE_TIMES)):
@@ -63,6 +70,8 @@ class FlightConfig:
                                              # turn to search for the subject
     pose_time: str = "arrival"               # followme.POSE_TIMES: nanocockpit's, or the
                                              # image's capture time (latency compensated)
+    geofence_m: float = 0.0                  # > 0: keep the drone this far inside the walls
+                                             # (followme's fence; 0: none, as nanocockpit)
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -78,7 +87,7 @@ class FlightConfig:
                                                 0 < self.duration_s <= 600):
             raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
                                    f"{self.duration_s}")
-        check_control(self.feedforward, self.lost, self.pose_time)
+        check_control(self.feedforward, self.lost, self.pose_time, self.geofence_m)
         if self.record is not None:
             from branchguard.sim.record import check_path
 
@@ -231,7 +240,11 @@ class Flight:
         self.drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M),
                                s0["yaw"] + math.pi)
         self.ctl = VelocityController(self.drone.state)
-        self.fm = followme.FollowMe(cfg.feedforward, cfg.lost, cfg.pose_time)
+        from branchguard.data.world import ROOM_HALF_SIZE_M
+
+        self.fm = followme.FollowMe(cfg.feedforward, cfg.lost, cfg.pose_time,
+                                    ROOM_HALF_SIZE_M - cfg.geofence_m if cfg.geofence_m
+                                    else None)
         self.perturb = np.random.default_rng([PERTURB_TAG, cfg.seed]) \
             if cfg.perturb_every_s else None
         self.next_perturb = 0.0

@@ -51,6 +51,12 @@ SEARCH_RATE = 1.0              # rad/s
 # time-stamped measurement is fused; the split system's 158 ms is ~0.17 m of a subject
 # walking at 1.1 m/s). The hover timeout counts from the arrival either way.
 POSE_TIMES = ("arrival", "capture")
+# A geofence (not nanocockpit's, which flies where the estimate says): with ``fence`` set,
+# the square |x|, |y| <= fence (m) the drone must stay in. The target is clamped into it
+# and each horizontal velocity component is capped at what reaches the fence in one tau,
+# so the drone brakes as it nears it. Without it a subject facing a wall less than 1.5 m
+# away puts the target beyond the wall, and an estimate extrapolated after a lost subject
+# can too (docs/flight.md: the crashes of the path's last segment).
 
 
 def wrap(a: float) -> float:
@@ -124,14 +130,17 @@ class FollowMe:
     """Estimates -> setpoints. Call ``measure`` when a pose arrives and ``control`` at 100 Hz."""
 
     def __init__(self, feedforward: str = "subject", lost: str = "hover",
-                 pose_time: str = "arrival"):
+                 pose_time: str = "arrival", fence: float | None = None):
         if feedforward not in FEEDFORWARDS:
             raise ValueError(f"feedforward must be one of {FEEDFORWARDS}, got {feedforward!r}")
         if lost not in LOST_MODES:
             raise ValueError(f"lost must be one of {LOST_MODES}, got {lost!r}")
         if pose_time not in POSE_TIMES:
             raise ValueError(f"pose_time must be one of {POSE_TIMES}, got {pose_time!r}")
+        if fence is not None and not fence > 0:
+            raise ValueError(f"fence must be a positive half-width, got {fence!r}")
         self.feedforward, self.lost, self.pose_time = feedforward, lost, pose_time
+        self.fence = fence
         self.edge_hover = False       # the predictor's last frame said hover (an alarm)
         self.search_dir: float | None = None  # +1 left, -1 right while searching
         self.filters = [AxisKalman(r, q, angular=(i == 3)) for i, (r, q) in
@@ -191,7 +200,7 @@ class FollowMe:
             if self.lost == "search" and est is not None and not self.edge_hover:
                 return self._search(drone_pos, drone_yaw)
             return Setpoint(np.zeros(3), 0.0, True, None)
-        return setpoint(est, drone_pos, drone_yaw, self.offset, self.feedforward)
+        return setpoint(est, drone_pos, drone_yaw, self.offset, self.feedforward, self.fence)
 
     def _search(self, drone_pos, drone_yaw: float) -> Setpoint:
         """Hold position and turn towards where the subject was last estimated (its filters'
@@ -217,12 +226,14 @@ def target_of(subject_xy, subject_yaw: float, drone_xy, offset=None) -> np.ndarr
 
 
 def setpoint(est: np.ndarray, drone_pos, drone_yaw: float, offset=None,
-             feedforward: str = "subject") -> Setpoint:
+             feedforward: str = "subject", fence: float | None = None) -> Setpoint:
     """Velocity = (target - position) / tau + k * feed-forward, capped (4.8 m/s horizontal,
     0.8 m/s vertical, by norm); yaw rate = wrap(yaw error) / 0.5 s, capped 2 rad/s. The
     feed-forward is the subject's velocity, or with "target" the target's: the subject's
-    plus omega x (the arm from the subject to the target)."""
+    plus omega x (the arm from the subject to the target). ``fence``: the geofence above."""
     target = target_of(est[:2], est[3], drone_pos[:2], offset)
+    if fence is not None:
+        target[:2] = np.clip(target[:2], -fence, fence)
     v = (target[:3] - np.asarray(drone_pos, dtype=np.float64)) / TAU_S
     ff = np.array(est[4:6], dtype=np.float64)
     if feedforward == "target" and len(est) > 6:
@@ -233,6 +244,10 @@ def setpoint(est: np.ndarray, drone_pos, drone_yaw: float, offset=None,
     if speed > MAX_SPEED_XY:
         v[:2] *= MAX_SPEED_XY / speed
     v[2] = max(-MAX_SPEED_Z, min(MAX_SPEED_Z, v[2]))
+    if fence is not None:  # at most what reaches the fence in one tau
+        for i in range(2):
+            v[i] = min(v[i], max(0.0, (fence - drone_pos[i]) / TAU_S))
+            v[i] = max(v[i], min(0.0, (-fence - drone_pos[i]) / TAU_S))
     rate = wrap(target[3] - drone_yaw) / YAW_TAU_S
     rate = max(-MAX_YAW_RATE, min(MAX_YAW_RATE, rate))
     return Setpoint(v, rate, False, target)
