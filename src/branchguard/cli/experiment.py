@@ -248,7 +248,7 @@ def flight_attack_command(
     from branchguard.flightsim.flight import check_control
 
     paths.route(path)  # a bad path or path file: one line, before any flight
-    check_control("subject", lost, pose_time, geofence)
+    check_control(lost=lost, pose_time=pose_time, geofence_m=geofence)
     if on_alarm not in ("hover", "fallback"):
         raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")
     recovery = recovery_frames.strip()

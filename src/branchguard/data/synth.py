@@ -77,7 +77,7 @@ class FlightRanges:
     # as one that walked on while the drone hovered (docs/flight.md, the attack in flight)
     far_fraction: float = 0.0
     far_distance_m: tuple[float, float] = (3.5, 8.0)
-    room_half_m: float = 6.5                           # a far subject stays inside the walls
+    room_half_m: float = ROOM_HALF_SIZE_M - 0.5        # a far subject stays inside the walls
 
 
 def _clipped_normal(rng: np.random.Generator, sd: float) -> float:

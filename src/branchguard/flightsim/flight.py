@@ -27,8 +27,8 @@ FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 
-def check_control(feedforward: str, lost: str, pose_time: str = "arrival",
-                  geofence_m: float = 0.0) -> None:
+def check_control(feedforward: str = "subject", lost: str = "hover",
+                  pose_time: str = "arrival", geofence_m: float = 0.0) -> None:
     """The follow-me controller's options (--feedforward, --lost, --pose-time, --geofence):
     one line naming a bad one."""
     from branchguard.data.world import ROOM_HALF_SIZE_M

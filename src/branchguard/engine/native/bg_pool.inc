@@ -21,10 +21,9 @@
  *     a CPU burner made two threads 1.7-2x slower than one: the caller then shared its core
  *     with the burner), but looks again every millisecond for 20 ms, then every 10 ms
  *     (COLD_POLL_NS) while it is cold, for at most a second (COLD_POLL_FOR_NS; then it
- *     sleeps until a job wakes it), and is hot
- *     again once the cores are free (measuring its own CPU time against the wall clock
- *     instead missed a CPU burner: the scheduler gives each of the two a whole slice in
- *     turn, so half the windows look free);
+ *     sleeps until a job wakes it), and is hot again once the cores are free (measuring
+ *     its own CPU time against the wall clock instead missed a CPU burner: the scheduler
+ *     gives each of the two a whole slice in turn, so half the windows look free);
  *   - a worker takes part in a job only by joining it (a CAS on the job's slot) while the job
  *     is open; the caller closes the job when its own share is done and waits only for the
  *     workers that joined, so a sleeping or preempted worker never holds up a call.
