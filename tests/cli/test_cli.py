@@ -124,6 +124,16 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
         bad = run(*cmd, "--geofence", "6.5")
         assert bad.returncode == 2 and "--geofence must be 0 (off)" in bad.stderr
         assert "Traceback" not in bad.stderr and not out.exists()
+    for spec, why in (("sd=1,2", "--synthetic sd must be four spreads"),
+                      ("rate=50", "is not one of latency_ms=")):
+        bad = run("fly", "--predictor", "synthetic", "--synthetic", spec, "--out",
+                  str(out / "fly"))
+        assert bad.returncode == 2 and why in bad.stderr and "Traceback" not in bad.stderr
+        assert not out.exists()
+    bad = run("fly", "--predictor", "mocap", "--synthetic", "sd=0,0,0,0", "--out",
+              str(out / "fly"))
+    assert bad.returncode == 2 and "use --predictor synthetic" in bad.stderr
+    assert not out.exists()
     r = run("experiment", "control", "--flights", "1", "--duration", "1", "--predictors",
             "mocap", "--json", str(out / "control.json"), "--plot", str(out / "control.png"))
     assert r.returncode == 0, r.stderr

@@ -225,3 +225,72 @@ def test_split_flights_repeat_except_the_verified_branch_indices(tmp_path):
     _, a = _fly(tmp_path / "a", "mbv2", duration_s=1.0)
     _, b = _fly(tmp_path / "b", "mbv2", duration_s=1.0)
     assert strip(a) == strip(b)
+
+
+def test_synthetic_spec_is_parsed_and_checked():
+    from branchguard.errors import BranchguardError
+    from branchguard.flightsim.predictors import SyntheticSpec, parse_synthetic
+
+    spec = parse_synthetic("latency_ms=18.3 sd=0.1,0.05,0.05,0.2 corr_s=0.3 view=all")
+    assert spec == SyntheticSpec(18.3, (0.1, 0.05, 0.05, 0.2), 0.3, "all")
+    assert parse_synthetic(spec.text()) == spec
+    assert parse_synthetic("") == SyntheticSpec()
+    for bad, says in (("latency=3", "not one of"), ("sd=1,2", "four spreads"),
+                      ("corr_s=x", "not a number"), ("view=eyes", "view must be"),
+                      ("latency_ms=1", "latency_ms must be"), ("sd=1,1,1,-1", "four spreads"),
+                      ("corr_s=1 corr_s=2", "given twice")):
+        with pytest.raises(BranchguardError, match=says):
+            parse_synthetic(bad)
+
+
+def test_synthetic_noise_has_its_spread_and_correlation_and_respects_the_view():
+    from branchguard.flightsim.predictors import Synthetic, SyntheticSpec
+
+    truth = np.array([1.5, 0.0, 0.0, 0.0])
+    dt = 0.02
+    for corr in (0.0, 0.5):
+        p = Synthetic(SyntheticSpec(20.0, (0.1, 0.05, 0.02, 0.2), corr, "camera"), seed=3)
+        e = np.array([p.predict(None, truth, k * dt).pose - truth for k in range(20000)])
+        # the stationary spread is sd either way (AR(1) started at its stationary spread)
+        assert e.std(axis=0) == pytest.approx([0.1, 0.05, 0.02, 0.2], rel=0.1 if corr else 0.03)
+        lag1 = np.corrcoef(e[:-1, 0], e[1:, 0])[0, 1]
+        assert lag1 == pytest.approx(math.exp(-dt / corr) if corr else 0.0, abs=0.03)
+    p = Synthetic(SyntheticSpec(20.0, (0.1, 0.0, 0.0, 0.0), 0.0, "camera"), seed=3)
+    q = Synthetic(SyntheticSpec(20.0, (0.1, 0.0, 0.0, 0.0), 0.0, "all"), seed=3)
+    a, b = p.predict(None, truth, 0.0, visible=False), q.predict(None, truth, 0.0, False)
+    assert a.pose is None and b.pose is not None and a.latency_s == pytest.approx(0.02)
+    # seeded: the same seed gives the same noise
+    r = Synthetic(SyntheticSpec(20.0, (0.1, 0.0, 0.0, 0.0), 0.0, "all"), seed=3)
+    assert r.predict(None, truth, 0.0).pose[0] == b.pose[0]
+
+
+def test_a_short_synthetic_flight_takes_its_latency_and_its_noise(tmp_path):
+    from branchguard.flightsim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.predictors import SyntheticSpec
+
+    out = {}
+    for sd in (0.0, 0.3):
+        cfg = FlightConfig("synthetic", seed=0, duration_s=4.0, out=str(tmp_path / str(sd)),
+                           video=False, progress=False,
+                           synthetic=SyntheticSpec(40.0, (sd, 0.0, 0.0, 0.0), 0.0, "camera"))
+        s = run_flight(cfg)
+        with open(os.path.join(cfg.out, "flight.json")) as f:
+            frames = json.load(f)["frames"]
+        assert s["crashed"] is None and s["sources"] == {"synthetic": len(frames)}
+        assert len(frames) == math.floor(4.0 / 0.04 + 1e-6) + 1
+        assert s["timing"]["synthetic"] == cfg.synthetic.text()
+        out[sd] = s["e_xy"]
+    # the subject stands: a noiseless pose holds the drone on the target, a noisy one not
+    assert out[0.0] < 0.05 < out[0.3]
+
+
+def test_synthetic_options_are_checked_before_the_flight(tmp_path):
+    from branchguard.errors import BranchguardError
+    from branchguard.flightsim.flight import FlightConfig
+    from branchguard.flightsim.predictors import SyntheticSpec
+
+    with pytest.raises(BranchguardError, match="use --predictor synthetic"):
+        FlightConfig("mocap", synthetic=SyntheticSpec(), out=str(tmp_path)).check()
+    with pytest.raises(BranchguardError, match="latency_ms"):
+        FlightConfig("synthetic", synthetic=SyntheticSpec(latency_ms=0.5),
+                     out=str(tmp_path)).check()

@@ -54,17 +54,23 @@ def fly_command(
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
     geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
+    synthetic: str | None = typer.Option(None, help="--predictor synthetic: what it delivers, "
+                                                    "e.g. 'latency_ms=18.3 sd=0.1,0.05,0.05,"
+                                                    "0.2 corr_s=0.3 view=camera' (x, y, z "
+                                                    "in m, phi in rad; docs/flight.md)."),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
     from branchguard.flightsim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.predictors import parse_synthetic
 
+    spec = parse_synthetic(synthetic) if synthetic is not None else None
     out = out or time.strftime(f"runs/fly-{predictor}-%Y%m%d-%H%M%S")
     cfg = FlightConfig(predictor, model, seed, duration, timing,
                        split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file,
                                      attack, attack_via, set_, device, link),
                        attack_from, attack_to, out, video,
                        path=path, record=record, feedforward=feedforward, lost=lost,
-                       pose_time=pose_time, geofence_m=geofence)
+                       pose_time=pose_time, geofence_m=geofence, synthetic=spec)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

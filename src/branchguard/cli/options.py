@@ -10,7 +10,9 @@ BRANCH_WIDTH = typer.Option("budget", help="mbv2: budget (~1/N of the MACs each)
                                            "(C/N).")
 FRONTNET_CONFIG = typer.Option("160x32", help="frontnet: 160x32, 160x16 or 80x32.")
 
-PREDICTOR_HELP = "mocap (ground truth + noise), frontnet (onboard), mbv2 (the split system)."
+PREDICTOR_HELP = ("mocap (ground truth + noise), frontnet (onboard), mbv2 (the split system), "
+                  "synthetic (no network: the truth at a chosen latency, noise and view; "
+                  "--synthetic).")
 PATH_HELP = ("The subject's path: follow (of increasing difficulty), follow-mirror (left and "
              "right swapped), stand, or a .toml / .json path file (docs/flight.md).")
 FEEDFORWARD_HELP = ("Velocity feed-forward: subject (nanocockpit: the subject's velocity) or "

@@ -20,7 +20,12 @@ import numpy as np
 from branchguard.errors import BranchguardError
 from branchguard.flightsim import followme, path
 from branchguard.flightsim.crazyflie import PHYSICS_HZ, Quadrotor, VelocityController
-from branchguard.flightsim.predictors import PREDICTORS, SplitOptions, make_predictor
+from branchguard.flightsim.predictors import (
+    PREDICTORS,
+    SplitOptions,
+    SyntheticSpec,
+    make_predictor,
+)
 from branchguard.flightsim.summary import LOG_HZ, summarize
 
 FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a training seed
@@ -72,6 +77,8 @@ class FlightConfig:
                                              # image's capture time (latency compensated)
     geofence_m: float = 0.0                  # > 0: keep the drone this far inside the walls
                                              # (followme's fence; 0: none, as nanocockpit)
+    synthetic: SyntheticSpec | None = None   # predictor "synthetic": what it delivers
+                                             # (None: SyntheticSpec's defaults)
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -88,11 +95,16 @@ class FlightConfig:
             raise BranchguardError(f"--duration must be in (0, 600] seconds, got "
                                    f"{self.duration_s}")
         check_control(self.feedforward, self.lost, self.pose_time, self.geofence_m)
+        if self.synthetic is not None:
+            if self.predictor != "synthetic":
+                raise BranchguardError("--synthetic describes the synthetic predictor: use "
+                                       "--predictor synthetic")
+            self.synthetic.check()
         if self.record is not None:
             from branchguard.sim.record import check_path
 
             check_path(self.record)
-        if self.predictor != "mocap" and not os.path.exists(self.model):
+        if self.predictor not in ("mocap", "synthetic") and not os.path.exists(self.model):
             raise BranchguardError(f"{self.model}: model file not found (the shipped models "
                                    f"live in models/; see docs/models.md)")
         s = self.split
@@ -249,7 +261,8 @@ class Flight:
             if cfg.perturb_every_s else None
         self.next_perturb = 0.0
         self.takeovers = 0
-        self.pred = make_predictor(cfg.predictor, cfg.model, cfg.seed, cfg.timing, cfg.split)
+        self.pred = make_predictor(cfg.predictor, cfg.model, cfg.seed, cfg.timing, cfg.split,
+                                   cfg.synthetic)
         if cfg.record:
             from branchguard.sim.record import Recorder
 
@@ -352,14 +365,15 @@ class Flight:
             camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
             image = camera_effects(world.render(cam), camera)
             self.last_image = image
+        visible = world.visible(cam)
         if record:
-            self.on_frame(image, truth, world.visible(cam))
-        p = self.pred.predict(image, truth, t)
+            self.on_frame(image, truth, visible)
+        p = self.pred.predict(image, truth, t, visible=visible)
         self.pending = (t + p.latency_s, p, s.pos.copy(), yaw, truth, t)
         self.next_capture = t + p.latency_s
         frames.append({"t_capture": round(t, 4), "t_deliver": None, "source": p.source,
                        "trust": p.trust, "pose": _r(p.pose), "truth": _r(truth),
-                       "visible": world.visible(cam),
+                       "visible": visible,
                        "verified": p.verified, "latency_ms": round(1000 * p.latency_s, 3),
                        "error": p.error})
         if self.rec:

@@ -14,10 +14,15 @@ camera for it (mocap needs none).
   trust monitor, fallback or hover) and a fog server process on loopback; the fog can be
   malicious and the link attacked (an attack proxy in between), in plain or authenticated
   mode.
+- ``synthetic``: not a network: the true pose at a chosen latency (also its period), with
+  Gaussian noise of chosen spreads and correlation time, and no pose while the subject's
+  head is outside the camera's view (``view=camera``); for asking what pose quality and
+  rate a follow-me flight needs (benchmarks/control_sensitivity.py, docs/flight.md).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import time
@@ -27,7 +32,7 @@ import numpy as np
 
 from branchguard.errors import BranchguardError
 
-PREDICTORS = ("mocap", "frontnet", "mbv2")
+PREDICTORS = ("mocap", "frontnet", "mbv2", "synthetic")
 MOCAP_NOISE = (0.01, 0.01, 0.01, 0.02)     # sd of x, y, z (m) and phi (rad)
 # With model timing a slow or busy host must not change the flight: the edge waits this long
 # (wall clock) for a reply and the fog's budget is the same, so only a lost link or an attack
@@ -61,7 +66,7 @@ class Mocap:
     def describe_timing(self) -> dict:
         return {"period_ms": 1000 * self.period, "latency_ms": 1000 * self.period}
 
-    def predict(self, image, truth, t) -> Prediction:
+    def predict(self, image, truth, t, visible: bool = True) -> Prediction:
         pose = np.asarray(truth, dtype=np.float64) + self.rng.normal(0.0, MOCAP_NOISE)
         return Prediction(pose, "mocap", "", self.period)
 
@@ -94,7 +99,7 @@ class Frontnet:
     def describe_timing(self) -> dict:
         return {"device": self.device, "frontnet_ms": round(1000 * self.onboard_s, 3)}
 
-    def predict(self, image, truth, t) -> Prediction:
+    def predict(self, image, truth, t, visible: bool = True) -> Prediction:
         t0 = time.perf_counter()
         pose, _ = self.model.read(self.engine.fallback(image[None])[0], fallback=True)
         host = time.perf_counter() - t0
@@ -193,7 +198,7 @@ class SplitMbv2:
         os.kill(target.proc.pid, signal.SIGUSR1 if on else signal.SIGUSR2)
         target.wait_count("attack", self._switches, timeout=15.0)
 
-    def predict(self, image, truth, t) -> Prediction:
+    def predict(self, image, truth, t, visible: bool = True) -> Prediction:
         rec = self.edge.step(image, truth)
         host = rec.ms.get("e2e", 0.0) / 1000
         if self.timing == "host":
@@ -224,6 +229,109 @@ class SplitMbv2:
                 server.stop()
 
 
+SYNTHETIC_VIEWS = ("camera", "all")
+
+
+@dataclass(frozen=True)
+class SyntheticSpec:
+    """What the synthetic predictor delivers. ``latency_ms``: capture to pose, and so also its
+    period (the pipeline captures when it is free, as every predictor here); ``sd``: the
+    noise's standard deviation of x, y, z (m) and phi (rad); ``corr_s``: its correlation
+    time (each axis an AR(1) process in capture time, e' = a e + sqrt(1 - a^2) sd n with
+    a = exp(-dt / corr_s); 0: white); ``view``: camera (no pose while the head is outside
+    the camera's image, as a network that cannot see it) or all (always a pose, as mocap)."""
+
+    latency_ms: float = 158.2
+    sd: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    corr_s: float = 0.0
+    view: str = "camera"
+
+    def check(self) -> None:
+        if not (math.isfinite(self.latency_ms) and 2.0 <= self.latency_ms <= 2000.0):
+            raise BranchguardError(f"--synthetic latency_ms must be in [2, 2000], got "
+                                   f"{self.latency_ms}")
+        if len(self.sd) != 4 or not all(math.isfinite(v) and 0 <= v <= 10 for v in self.sd):
+            raise BranchguardError(f"--synthetic sd must be four spreads in [0, 10] (x, y, z "
+                                   f"in m, phi in rad), got {self.sd}")
+        if not (math.isfinite(self.corr_s) and 0 <= self.corr_s <= 60):
+            raise BranchguardError(f"--synthetic corr_s must be in [0, 60] s, got "
+                                   f"{self.corr_s}")
+        if self.view not in SYNTHETIC_VIEWS:
+            raise BranchguardError(f"--synthetic view must be one of "
+                                   f"{', '.join(SYNTHETIC_VIEWS)}, got {self.view!r}")
+
+    def text(self) -> str:
+        return (f"latency_ms={self.latency_ms:g} sd={','.join(f'{v:g}' for v in self.sd)} "
+                f"corr_s={self.corr_s:g} view={self.view}")
+
+
+def parse_synthetic(text: str) -> SyntheticSpec:
+    """``"latency_ms=18.3 sd=0.1,0.05,0.05,0.2 corr_s=0.3 view=camera"`` (any subset; the
+    rest as SyntheticSpec's defaults) -> a checked spec; one line naming what is wrong."""
+    fields: dict = {}
+    for item in text.split():
+        key, eq, value = item.partition("=")
+        if not eq or key not in ("latency_ms", "sd", "corr_s", "view"):
+            raise BranchguardError(f"--synthetic: {item!r} is not one of latency_ms=, sd=, "
+                                   f"corr_s=, view=")
+        if key in fields:
+            raise BranchguardError(f"--synthetic: {key} given twice")
+        try:
+            if key == "view":
+                fields[key] = value
+            elif key == "sd":
+                fields[key] = tuple(float(v) for v in value.split(","))
+            else:
+                fields[key] = float(value)
+        except ValueError:
+            raise BranchguardError(f"--synthetic: {key}={value!r} is not a number"
+                                   + (" list" if key == "sd" else "")) from None
+    spec = SyntheticSpec(**fields)
+    spec.check()
+    return spec
+
+
+class Synthetic:
+    """SyntheticSpec's predictor: no image, no network; seeded noise."""
+
+    name, needs_image = "synthetic", False
+
+    def __init__(self, spec: SyntheticSpec, seed: int):
+        spec.check()
+        self.spec = spec
+        self.rng = np.random.default_rng([0x5E7, seed])
+        self.noise = np.zeros(4)
+        self.t_last: float | None = None
+
+    def start(self, out: str) -> None:
+        pass
+
+    def describe_timing(self) -> dict:
+        return {"period_ms": self.spec.latency_ms, "latency_ms": self.spec.latency_ms,
+                "synthetic": self.spec.text()}
+
+    def predict(self, image, truth, t, visible: bool = True) -> Prediction:
+        sd = np.asarray(self.spec.sd, dtype=np.float64)
+        fresh = self.rng.normal(0.0, 1.0, 4) * sd
+        if self.t_last is None or self.spec.corr_s == 0:
+            self.noise = fresh
+        else:
+            a = math.exp(-(t - self.t_last) / self.spec.corr_s)
+            self.noise = a * self.noise + math.sqrt(1.0 - a * a) * fresh
+        self.t_last = t
+        latency = self.spec.latency_ms / 1000
+        if self.spec.view == "camera" and not visible:
+            return Prediction(None, "synthetic", "", latency)
+        pose = np.asarray(truth, dtype=np.float64) + self.noise
+        return Prediction(pose, "synthetic", "", latency)
+
+    def set_attack(self, on: bool) -> None:
+        raise BranchguardError("attacks act on the split system: use --predictor mbv2")
+
+    def close(self) -> None:
+        pass
+
+
 def _edge_backend(model) -> str:
     from branchguard.engine import fastest_cpu_backend
 
@@ -231,9 +339,12 @@ def _edge_backend(model) -> str:
 
 
 def make_predictor(name: str, model_path: str, seed: int, timing: str,
-                   opts: SplitOptions) -> Mocap | Frontnet | SplitMbv2:
+                   opts: SplitOptions, synthetic: SyntheticSpec | None = None
+                   ) -> Mocap | Frontnet | SplitMbv2 | Synthetic:
     if name == "mocap":
         return Mocap(seed)
+    if name == "synthetic":
+        return Synthetic(synthetic or SyntheticSpec(), seed)
     if name == "frontnet":
         return Frontnet(model_path, timing, opts.device)
     if name == "mbv2":
