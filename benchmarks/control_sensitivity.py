@@ -126,7 +126,9 @@ def mean_of(rows: list[dict], key: str) -> float:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--from", dest="src", action="append", required=True,
+    ap.add_argument("--report", default=None, metavar="JSON",
+                    help="only rewrite the table and figure of an earlier sensitivity.json")
+    ap.add_argument("--from", dest="src", action="append",
                     help="a control run's folder (control.json and its flights); repeatable")
     ap.add_argument("--sd-x", default="0,0.025,0.05,0.075,0.1,0.15,0.2,0.3",
                     help="x spreads (m) of the grid, comma-separated")
@@ -135,6 +137,15 @@ def main() -> int:
     ap.add_argument("--lost", default=None, help="default: the control run's")
     ap.add_argument("--feedforward", default=None, help="default: the control run's")
     args = ap.parse_args()
+    if args.report:
+        if not os.path.exists(args.report):
+            print(f"error: {args.report}: not found", file=sys.stderr)
+            return 2
+        with open(args.report) as f:
+            return write(json.load(f), os.path.dirname(args.report) or ".")
+    if not args.src:
+        print("error: --from (a control run's folder) is needed", file=sys.stderr)
+        return 2
 
     try:
         sd_grid = [float(v) for v in args.sd_x.split(",")]
@@ -239,25 +250,50 @@ def main() -> int:
             g["e_xy_60"] = round(mean_of(g["flights"], "e_xy_60"), 4)
             g["e_xy_sd"] = round(float(np.std([d["e_xy"] for d in g["flights"]])), 4)
             g["crashes"] = sum(d["crashed"] for d in g["flights"])
-    # the split latency's spread that gives (1 - MARGIN) x the Frontnet latency's e_xy at
-    # Frontnet's measured spread (each kind): both curves interpolated in sd_x
-    need = {spread: requirement(grid, fn[spread][0]) for spread in ("sd", "robust_sd")}
-    result = {"from": args.src, "seeds": sorted(seeds), "options": opts, "shape": shape,
+    result = {"from": args.src, "seeds": sorted(seeds), "options": opts,
+              "calibrated_with": options(control), "shape": shape,
               "corr_s": corr, "learned": learned,
               "mimic": {n: {"e_xy": round(mean_of(m, "e_xy"), 4),
                             "e_theta": round(mean_of(m, "e_theta"), 4),
                             "e_xy_60": round(mean_of(m, "e_xy_60"), 4),
                             "per_flight": [d["e_xy"] for d in m],
                             "crashes": sum(d["crashed"] for d in m)} for n, m in mimic.items()},
-              "grid": grid, "requirement": need}
-    with open(os.path.join(args.out, "sensitivity.json"), "w") as f:
+              "grid": grid}
+    return write(result, args.out)
+
+
+def derive(result: dict) -> None:
+    """What the grid says: the split spread that the paper's margin needs at Frontnet's
+    latency and spread (each kind), and the margin at the learned pair's ratio of spreads
+    (the split system's robust x spread over Frontnet's) over the whole grid."""
+    grid, fn = result["grid"], result["learned"]["frontnet"]["stats"]
+    result["requirement"] = {spread: requirement(grid, fn[spread][0])
+                             for spread in ("sd", "robust_sd")}
+    rho = result["learned"]["mbv2"]["stats"]["robust_sd"][0] / fn["robust_sd"][0]
+    sx = [g["sd_x"] for g in grid["mbv2"]]
+    scan = []
+    for g in grid["frontnet"]:
+        split = float(np.interp(rho * g["sd_x"], sx, [h["e_xy"] for h in grid["mbv2"]]))
+        need = requirement(grid, g["sd_x"])["split_sd_x_needed"]
+        scan.append({"frontnet_sd_x": g["sd_x"], "frontnet_e_xy": g["e_xy"],
+                     "split_sd_x": round(rho * g["sd_x"], 4), "split_e_xy": round(split, 4),
+                     "ratio": round(split / g["e_xy"], 4),
+                     # the split spread the margin needs there, as a share of Frontnet's
+                     "spread_ratio_needed": None if need is None or g["sd_x"] == 0
+                     else round(need / g["sd_x"], 4)})
+    result["ratio_scan"] = {"rho": round(rho, 4), "rows": scan}
+
+
+def write(result: dict, out: str) -> int:
+    derive(result)
+    with open(os.path.join(out, "sensitivity.json"), "w") as f:
         json.dump(result, f, indent=2)
     md = table(result)
-    with open(os.path.join(args.out, "sensitivity.md"), "w") as f:
+    with open(os.path.join(out, "sensitivity.md"), "w") as f:
         f.write(md)
-    figure(result, os.path.join(args.out, "sensitivity.png"))
+    figure(result, os.path.join(out, "sensitivity.png"))
     print(md)
-    print(f"wrote {args.out}/sensitivity.json, sensitivity.md, sensitivity.png")
+    print(f"wrote {out}/sensitivity.json, sensitivity.md, sensitivity.png")
     return 0
 
 
@@ -286,8 +322,11 @@ def table(r: dict) -> str:
 
     def cell(d: dict) -> str:
         return f"{d['e_xy']:.2f} / {d['e_theta']:.2f} ({d['e_xy_60']:.2f})"
-    out = [f"Seeds {', '.join(map(str, r['seeds']))}; e_xy (m) / e_theta (rad), in brackets "
-           "e_xy over the first 60 s.", "",
+    cal = r.get("calibrated_with", r["options"])
+    out = [f"Seeds {', '.join(map(str, r['seeds']))}; synthetic flights with feed-forward "
+           f"{r['options']['feedforward']}, lost {r['options']['lost']}; the learned "
+           f"predictors' flights (and their errors) with feed-forward {cal['feedforward']}. "
+           "e_xy (m) / e_theta (rad), in brackets e_xy over the first 60 s.", "",
            "| predictor | latency (ms) | sd x / y / z / phi in flight | robust sd | corr (s) "
            "| learned | synthetic mimic, sd | synthetic mimic, robust sd |",
            "|---|---|---|---|---|---|---|---|"]
@@ -315,8 +354,23 @@ def table(r: dict) -> str:
                    + ("at no spread of the grid, not even 0." if need is None else
                       f"up to an x spread of {need:.3f} m (its own: "
                       f"{L['mbv2']['stats'][kind][0]:.3f})."))
+    sc = r["ratio_scan"]
+    best = min(sc["rows"], key=lambda q: q["ratio"])
+    out.append(f"- At the learned pair's ratio of spreads (the split system's robust x spread "
+               f"{sc['rho']:.2f} x Frontnet's), over the grid: split / Frontnet e_xy "
+               + ", ".join(f"{q['ratio']:.2f} at {q['frontnet_sd_x']:g}" for q in sc["rows"])
+               + f" m; best {best['ratio']:.2f} (the paper's: 0.69).")
+    out.append("- The split system's x spread that the paper's margin needs, as a share of "
+               "Frontnet's, by Frontnet's spread: "
+               + ", ".join(f"{_share(q['spread_ratio_needed'])} at {q['frontnet_sd_x']:g}"
+                           for q in sc["rows"] if q["frontnet_sd_x"])
+               + " m (none: not even noise-free poses at its latency).")
     out.append("")
     return "\n".join(out)
+
+
+def _share(v: float | None) -> str:
+    return "none" if v is None else f"{v:.2f}"
 
 
 def figure(r: dict, path: str) -> None:
@@ -327,6 +381,7 @@ def figure(r: dict, path: str) -> None:
 
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
     colors = {"frontnet": "tab:blue", "mbv2": "tab:orange"}
+    ff = r.get("calibrated_with", r["options"])["feedforward"]
     for n, g in r["grid"].items():
         lat = r["learned"][n]["stats"]["latency_ms"]
         sx = [h["sd_x"] for h in g]
@@ -339,7 +394,7 @@ def figure(r: dict, path: str) -> None:
                 ax[k].fill_between(sx, lo, hi, color=colors[n], alpha=0.12, lw=0)
             L = r["learned"][n]
             ax[k].plot([L["stats"]["robust_sd"][0]], [L[key]], "*", ms=14, color=colors[n],
-                       label=f"{n} itself (at its robust sd)")
+                       label=f"{n} itself (at its robust sd; feed-forward {ff})")
     ax[0].axhline(r["requirement"]["robust_sd"]["goal_e_xy"], color="gray", ls=":",
                   label="30 % below Frontnet's latency at its robust sd")
     for k, lab in enumerate(("e_xy (m)", "e_theta (rad)")):
@@ -347,8 +402,9 @@ def figure(r: dict, path: str) -> None:
         ax[k].set_ylabel(lab)
         ax[k].grid(alpha=0.3)
     ax[0].legend(fontsize=7)
-    fig.suptitle(f"follow-me vs pose noise and latency (seeds {r['seeds']}, lost "
-                 f"{r['options']['lost']})", fontsize=10)
+    fig.suptitle(f"follow-me vs pose noise and latency (synthetic: seeds {r['seeds']}, "
+                 f"lost {r['options']['lost']}, feed-forward {r['options']['feedforward']})",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
