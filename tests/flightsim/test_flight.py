@@ -49,6 +49,35 @@ def test_a_hard_reversal_stays_within_the_tilt_limit():
     assert tilt < cf.TILT_LIMIT_RAD * 1.2
 
 
+def _reversals(cap: str, seconds: float = 3.0) -> float:
+    """Velocity (3, 3) m/s and yaw rate 2 rad/s, both reversed every 0.3 s (the setpoints of
+    a flight whose estimates jumped between sides): the largest tilt (rad)."""
+    drone = cf.Quadrotor((0.0, 0.0, 1.4), 0.0)
+    ctl = cf.VelocityController(drone.state, motor_cap=cap)
+    for _ in range(cf.PHYSICS_HZ):
+        drone.step(ctl(drone.state))
+    tilt = 0.0
+    for k in range(int(seconds * cf.PHYSICS_HZ)):
+        sign = 1 if int(k / cf.PHYSICS_HZ / 0.3) % 2 == 0 else -1
+        ctl.set_velocity(np.array([3.0 * sign, 3.0 * sign, 0.0]), 2.0 * sign)
+        s = drone.step(ctl(drone.state))
+        tilt = max(tilt, math.acos(max(-1.0, min(1.0, s.rot[2, 2]))))
+    drone.close()
+    return tilt
+
+
+def test_reversing_setpoints_keep_the_tilt_limit_with_the_firmware_motor_cap():
+    # the firmware's powerDistributionCap keeps the torques when a saturated yaw demand
+    # pushes a motor to its maximum: the tilt stays at the 20 degree limit (+ overshoot)
+    assert _reversals("firmware") < math.radians(20.0) + 0.02
+    # drone-controllers' per-motor clip loses roll and pitch there (a flight flipped over)
+    assert _reversals("clip") > math.radians(30.0)
+    drone = cf.Quadrotor()
+    with pytest.raises(ValueError, match="motor_cap"):
+        cf.VelocityController(drone.state, motor_cap="none")
+    drone.close()
+
+
 def test_timing_model_costs_the_bgm_like_the_planner():
     from branchguard.engine import load_model
     from branchguard.flightsim.timing import layer_work, split_timing

@@ -73,7 +73,8 @@ def test_report_only_rewrites_the_table_and_the_figure(tmp_path):
     md = (tmp_path / "sensitivity.md").read_text()
     # at Frontnet's robust 0.04 m: 0.7 m, goal 0.49, below the split's noise-free 0.6; at its
     # sd of 0.1 m: reachable up to 0.1 / 6
-    assert "reaches at no spread" in md and "up to an x spread of 0.017 m" in md and (tmp_path / "sensitivity.png").stat().st_size > 0
+    assert "reaches at no spread" in md and "up to an x spread of 0.017 m" in md
+    assert (tmp_path / "sensitivity.png").stat().st_size > 0
 
 
 def test_bad_input_is_one_line(tmp_path):

@@ -16,7 +16,13 @@ controller sees a reference it can reach), then the firmware's Mellinger control
 reimplemented by the ``drone-controllers`` 0.1.0 package: position -> attitude and collective
 thrust at 100 Hz (the horizontal demand limited to a 20 degree tilt, the firmware velocity
 controller's ``rpLimit``), attitude -> body torques at 500 Hz, power distribution to motor
-forces and rotor speeds, with the firmware's gains for this drone model.
+forces and rotor speeds, with the firmware's gains for this drone model. Where a motor
+would exceed its maximum, the power distribution caps as the firmware's
+``powerDistributionCap`` (power_distribution_quadrotor.c): every motor gives up the highest
+one's excess, so the torques are kept and the collective thrust yields. drone-controllers
+clips each motor on its own instead, which takes the roll and pitch torques away whenever a
+saturated yaw demand pushes a motor to its limit: fast yawing in fast flight then tipped the
+drone over (docs/flight.md, "The drone").
 """
 
 from __future__ import annotations
@@ -36,6 +42,11 @@ LEASH_RAD = 0.3
 TILT_LIMIT_RAD = math.radians(20.0)  # the firmware's velocity controller: rpLimit = 20 degrees
 _KP_XY, _KD_XY, _CTRL_MASS = 0.4, 0.2, 0.029  # drone-controllers' cf2x_L250 state2attitude
 MAX_VEL_ERROR = (_CTRL_MASS * GRAVITY * math.tan(TILT_LIMIT_RAD) - _KP_XY * LEASH_M) / _KD_XY
+# drone-controllers' attitude stage clips each motor's PWM at pwm_max; called with thrust_max
+# and pwm_max both scaled by this power of two it computes the same numbers bit for bit (both
+# enter only as their ratio, and scaling by 2^k is exact) but clips nothing, and _distribute
+# caps as the firmware does
+_UNCAPPED = 1024.0
 
 # drone-models 0.1.0, drone_models/data/params.toml, [cf2x_L250]
 MASS_KG = 0.0319
@@ -174,7 +185,12 @@ class Quadrotor:
 class VelocityController:
     """Velocity (world frame) and yaw-rate setpoints -> rotor speeds, as the firmware does."""
 
-    def __init__(self, state: State):
+    def __init__(self, state: State, motor_cap: str = "firmware"):
+        """``motor_cap``: "firmware" (powerDistributionCap, above) or "clip" (drone-controllers'
+        per-motor clip, kept to show what it does: tests/flightsim)."""
+        if motor_cap not in ("firmware", "clip"):
+            raise ValueError(f"motor_cap must be firmware or clip, got {motor_cap!r}")
+        self.motor_cap = motor_cap
         from drone_controllers import parametrize
         from drone_controllers.mellinger import (
             attitude2force_torque,
@@ -231,13 +247,38 @@ class VelocityController:
                 s.pos, s.quat, s.vel, s.ang_vel, cmd,
                 ctrl_errors=None if self._pos_int is None else (self._pos_int,),
                 ctrl_freq=STATE_HZ)
+        k = self._att2ft.keywords
+        uncapped = {} if self.motor_cap == "clip" else {
+            "thrust_max": k["thrust_max"] * _UNCAPPED, "pwm_max": k["pwm_max"] * _UNCAPPED,
+            "pwm_min": -math.inf}
         force, torque, self._att_int = self._att2ft(
             s.pos, s.quat, s.vel, s.ang_vel, self._rpyt, prev_ang_vel=self._prev_w,
             ctrl_errors=None if self._att_int is None else (self._att_int,),
-            ctrl_freq=PHYSICS_HZ)
+            ctrl_freq=PHYSICS_HZ, **uncapped)
         self._prev_w = s.ang_vel
         self._steps += 1
-        return np.asarray(self._ft2rpm(np.asarray(force), np.asarray(torque)), dtype=np.float64)
+        if self.motor_cap == "clip":
+            return np.asarray(self._ft2rpm(np.asarray(force), np.asarray(torque)),
+                              dtype=np.float64)
+        return self._distribute(np.asarray(force), np.asarray(torque))
+
+    def _distribute(self, force: np.ndarray, torque: np.ndarray) -> np.ndarray:
+        """Collective thrust and body torques -> rotor speeds (RPM): drone-controllers'
+        force_torque2rotor_vel with the firmware's cap (module docstring): the motor forces
+        (the mixing's inverse), less the highest one's excess over the maximum from every
+        motor, then each held within [min, max] (the minimum: the firmware's PWM floor, 7000
+        of 65535). With no motor above the maximum, drone-controllers' numbers bit for bit."""
+        from drone_controllers.transform import motor_force2rotor_vel
+
+        k = self._ft2rpm.keywords
+        scale = np.asarray([1 / k["L"], 1 / k["L"], 1 / k["thrust2torque"]])
+        forces = ((torque * scale) @ k["mixing_matrix"] + force) / 4
+        if np.all(force == 0):
+            forces = np.zeros_like(forces)
+        else:
+            excess = max(0.0, float(forces.max()) - float(k["thrust_max"]))
+            forces = np.clip(forces - excess, k["thrust_min"], k["thrust_max"])
+        return np.asarray(motor_force2rotor_vel(forces, k["rpm2thrust"]), dtype=np.float64)
 
 
 def step_response(seconds: float = 3.0, speed: float = 1.0) -> dict:
