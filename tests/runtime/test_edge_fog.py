@@ -199,3 +199,26 @@ def test_unverified_frames_report_no_match(int_model, model_file, start_fog):
     recs = [edge.step(im) for im in images(3)]
     edge.close()
     assert all(r.match is None and r.verified == [] and r.source == "fog" for r in recs)
+
+
+def test_the_reconnect_backoff_counts_on_the_given_clock(int_model):
+    """A simulation passes its own clock: however long the host takes, the edge tries the
+    fog again only when that clock has passed the backoff (here nothing listens)."""
+    with __import__("socket").socket() as s:       # a free port, closed again
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    now = [0.0]
+    edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", port, backoff_s=(0.1, 2.0)),
+                       clock=lambda: now[0])
+    tries = []
+    real = edge.connect
+    edge.connect = lambda timeout=None: (tries.append(now[0]), real(timeout=timeout))
+    im = images(1)[0]
+    assert edge.step(im).source == "fallback" and tries == [0.0]
+    time.sleep(0.25)                                 # wall time passes, the clock does not
+    edge.step(im)
+    assert tries == [0.0]
+    now[0] = 0.1                                     # past the first backoff (0.05-0.1 s)
+    edge.step(im)
+    assert tries == [0.0, 0.1]
+    edge.close()

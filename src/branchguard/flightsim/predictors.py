@@ -145,6 +145,7 @@ class SplitMbv2:
         self.fog = self.proxy = self.edge = None
         self.problems: list[str] = []
         self._switches = 0
+        self._sim_now = 0.0
 
     def describe_timing(self) -> dict:
         return self.split.as_dict()
@@ -180,7 +181,10 @@ class SplitMbv2:
                          on_alarm=o.on_alarm, recovery_frames=o.recovery_frames,
                          key=load_key(o.key_file) if o.key_file else None,
                          backend=_edge_backend(self.model), name="flight")
-        self.edge = EdgeRuntime(self.model, cfg, on_problem=self.problems.append)
+        # with model timing the edge's reconnect backoff and a DECLINE's wait count in
+        # simulated time, as on the drone: a fast or slow host must not change the flight
+        clock = (lambda: self._sim_now) if self.timing == "model" else None
+        self.edge = EdgeRuntime(self.model, cfg, on_problem=self.problems.append, clock=clock)
 
     def _host_wait_ms(self) -> float:
         """The edge's wall-clock deadline and the fog's budget (see HOST_WAIT_MS)."""
@@ -199,6 +203,7 @@ class SplitMbv2:
         target.wait_count("attack", self._switches, timeout=15.0)
 
     def predict(self, image, truth, t, visible: bool = True) -> Prediction:
+        self._sim_now = t
         rec = self.edge.step(image, truth)
         host = rec.ms.get("e2e", 0.0) / 1000
         if self.timing == "host":

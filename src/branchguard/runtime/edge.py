@@ -148,8 +148,13 @@ class LinkStats:
 
 
 class EdgeRuntime:
-    def __init__(self, model: IntegerModel, cfg: EdgeConfig, on_problem=None):
+    def __init__(self, model: IntegerModel, cfg: EdgeConfig, on_problem=None, clock=None):
+        """``clock``: seconds for the reconnect backoff and a DECLINE's wait (default the
+        wall clock, time.perf_counter); a simulation whose time is not the host's passes its
+        own, so that a slow or fast host does not change when the edge tries again. Reply
+        deadlines stay on the wall clock: they wait on real sockets."""
         cfg.check(model)
+        self._clock = clock or time.perf_counter
         self.model, self.cfg = model, cfg
         self.engine = Engine(model, cfg.backend, threads=cfg.threads)
         self.engine.warm_up()
@@ -221,7 +226,7 @@ class EdgeRuntime:
         """Wait before the next connection attempt: the backoff with jitter (so edges that
         lost the same fog do not come back in step), then double it. Only a timely reply
         resets it, not a handshake: a fog that accepts but cannot answer is not usable."""
-        self._next_attempt = time.perf_counter() + self._backoff * _rng.uniform(0.5, 1.0)
+        self._next_attempt = self._clock() + self._backoff * _rng.uniform(0.5, 1.0)
         self._backoff = min(self._backoff * 2, self.cfg.backoff_s[1])
 
     def _drop(self) -> None:
@@ -231,7 +236,7 @@ class EdgeRuntime:
         self._schedule_retry()
 
     def _maybe_reconnect(self) -> None:
-        if self.sock is not None or time.perf_counter() < self._next_attempt:
+        if self.sock is not None or self._clock() < self._next_attempt:
             return
         try:
             self.connect(timeout=min(0.5, self.cfg.deadline_ms / 1000))
@@ -271,7 +276,7 @@ class EdgeRuntime:
         ms["trunk"] = _ms(t_start)
         self._maybe_reconnect()
         link, match, verified, fog_branches, error = False, None, [], None, "no connection"
-        if self.sock is not None and time.perf_counter() < self._quiet_until:
+        if self.sock is not None and self._clock() < self._quiet_until:
             # the fog said when it could serve this edge again: do not ask before then
             self.stats.waited += 1
             error = "declined: waiting as the busy fog asked"
@@ -321,7 +326,7 @@ class EdgeRuntime:
         ms["wait"] = _ms(t_wait)
         if isinstance(ev, Decline):
             self.stats.declined += 1
-            self._quiet_until = time.perf_counter() + min(ev.retry_after_ms, 2000) / 1000
+            self._quiet_until = self._clock() + min(ev.retry_after_ms, 2000) / 1000
             why = "server busy" if ev.code == Code.BUSY else f"code {ev.code}"
             return False, None, verified, None, f"declined: the fog declined the frame ({why})", \
                 True
