@@ -22,7 +22,7 @@ would exceed its maximum, the power distribution caps as the firmware's
 one's excess, so the torques are kept and the collective thrust yields. drone-controllers
 clips each motor on its own instead, which takes the roll and pitch torques away whenever a
 saturated yaw demand pushes a motor to its limit: fast yawing in fast flight then tipped the
-drone over (docs/flight.md, "The drone").
+drone over (docs/flight.md, "Motor saturation").
 """
 
 from __future__ import annotations
@@ -202,6 +202,12 @@ class VelocityController:
         self._state2att = parametrize(state2attitude, model)
         self._att2ft = parametrize(attitude2force_torque, model)
         self._ft2rpm = parametrize(force_torque2rotor_vel, model)
+        # the firmware cap's constants, once (the loop below runs at PHYSICS_HZ)
+        a, f = self._att2ft.keywords, self._ft2rpm.keywords
+        self._uncapped = {} if motor_cap == "clip" else {
+            "thrust_max": a["thrust_max"] * _UNCAPPED, "pwm_max": a["pwm_max"] * _UNCAPPED,
+            "pwm_min": -math.inf}
+        self._mix_scale = np.asarray([1 / f["L"], 1 / f["L"], 1 / f["thrust2torque"]])
         self.ref_pos = state.pos.copy()
         self.ref_yaw = state.rpy[2]
         self.setpoint = (np.zeros(3), 0.0)
@@ -247,14 +253,10 @@ class VelocityController:
                 s.pos, s.quat, s.vel, s.ang_vel, cmd,
                 ctrl_errors=None if self._pos_int is None else (self._pos_int,),
                 ctrl_freq=STATE_HZ)
-        k = self._att2ft.keywords
-        uncapped = {} if self.motor_cap == "clip" else {
-            "thrust_max": k["thrust_max"] * _UNCAPPED, "pwm_max": k["pwm_max"] * _UNCAPPED,
-            "pwm_min": -math.inf}
         force, torque, self._att_int = self._att2ft(
             s.pos, s.quat, s.vel, s.ang_vel, self._rpyt, prev_ang_vel=self._prev_w,
             ctrl_errors=None if self._att_int is None else (self._att_int,),
-            ctrl_freq=PHYSICS_HZ, **uncapped)
+            ctrl_freq=PHYSICS_HZ, **self._uncapped)
         self._prev_w = s.ang_vel
         self._steps += 1
         if self.motor_cap == "clip":
@@ -267,12 +269,11 @@ class VelocityController:
         force_torque2rotor_vel with the firmware's cap (module docstring): the motor forces
         (the mixing's inverse), less the highest one's excess over the maximum from every
         motor, then each held within [min, max] (the minimum: the firmware's PWM floor, 7000
-        of 65535). With no motor above the maximum, drone-controllers' numbers bit for bit."""
+        of 65535). With no motor at a limit, drone-controllers' numbers bit for bit."""
         from drone_controllers.transform import motor_force2rotor_vel
 
         k = self._ft2rpm.keywords
-        scale = np.asarray([1 / k["L"], 1 / k["L"], 1 / k["thrust2torque"]])
-        forces = ((torque * scale) @ k["mixing_matrix"] + force) / 4
+        forces = ((torque * self._mix_scale) @ k["mixing_matrix"] + force) / 4
         if np.all(force == 0):
             forces = np.zeros_like(forces)
         else:
