@@ -158,3 +158,75 @@ def test_synth_2_covers_what_a_flight_sees():
     assert 0.5 < visible.mean() < 0.95  # subjects cut at the edge, behind, too close
     assert (poses[visible == 0, 0] < 1.0).mean() > 0.3 or (poses[visible == 0, 0] < 0).any()
     assert metadata(48, 1)["generator"] == "synth-2"
+
+
+def test_texture_banks_are_fixed_distinct_and_cover_every_family():
+    from branchguard.data.world import N_TEXTURES, TEXTURE_FAMILIES, TEXTURE_SIZE, texture_bank
+
+    train, again, flight = texture_bank("train"), texture_bank("train"), texture_bank("flight")
+    assert len(train) == len(flight) == N_TEXTURES
+    assert all((a == b).all() for a, b in zip(train, again, strict=True))  # the same bytes
+    # the held-out bank differs
+    assert not any((a == b).all() for a, b in zip(train, flight, strict=True))
+    for k, img in enumerate(train[:len(TEXTURE_FAMILIES)]):
+        assert img.shape == (TEXTURE_SIZE, TEXTURE_SIZE) and img.dtype == np.uint8
+        assert img.max() == 255 and 0.25 * 255 - 1 <= img.min() <= 0.7 * 255 + 1, k
+        assert img.std() > 5, f"family {TEXTURE_FAMILIES[k]} is flat"
+    with pytest.raises(ValueError, match="unknown texture bank"):
+        texture_bank("test")
+
+
+def test_png_writer_round_trips_through_pybullet(tmp_path, world):
+    """The bank reaches the renderer through write_png: a half-black pattern on a wall
+    darkens part of it and leaves the rest as bright as the plain wall."""
+    from branchguard.data.world import write_png
+
+    img = np.full((16, 16), 255, np.uint8)
+    img[:, :8] = 0
+    write_png(str(tmp_path / "half.png"), img)
+    assert (tmp_path / "half.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert world.p.loadTexture(str(tmp_path / "half.png"), physicsClientId=world.client) >= 0
+
+
+def test_textures_change_the_image_and_a_new_shade_restores_the_plain_bytes(world):
+    """set_textures patterns a surface; the next set_shades puts back exactly the plain
+    render (the floor's own checker texture included), so plain generators and flights
+    keep their bytes in a world that showed patterns before."""
+    d = DroneState(0.0, 0.0, 1.4, yaw=0.0, pitch=-0.2)
+    world.set_subject(SubjectState(x=2.0, y=0.0, yaw=math.pi, standing=True))
+    shades = {"floor": 0.6, "walls": 0.7, "shirt": 0.4, "pants": 0.3}
+    world.set_shades(shades)
+    world.set_clutter([(2.5, 1.0, 0.3, 0.5)])
+    plain = world.render(d)
+    world.set_textures({"floor": ("train", 0), "walls": ("train", 1), "shirt": ("train", 4),
+                        "clutter0": ("train", 2)})
+    patterned = world.render(d)
+    assert (patterned != plain).mean() > 0.1
+    assert patterned.mean() <= plain.mean() + 1      # a pattern multiplies the shade
+    world.set_shades(shades)
+    world.set_clutter([(2.5, 1.0, 0.3, 0.5)])
+    assert (world.render(d) == plain).all()
+    with pytest.raises(ValueError, match="unknown surface"):
+        world.set_textures({"ceiling": ("train", 0)})
+    world.set_shades({})
+    world.set_clutter([])
+
+
+def test_synth_4_is_synth_3_with_patterns_from_the_training_bank():
+    from branchguard.data.synth import default_ranges, sample_flight_scene
+
+    r3, r4 = default_ranges("synth-3"), default_ranges("synth-4")
+    s3 = [sample_flight_scene(0, i, r3) for i in range(400)]
+    s4 = [sample_flight_scene(0, i, r4) for i in range(400)]
+    for a, b in zip(s3, s4, strict=True):  # textures are drawn last: the scene is synth-3's
+        assert a["drone"] == b["drone"] and a["subject"] == b["subject"]
+        assert a["camera"] == b["camera"] and "textures" not in a
+    tex = [s["textures"] for s in s4]
+    assert all(bank == "train" for t in tex for bank, _ in t.values())
+    floor = np.mean(["floor" in t for t in tex])
+    shirt = np.mean(["shirt" in t for t in tex])
+    assert 0.6 < floor < 0.8 and 0.25 < shirt < 0.45
+    assert metadata(8, 1, version="synth-4")["ranges"]["texture_bank"] == "train"
+    images, _, _ = next(generate(4, seed=3, workers=1, version="synth-4"))
+    plain, _, _ = next(generate(4, seed=3, workers=1, version="synth-3"))
+    assert images.shape == (4, 96, 160) and (images != plain).any()

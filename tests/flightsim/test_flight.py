@@ -323,3 +323,31 @@ def test_synthetic_options_are_checked_before_the_flight(tmp_path):
     with pytest.raises(BranchguardError, match="latency_ms"):
         FlightConfig("synthetic", synthetic=SyntheticSpec(latency_ms=0.5),
                      out=str(tmp_path)).check()
+
+
+def test_a_textured_world_keeps_the_plain_scene_and_shows_the_held_out_bank(tmp_path):
+    """--world textured adds patterns from the "flight" bank (never in a training set) on
+    their own stream: shades, clutter, light, camera and subject are the plain world's."""
+    from branchguard.errors import BranchguardError
+    from branchguard.flightsim.flight import Flight, FlightConfig, appearance
+
+    for seed in range(6):
+        plain, textured = appearance(seed), appearance(seed, "textured")
+        assert "textures" not in plain
+        assert {k: v for k, v in textured.items() if k != "textures"} == plain
+        assert all(bank == "flight" for bank, _ in textured["textures"].values())
+    assert any(len(appearance(s, "textured")["textures"]) >= 3 for s in range(6))
+    with pytest.raises(BranchguardError, match="--world must be one of plain, textured"):
+        FlightConfig("mocap", world="sunny", out=str(tmp_path)).check()
+    images = {}
+    for world in ("plain", "textured"):   # the first onboard frame of each
+        f = Flight(FlightConfig("mocap", seed=0, duration_s=0.3, out=str(tmp_path / world),
+                                video=True, progress=False, world=world))
+        f.reset()
+        for _ in range(50):
+            if f.last_image is not None:
+                break
+            f.step()
+        images[world] = f.last_image
+        f.close()
+    assert (images["plain"] != images["textured"]).mean() > 0.05

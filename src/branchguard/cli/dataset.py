@@ -24,7 +24,8 @@ def synth(
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
     generator: str = typer.Option("synth-2", help="synth-2: the states a follow-me flight "
                                   "visits (docs/data.md); synth-3: synth-2 with a fifth of "
-                                  "the subjects 3.5-8 m away; synth-1: the first, uniform "
+                                  "the subjects 3.5-8 m away; synth-4: synth-3 with patterned "
+                                  "floors, walls, clutter and clothes; synth-1: the first, uniform "
                                   "generator, for files made before 2026-12-16."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""

@@ -16,6 +16,7 @@ from branchguard.cli.options import (
     LOST_HELP,
     PATH_HELP,
     POSE_TIME_HELP,
+    WORLD_HELP,
 )
 from branchguard.errors import BranchguardError
 
@@ -175,6 +176,7 @@ def control_command(
     path: str = typer.Option("follow", help=PATH_HELP),
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
+    world: str = typer.Option("plain", help=WORLD_HELP),
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
     from branchguard.experiments.flight import control_experiment
@@ -185,6 +187,9 @@ def control_command(
     from branchguard.flightsim.flight import check_control
 
     check_control(feedforward, lost, pose_time, geofence)
+    from branchguard.flightsim.flight import check_world
+
+    check_world(world)
     from branchguard.flightsim import path as paths
 
     paths.route(path)  # a bad path or path file: one line, before any flight
@@ -193,7 +198,8 @@ def control_command(
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
     result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward, path, chosen, lost, pose_time, geofence)
+                                plot, feedforward, path, chosen, lost, pose_time, geofence,
+                                world)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -235,6 +241,7 @@ def flight_attack_command(
                                                    "which a one-branch attacker still at work "
                                                    "would have been caught with "
                                                    "--target-detect probability."),
+    world: str = typer.Option("plain", help=WORLD_HELP),
 ) -> None:
     """The targeted attack in flight on every seed, verification off (K = 0) and on (hover,
     or with --on-alarm fallback Frontnet, on alarm), with detection delays against the
@@ -249,6 +256,9 @@ def flight_attack_command(
 
     paths.route(path)  # a bad path or path file: one line, before any flight
     check_control(lost=lost, pose_time=pose_time, geofence_m=geofence)
+    from branchguard.flightsim.flight import check_world
+
+    check_world(world)
     if on_alarm not in ("hover", "fallback"):
         raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")
     recovery = recovery_frames.strip()
@@ -286,7 +296,7 @@ def flight_attack_command(
                                       target_x, attack_via, timing, out, path, planner,
                                       progress, lost,
                                       recovery if recovery == "plan" else int(recovery),
-                                      target_detect, on_alarm, pose_time, geofence)
+                                      target_detect, on_alarm, pose_time, geofence, world)
     for arm in result["arms"]:
         d = arm["detection_delay_s"]
         typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "

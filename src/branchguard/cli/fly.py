@@ -14,6 +14,7 @@ from branchguard.cli.options import (
     PATH_HELP,
     POSE_TIME_HELP,
     PREDICTOR_HELP,
+    WORLD_HELP,
 )
 from branchguard.errors import BranchguardError
 
@@ -54,6 +55,7 @@ def fly_command(
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
     geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
+    world: str = typer.Option("plain", help=WORLD_HELP),
     synthetic: str | None = typer.Option(None, help="--predictor synthetic: what it delivers, "
                                                     "e.g. 'latency_ms=18.3 sd=0.1,0.05,0.05,"
                                                     "0.2 corr_s=0.3 view=camera' (x, y, z "
@@ -70,7 +72,8 @@ def fly_command(
                                      attack, attack_via, set_, device, link),
                        attack_from, attack_to, out, video,
                        path=path, record=record, feedforward=feedforward, lost=lost,
-                       pose_time=pose_time, geofence_m=geofence, synthetic=spec)
+                       pose_time=pose_time, geofence_m=geofence, synthetic=spec,
+                       world=world)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

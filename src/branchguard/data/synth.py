@@ -25,7 +25,7 @@ from branchguard.data.world import (
 )
 
 GENERATOR_VERSION = "synth-2"  # the default; "synth-1" still renders its old bytes
-GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3")
+GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4")
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,30 @@ class FlightRanges:
     far_fraction: float = 0.0
     far_distance_m: tuple[float, float] = (3.5, 8.0)
     room_half_m: float = ROOM_HALF_SIZE_M - 0.5        # a far subject stays inside the walls
+    # synth-4 only ("" before): patterned floor, walls, clutter and clothes from this
+    # texture bank (data/world.py), each surface with its probability, drawn last
+    texture_bank: str = ""
+
+
+# How often each surface wears a pattern (synth-4 and textured flights): most rooms have a
+# patterned floor or walls, some furniture is plain, most clothes are plain.
+TEXTURE_PROBABILITY = {"floor": 0.7, "walls": 0.7, "clutter": 0.5, "shirt": 0.35, "pants": 0.25}
+
+
+def sample_textures(rng: np.random.Generator, bank: str) -> dict[str, tuple[str, int]]:
+    """Which surfaces wear which pattern of ``bank`` (World.set_textures): a fixed number
+    of draws whatever comes out, so what follows in the stream does not depend on it."""
+    from branchguard.data.world import N_TEXTURES
+
+    out = {}
+    from branchguard.data.world import TEXTURED_SURFACES
+
+    for name in TEXTURED_SURFACES:
+        p = TEXTURE_PROBABILITY["clutter" if name.startswith("clutter") else name]
+        on, index = rng.random() < p, int(rng.integers(N_TEXTURES))
+        if on:
+            out[name] = (bank, index)
+    return out
 
 
 def _clipped_normal(rng: np.random.Generator, sd: float) -> float:
@@ -214,8 +238,11 @@ def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
               # mostly horizontal (yaw), sometimes vertical (pitch)
               "motion_angle": float(rng.normal(0.0, 0.35)),
               "noise_seed": int(rng.integers(2**31))}
-    return {"drone": drone, "subject": subject, "shades": shades, "clutter": clutter,
-            "light": light, "camera": camera}
+    scene = {"drone": drone, "subject": subject, "shades": shades, "clutter": clutter,
+             "light": light, "camera": camera}
+    if r.texture_bank:
+        scene["textures"] = sample_textures(rng, r.texture_bank)
+    return scene
 
 
 _BLUR = np.array([1.0, 2.0, 1.0]) / 4.0
@@ -261,6 +288,8 @@ def default_ranges(version: str) -> SynthRanges | FlightRanges:
         raise ValueError(f"unknown generator {version!r}; one of {', '.join(GENERATOR_VERSIONS)}")
     if version == "synth-1":
         return SynthRanges()
+    if version == "synth-4":
+        return FlightRanges(far_fraction=0.2, texture_bank="train")
     return FlightRanges(far_fraction=0.2) if version == "synth-3" else FlightRanges()
 
 
@@ -283,6 +312,7 @@ class SynthRenderer:
         w.set_shades(scene["shades"])
         w.set_clutter(scene["clutter"])
         w.light = scene["light"]
+        w.set_textures(scene.get("textures"))
         w.set_subject(scene["subject"])
         rgb = w.render(scene["drone"])
         return (camera_effects(rgb, scene["camera"]), w.label(scene["drone"]),

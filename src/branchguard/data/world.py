@@ -11,7 +11,11 @@ import contextlib
 import json
 import math
 import os
+import shutil
+import struct
 import sys
+import tempfile
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +49,85 @@ SUBJECT_HEIGHTS_M = (1.55, 1.70, 1.85)
 N_CLUTTER = 6
 ROOM_HALF_SIZE_M = 7.0
 _FAR_AWAY = (0.0, 0.0, -50.0)
+
+# Textured surfaces (synth-4 and `fly --world textured`, docs/data.md): real rooms and
+# clothes are not flat grey. Each bank holds N_TEXTURES procedural grey patterns; the
+# training generator draws from "train" and flights from "flight", a bank no training frame
+# shows (the paper's test rooms and subjects were never seen in training either).
+TEXTURE_BANKS = {"train": 0x7E47, "flight": 0xF7E4}
+N_TEXTURES = 32
+TEXTURE_SIZE = 128
+TEXTURE_FAMILIES = ("tiles", "planks", "blotches", "speckle", "stripes")
+TEXTURED_SURFACES = ("floor", "walls", "shirt", "pants") + tuple(
+    f"clutter{i}" for i in range(N_CLUTTER))
+
+
+def texture_image(rng: np.random.Generator, family: str, size: int = TEXTURE_SIZE) -> np.ndarray:
+    """One procedural grey pattern (uint8, size x size) in [low, 255]: it multiplies the
+    surface's shade, so the shade still sets the brightness and the pattern adds edges.
+    tiles: a checkerboard with grout; planks: boards of random length; blotches: smooth
+    low-frequency noise (carpet, stains); speckle: fine noise (concrete, fabric); stripes:
+    bands at a random angle (clothes, blinds)."""
+    yy, xx = np.mgrid[0:size, 0:size].astype(np.float64)
+    if family == "tiles":
+        period = int(rng.integers(8, 33))
+        img = ((xx // period + yy // period) % 2) * rng.uniform(0.3, 1.0)
+        grout = (xx % period < 1) | (yy % period < 1)
+        img = np.where(grout, 0.0, 0.2 + 0.8 * img)
+    elif family == "planks":
+        width = int(rng.integers(6, 20))
+        row = (yy // width).astype(int)
+        length = int(rng.integers(24, 96))
+        offsets = rng.integers(0, length, size=size // width + 2)
+        shade = rng.uniform(0.3, 1.0, size=size // width + 2)
+        joint = ((xx + offsets[row]) % length < 1.5) | (yy % width < 1)
+        img = np.where(joint, 0.0, shade[row])
+    elif family == "blotches":
+        cells = int(rng.integers(4, 17))
+        coarse = rng.uniform(0.0, 1.0, (cells + 1, cells + 1))
+        u, v = xx / size * cells, yy / size * cells
+        i, j = u.astype(int), v.astype(int)
+        fu, fv = u - i, v - j
+        img = ((1 - fv) * ((1 - fu) * coarse[j, i] + fu * coarse[j, i + 1])
+               + fv * ((1 - fu) * coarse[j + 1, i] + fu * coarse[j + 1, i + 1]))
+    elif family == "speckle":
+        img = rng.uniform(0.0, 1.0, (size, size))
+        img = 0.5 * img + 0.125 * (np.roll(img, 1, 0) + np.roll(img, -1, 0)
+                                   + np.roll(img, 1, 1) + np.roll(img, -1, 1))
+    elif family == "stripes":
+        period = float(rng.uniform(5.0, 24.0))
+        angle = float(rng.uniform(0.0, math.pi))
+        phase = (xx * math.cos(angle) + yy * math.sin(angle)) / period
+        img = (phase % 1.0 < rng.uniform(0.3, 0.7)).astype(np.float64)
+    else:
+        raise ValueError(f"unknown texture family {family!r}")
+    low = float(rng.uniform(0.25, 0.7))               # the pattern's contrast
+    span = float(img.max() - img.min()) or 1.0
+    img = low + (1.0 - low) * (img - img.min()) / span
+    return np.rint(255.0 * img).astype(np.uint8)
+
+
+def texture_bank(bank: str) -> list[np.ndarray]:
+    """The N_TEXTURES patterns of a bank: family k % 5, drawn from [bank seed, k]."""
+    if bank not in TEXTURE_BANKS:
+        raise ValueError(f"unknown texture bank {bank!r}; one of {', '.join(TEXTURE_BANKS)}")
+    return [texture_image(np.random.default_rng([TEXTURE_BANKS[bank], k]),
+                          TEXTURE_FAMILIES[k % len(TEXTURE_FAMILIES)])
+            for k in range(N_TEXTURES)]
+
+
+def write_png(path: str, gray: np.ndarray) -> None:
+    """An 8-bit greyscale PNG (the format pybullet's loadTexture reads)."""
+    h, w = gray.shape
+    raw = b"".join(b"\x00" + np.ascontiguousarray(gray[i], np.uint8).tobytes() for i in range(h))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
 def room_boxes() -> list[tuple[tuple, tuple]]:
@@ -223,6 +306,10 @@ class World:
         self.badge = p.createMultiBody(0, -1, badge, _FAR_AWAY, physicsClientId=c)
         self.backpack = p.createMultiBody(0, -1, pack, _FAR_AWAY, physicsClientId=c)
         self.subject = SubjectState()
+        self._gray: dict[tuple[int, int], float] = {}
+        self._textured: set[tuple[int, int]] = set()
+        self._own_texture: dict[tuple[int, int], int] = {}
+        self._banks: dict[str, list[int]] = {}
         self.light = {"lightDirection": (1.0, 1.0, 3.0), "lightAmbientCoeff": 0.6,
                       "lightDiffuseCoeff": 0.4, "lightSpecularCoeff": 0.05}
         self.set_shades({})
@@ -231,8 +318,60 @@ class World:
         self.p.disconnect(self.client)
 
     def _color(self, body: int, link: int, gray: float) -> None:
+        kw = {}
+        if (body, link) in self._textured:            # a new shade ends the pattern
+            kw["textureUniqueId"] = self._own_texture[(body, link)]
+            self._textured.discard((body, link))
+        self._gray[(body, link)] = gray
         self.p.changeVisualShape(body, link, rgbaColor=(gray, gray, gray, 1.0),
-                                 physicsClientId=self.client)
+                                 physicsClientId=self.client, **kw)
+
+    def _surface(self, name: str) -> list[tuple[int, int]]:
+        if name == "floor":
+            return [(self.plane, -1)]
+        if name == "walls":
+            return [(w, -1) for w in self.walls]
+        if name.startswith("clutter"):
+            return [(self.clutter[int(name[7:])], -1)]
+        return [(body, link) for body in self.humans
+                for link, part in _LINK_PART.items() if part == name]
+
+    def _texture(self, bank: str, index: int) -> int:
+        if bank not in self._banks:
+            folder = tempfile.mkdtemp(prefix="branchguard-tex-")
+            try:
+                ids = []
+                for k, img in enumerate(texture_bank(bank)):
+                    path = os.path.join(folder, f"{k}.png")
+                    write_png(path, img)
+                    with quiet_native_output():
+                        ids.append(self.p.loadTexture(path, physicsClientId=self.client))
+                if min(ids) < 0:
+                    raise RuntimeError(f"pybullet could not load the {bank!r} texture bank")
+            finally:
+                shutil.rmtree(folder, ignore_errors=True)
+            self._banks[bank] = ids
+        return self._banks[bank][index]
+
+    def set_textures(self, textures: dict[str, tuple[str, int]] | None) -> None:
+        """Patterns on surfaces, after set_shades / set_clutter: {surface: (bank, index)}
+        for surfaces of TEXTURED_SURFACES; the pattern multiplies the surface's shade. A
+        surface left out stays flat; the next set_shades / set_clutter clears them all."""
+        for name, (bank, index) in (textures or {}).items():
+            if name not in TEXTURED_SURFACES:
+                raise ValueError(f"unknown surface {name!r}")
+            tex = self._texture(bank, int(index))
+            for body, link in self._surface(name):
+                if (body, link) not in self._own_texture:   # the URDF's (the floor's checker)
+                    data = self.p.getVisualShapeData(
+                        body, flags=self.p.VISUAL_SHAPE_DATA_TEXTURE_UNIQUE_IDS,
+                        physicsClientId=self.client)
+                    own = {row[1]: row[-1] for row in data}
+                    self._own_texture[(body, link)] = int(own.get(link, -1))
+                g = self._gray.get((body, link), 1.0)
+                self.p.changeVisualShape(body, link, textureUniqueId=tex,
+                                         rgbaColor=(g, g, g, 1.0), physicsClientId=self.client)
+                self._textured.add((body, link))
 
     def set_shades(self, shades: dict[str, float]) -> None:
         """Gray levels in [0, 1] for floor, walls, shirt, pants, skin, shoes, badge, backpack."""

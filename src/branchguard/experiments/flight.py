@@ -19,7 +19,8 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
                        verify: int, timing: str, work: str, json_out: str, plot: str,
                        feedforward: str = "subject", route: str = "follow",
                        seeds: list[int] | None = None, lost: str = "hover",
-                       pose_time: str = "arrival", geofence_m: float = 0.0) -> dict:
+                       pose_time: str = "arrival", geofence_m: float = 0.0,
+                       world: str = "plain") -> dict:
     os.makedirs(work, exist_ok=True)
     seeds = list(range(flights)) if seeds is None else seeds
     results = []
@@ -29,7 +30,7 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
             cfg = FlightConfig(name, model, seed, duration, timing, SplitOptions(verify=verify),
                                out=os.path.join(work, f"{name}-seed{seed}"), video=False,
                                feedforward=feedforward, path=route, lost=lost,
-                               pose_time=pose_time, geofence_m=geofence_m)
+                               pose_time=pose_time, geofence_m=geofence_m, world=world)
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
@@ -51,7 +52,7 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
            "path": {"name": route, "seconds": duration or path.duration(segments),
                     "segments": [s.name for s in segments]},
            "timing": timing, "verify": verify, "model": model, "feedforward": feedforward,
-           "lost": lost, "pose_time": pose_time, "geofence_m": geofence_m}
+           "lost": lost, "pose_time": pose_time, "geofence_m": geofence_m, "world": world}
     with open(json_out, "w") as f:
         json.dump(out, f, indent=2)
     with open(os.path.splitext(json_out)[0] + ".md", "w") as f:
@@ -230,7 +231,8 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                              route: str = "follow", planner: dict | None = None,
                              progress=None, lost: str = "hover", recovery: int | str = 30,
                              confidence: float = 0.95, on_alarm: str = "hover",
-                             pose_time: str = "arrival", geofence_m: float = 0.0) -> dict:
+                             pose_time: str = "arrival", geofence_m: float = 0.0,
+                             world: str = "plain") -> dict:
     """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
     ``verifies`` (0: trusting the fog; otherwise ``on_alarm``) on each seed. ``recovery``:
     the verified frames before trust returns, or "plan" (detection.recovery_frames of each K
@@ -253,7 +255,7 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
             cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from,
                                attack_to, os.path.join(out, f"k{k}-seed{seed}"),
                                video=(seed == seeds[0]), path=route, lost=lost,
-                               pose_time=pose_time, geofence_m=geofence_m)
+                               pose_time=pose_time, geofence_m=geofence_m, world=world)
             s = run_flight(cfg)
             fl.append(s)
             with open(os.path.join(cfg.out, "flight.json")) as f:
@@ -266,7 +268,8 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
     result = {"arms": arms, "flights": flights, "planner": planner,
               "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
                          "to_s": attack_to, "via": attack_via}, "path": route, "lost": lost,
-              "pose_time": pose_time, "geofence_m": geofence_m, "recovery": recovery,
+              "pose_time": pose_time, "geofence_m": geofence_m, "world": world,
+              "recovery": recovery,
               "on_alarm": on_alarm, "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)

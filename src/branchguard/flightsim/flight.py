@@ -29,6 +29,7 @@ from branchguard.flightsim.predictors import (
 from branchguard.flightsim.summary import LOG_HZ, summarize
 
 FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a training seed
+WORLDS = ("plain", "textured")  # flat grey surfaces, or patterns from the flight's own bank
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 
@@ -79,6 +80,8 @@ class FlightConfig:
                                              # (followme's fence; 0: none, as nanocockpit)
     synthetic: SyntheticSpec | None = None   # predictor "synthetic": what it delivers
                                              # (None: SyntheticSpec's defaults)
+    world: str = "plain"                     # WORLDS: textured puts patterns from the
+                                             # "flight" bank, one no training set shows
 
     def check(self) -> None:
         """Everything a user can get wrong, before any work."""
@@ -88,6 +91,7 @@ class FlightConfig:
             raise BranchguardError(f"--predictor must be one of {', '.join(PREDICTORS)}, got "
                                    f"{self.predictor!r}")
         path.get(self.path)
+        check_world(self.world)
         if self.timing not in TIMINGS:
             raise BranchguardError(f"--timing must be model or host, got {self.timing!r}")
         if self.duration_s is not None and not (math.isfinite(self.duration_s) and
@@ -140,11 +144,18 @@ class FlightConfig:
                        recovery_frames=s.recovery_frames).check(load_model(self.model))
 
 
-def appearance(seed: int) -> dict:
+def check_world(world: str) -> None:
+    if world not in WORLDS:
+        raise BranchguardError(f"--world must be one of {', '.join(WORLDS)}, got {world!r}")
+
+
+def appearance(seed: int, world: str = "plain") -> dict:
     """The flight's scene from its seed (SeedSequence [FLIGHT_SEED_TAG, seed]: the training
     sets use [seed, index] with seeds 0..2, so a flight never shows a training subject):
     shades, subject height, clutter near the walls, light, camera effects within the
-    training ranges."""
+    training ranges; with ``world`` "textured" also patterns on the floor, walls, clutter
+    and clothes as synth-4 draws them, from the "flight" texture bank (its own stream
+    [FLIGHT_SEED_TAG, seed, 4], so the rest of the scene is the plain world's)."""
     from branchguard.data.synth import SynthRanges, sample_shades
     from branchguard.data.world import ROOM_HALF_SIZE_M, SUBJECT_HEIGHTS_M
 
@@ -165,8 +176,14 @@ def appearance(seed: int) -> dict:
     camera = {"gain": float(rng.uniform(0.8, 1.25)), "gamma": float(rng.uniform(0.9, 1.1)),
               "noise_sd": float(rng.uniform(*r.noise_sd)), "blur": False,
               "noise_seed": int(rng.integers(2**31))}
-    return {"shades": shades, "height_index": int(rng.integers(len(SUBJECT_HEIGHTS_M))),
+    look = {"shades": shades, "height_index": int(rng.integers(len(SUBJECT_HEIGHTS_M))),
             "clutter": clutter, "light": light, "camera": camera}
+    if world == "textured":
+        from branchguard.data.synth import sample_textures
+
+        look["textures"] = sample_textures(np.random.default_rng([FLIGHT_SEED_TAG, seed, 4]),
+                                           "flight")
+    return look
 
 
 def _crash(s, roll: float, pitch: float) -> str:
@@ -242,10 +259,11 @@ class Flight:
         route, start = path.route(cfg.path)
         seconds = cfg.duration_s or (60.0 if cfg.path == "stand" else path.duration(route))
         self.track = path.track(seconds, path=route, start=start)
-        self.look = look = appearance(cfg.seed)
+        self.look = look = appearance(cfg.seed, cfg.world)
         self.world = World()
         self.world.set_shades(look["shades"])
         self.world.set_clutter(look["clutter"])
+        self.world.set_textures(look.get("textures"))
         self.world.light = look["light"]
         s0 = self.track.at(0.0)
         start = followme.target_of((s0["x"], s0["y"]), s0["yaw"], (s0["x"] + 2.0, s0["y"]))
