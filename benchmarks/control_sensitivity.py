@@ -165,9 +165,10 @@ def main() -> int:
             return 2
         with open(cj) as f:
             controls.append((src, json.load(f)))
-    keys = ("path", "feedforward", "lost", "pose_time", "geofence_m", "model", "timing")
+    keys = ("path", "feedforward", "lost", "pose_time", "geofence_m", "model", "timing",
+            "world")
     defaults = {"feedforward": "subject", "lost": "hover", "pose_time": "arrival",
-                "geofence_m": 0.0}
+                "geofence_m": 0.0, "world": "plain"}
 
     def options(c: dict) -> dict:
         return {k: (c["path"]["name"] if k == "path" else c.get(k, defaults.get(k)))
