@@ -1,22 +1,18 @@
 """benchmarks/textures.py: the same scenes in the three sets, the scores on them, and its
 one-line errors."""
 
-import importlib.util
-import os
 import subprocess
 import sys
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOL = os.path.join(ROOT, "benchmarks", "textures.py")
+from tests.benchmark_tools import ROOT, load_tool, tool_path
+
+TOOL = tool_path("textures")
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("textures_benchmark", TOOL)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_tool("textures")
 
 
 def test_the_three_sets_are_the_same_scenes_with_different_surfaces():

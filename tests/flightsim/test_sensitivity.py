@@ -2,23 +2,19 @@
 and its one-line errors (its flights are the synthetic predictor's, tested in
 test_flight.py)."""
 
-import importlib.util
 import json
-import os
 import subprocess
 import sys
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOL = os.path.join(ROOT, "benchmarks", "control_sensitivity.py")
+from tests.benchmark_tools import load_tool, tool_path
+
+TOOL = tool_path("control_sensitivity")
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("control_sensitivity", TOOL)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_tool("control_sensitivity")
 
 
 def _grid(f, m):
