@@ -184,11 +184,9 @@ def control_command(
     names = _predictors(predictors)
     if flights < 1:
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
-    from branchguard.flightsim.flight import check_control
+    from branchguard.flightsim.flight import check_control, check_world
 
     check_control(feedforward, lost, pose_time, geofence)
-    from branchguard.flightsim.flight import check_world
-
     check_world(world)
     from branchguard.flightsim import path as paths
 
@@ -252,12 +250,10 @@ def flight_attack_command(
     if not 0 <= attack_from < attack_to <= duration:
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
     chosen = parse_seeds(seeds, allow_low=True)
-    from branchguard.flightsim.flight import check_control
+    from branchguard.flightsim.flight import check_control, check_world
 
     paths.route(path)  # a bad path or path file: one line, before any flight
     check_control(lost=lost, pose_time=pose_time, geofence_m=geofence)
-    from branchguard.flightsim.flight import check_world
-
     check_world(world)
     if on_alarm not in ("hover", "fallback"):
         raise BranchguardError(f"--on-alarm must be hover or fallback, got {on_alarm!r}")

@@ -16,8 +16,10 @@ import numpy as np
 from branchguard.data.world import (
     INTRINSICS,
     N_CLUTTER,
+    N_TEXTURES,
     ROOM_HALF_SIZE_M,
     SUBJECT_HEIGHTS_M,
+    TEXTURED_SURFACES,
     DroneState,
     SubjectState,
     World,
@@ -91,11 +93,7 @@ TEXTURE_PROBABILITY = {"floor": 0.7, "walls": 0.7, "clutter": 0.5, "shirt": 0.35
 def sample_textures(rng: np.random.Generator, bank: str) -> dict[str, tuple[str, int]]:
     """Which surfaces wear which pattern of ``bank`` (World.set_textures): a fixed number
     of draws whatever comes out, so what follows in the stream does not depend on it."""
-    from branchguard.data.world import N_TEXTURES
-
     out = {}
-    from branchguard.data.world import TEXTURED_SURFACES
-
     for name in TEXTURED_SURFACES:
         p = TEXTURE_PROBABILITY["clutter" if name.startswith("clutter") else name]
         on, index = rng.random() < p, int(rng.integers(N_TEXTURES))
