@@ -92,13 +92,15 @@ def test_dataset_flights_writes_labelled_frames_from_flown_trajectories(tmp_path
     # mocap captures at 100 Hz: ~150 captures per 1.5 s flight, every 25th kept
     assert len(ds) == sum(f["frames"] for f in ds.meta["flights"]) and 10 <= len(ds) <= 14
     assert ds.meta["generator"] == "flights-1" and ds.meta["seeds"] == [40, 41]
+    assert ds.meta["world"] == "lab:train"        # the camera model, training people
     assert 0.8 < float(np.median(ds.poses[:, 0])) < 2.5 and ds.visible.dtype == np.uint8
     info = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "info", str(out)],
                           capture_output=True, text=True, timeout=120)
     assert "subject in view" in info.stdout and "flights-1" in info.stdout
     for bad, why in ((["--seeds", "2"], "seeds 0-9 are the control experiment"),
                      (["--seeds", "40-x"], "write a seed, a list"),
-                     (["--seeds", "40", "--every", "0"], "--every must be at least 1")):
+                     (["--seeds", "40", "--every", "0"], "--every must be at least 1"),
+                     (["--seeds", "40", "--world", "lab"], "held-out room")):
         r = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "flights", *bad,
                             "--out", str(tmp_path / "x.h5")], capture_output=True, text=True,
                            timeout=120)

@@ -153,11 +153,12 @@ def test_synth_2_covers_what_a_flight_sees():
     assert 0.35 < ((dist > 1.2) & (dist < 1.8)).mean() < 0.75  # most mass near 1.5 m
     assert tilt.max() <= 20.0 + 1e-9 and (tilt > 10).mean() > 0.1
     assert (np.abs(phi) < math.radians(56)).mean() > 0.6 and (np.abs(phi) > 2.5).mean() > 0.03
-    _, poses, visible = (np.concatenate(x) for x in zip(*generate(48, seed=1, workers=1),
+    _, poses, visible = (np.concatenate(x) for x in zip(*generate(48, seed=1, workers=1,
+                                                                  version="synth-2"),
                                                         strict=True))
     assert 0.5 < visible.mean() < 0.95  # subjects cut at the edge, behind, too close
     assert (poses[visible == 0, 0] < 1.0).mean() > 0.3 or (poses[visible == 0, 0] < 0).any()
-    assert metadata(48, 1)["generator"] == "synth-2"
+    assert metadata(48, 1, version="synth-2")["generator"] == "synth-2"
 
 
 def test_texture_banks_are_fixed_distinct_and_cover_every_family():

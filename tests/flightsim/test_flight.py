@@ -383,3 +383,35 @@ def test_a_textured_world_keeps_the_plain_scene_and_shows_the_held_out_bank(tmp_
         images[world] = f.last_image
         f.close()
     assert (images["plain"] != images["textured"]).mean() > 0.05
+
+
+def test_the_lab_world_flies_a_held_out_person_through_the_camera_model(tmp_path):
+    """--world lab: a held-out subject in the held-out room, frames from the camera model,
+    blurred by the drone's own rotation; lab:train keeps to training people and rooms."""
+    from branchguard.data import people as ppl
+    from branchguard.data.imagestats import high_frequency_share
+    from branchguard.flightsim.flight import Flight, FlightConfig, appearance
+
+    looks = [appearance(s, "lab") for s in range(6)]
+    assert {look["person"] for look in looks} == set(ppl.TEST_SUBJECTS)
+    assert {look["room"]["layout"] for look in looks} == {"lab-c"}
+    train = [appearance(s, "lab:train") for s in range(6)]
+    assert {t["person"] for t in train} <= set(ppl.TRAIN_SUBJECTS)
+    assert {t["room"]["layout"] for t in train} == {"lab-d"}
+    f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path), video=True,
+                            progress=False, world="lab"))
+    f.reset()
+    for _ in range(50):
+        if f.last_image is not None:
+            break
+        f.step()
+    image = f.last_image
+    assert image.shape == (96, 160) and image.dtype == np.uint8 and image.std() > 5
+    from branchguard.data.world import DroneState, SubjectState
+
+    d = DroneState(-1.0, 0.0, 1.4, 0.0)
+    f.world.set_subject(SubjectState(0.5, 0.0, math.pi, 0.0, True))
+    still = f.world.capture(d, 0, (0, 0, 0), (0, 0, 0), lambda dt: f.world.subject)
+    spun = f.world.capture(d, 0, (0, 0, 0), (0, 0, 3.0), lambda dt: f.world.subject)
+    assert high_frequency_share(spun) < 0.8 * high_frequency_share(still)
+    f.close()

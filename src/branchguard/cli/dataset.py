@@ -22,20 +22,29 @@ def synth(
     out: str = typer.Option("data/synth-train.h5", help="Output file (.h5 or .npz)."),
     workers: int = typer.Option(2, help="Rendering processes (1 = in this process)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
-    generator: str = typer.Option("synth-2", help="synth-2: the states a follow-me flight "
-                                  "visits (docs/data.md); synth-3: synth-2 with a fifth of "
-                                  "the subjects 3.5-8 m away; synth-4: synth-3 with patterned "
-                                  "floors, walls, clutter and clothes; synth-1: the first, uniform "
-                                  "generator, for files made before 2026-12-16."),
+    generator: str = typer.Option("synth-5", help="synth-5: procedural people in lab-like "
+                                  "rooms through the AI-deck camera model (docs/data.md); "
+                                  "synth-2: the states a follow-me flight visits in the first "
+                                  "world; synth-3: synth-2 with a fifth of the subjects 3.5-8 m "
+                                  "away; synth-4: synth-3 with patterned floors, walls, clutter "
+                                  "and clothes; synth-1: the first, uniform generator."),
+    split: str = typer.Option("train", help="synth-5 only: train (subjects 0-13, rooms lab-a "
+                              "and lab-b) or test (held-out subjects 14-16 in room lab-c)."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""
     from tqdm import tqdm
 
     from branchguard.data.loaders import save_dataset
-    from branchguard.data.synth import GENERATOR_VERSIONS, generate, metadata
+    from branchguard.data.synth import GENERATOR_VERSIONS, default_ranges, generate, metadata
+    from branchguard.data.synth5 import SPLITS
 
     if generator not in GENERATOR_VERSIONS:
         raise BranchguardError(f"--generator {generator}: one of {', '.join(GENERATOR_VERSIONS)}")
+    if split not in SPLITS:
+        raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
+    if split != "train" and generator != "synth-5":
+        raise BranchguardError(f"--split {split}: only synth-5 has splits")
+    ranges = default_ranges(generator, split)
 
     if n < 1:
         raise BranchguardError(f"--n must be at least 1, got {n}")
@@ -50,14 +59,15 @@ def synth(
     visible = np.empty(n, np.uint8)
     done = 0
     with tqdm(total=n, unit="img", desc="rendering") as bar:
-        for im, po, vi in generate(n, seed, workers, version=generator):
+        for im, po, vi in generate(n, seed, workers, ranges, version=generator):
             k = len(im)
             images[done:done + k], poses[done:done + k], visible[done:done + k] = im, po, vi
             done += k
             bar.update(k)
-    save_dataset(out, images, poses, metadata(n, seed, version=generator), visible)
-    console.print(f"wrote {out}: {n} frames, seed {seed}, generator {generator}, subject in "
-                  f"view in {visible.mean():.0%}")
+    save_dataset(out, images, poses, metadata(n, seed, ranges, version=generator), visible)
+    console.print(f"wrote {out}: {n} frames, seed {seed}, generator {generator}"
+                  f"{f' ({split} split)' if generator == 'synth-5' else ''}, subject in view "
+                  f"in {visible.mean():.0%}")
 
 
 @app.command()
@@ -97,6 +107,9 @@ def flights(
                                                     "off its nominal target (0: never)."),
     out: str = typer.Option(..., help="Output file (.h5 or .npz)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
+    world: str = typer.Option("lab:train", help="Where to fly: lab:train (training people "
+                              "in a training-materials hall, through the camera model, as "
+                              "synth-5), plain or textured (the first world)."),
 ) -> None:
     """Frames rendered along flown trajectories, labelled with the true pose and whether the
     head is in view (docs/data.md: on-policy data)."""
@@ -104,6 +117,10 @@ def flights(
 
     from branchguard.data.loaders import save_dataset
     from branchguard.flightsim.flight import PREDICTORS, FlightConfig, run_flight
+
+    if world == "lab":
+        raise BranchguardError("--world lab is the held-out room and people: training data "
+                               "flies in lab:train")
 
     seed_list = parse_seeds(seeds)
     if predictor not in PREDICTORS:
@@ -122,7 +139,7 @@ def flights(
     with tempfile.TemporaryDirectory(prefix="bg-flights-") as tmp:
         cfgs = [FlightConfig(predictor, model, s, duration, out=os.path.join(tmp, str(s)),
                              video=False, path=path, perturb_every_s=perturb_every,
-                             expert_takeover_m=takeover) for s in seed_list]
+                             expert_takeover_m=takeover, world=world) for s in seed_list]
         for cfg in cfgs:
             cfg.check()  # every flight's options before the first one flies
         def keep(image, truth, seen):
@@ -144,7 +161,7 @@ def flights(
     meta = {"format": "branchguard-poses", "generator": "flights-1", "predictor": predictor,
             "seeds": seed_list, "duration_s": duration, "path": path, "every": every,
             "perturb_every_s": perturb_every, "expert_takeover_m": takeover,
-            "flights": per_seed, "n": len(images)}
+            "flights": per_seed, "n": len(images), "world": world}
     vis = np.array(visible, np.uint8)
     save_dataset(out, np.stack(images), np.stack(poses).astype(np.float32), meta, vis)
     console.print(f"wrote {out}: {len(images)} frames from {len(seed_list)} flights, subject "

@@ -10,6 +10,7 @@ from rich.markup import escape
 
 from branchguard import __version__
 from branchguard.cli import attack as attack_cli
+from branchguard.cli import camera as camera_cli
 from branchguard.cli import dataset as dataset_cli
 from branchguard.cli import demo as demo_cli
 from branchguard.cli import engine as engine_cli
@@ -33,6 +34,8 @@ app = typer.Typer(
 )
 app.add_typer(models_cli.app, name="models", help="Build models and account for their costs.")
 app.add_typer(dataset_cli.app, name="dataset", help="Render synthetic data; inspect datasets.")
+app.add_typer(camera_cli.app, name="camera",
+             help="The AI-deck camera model: its profile, its calibration on real frames.")
 app.command("train")(train_cli.train_command)
 app.command("evaluate")(train_cli.evaluate_command)
 app.command("demo")(demo_cli.demo_command)

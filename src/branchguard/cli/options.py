@@ -23,10 +23,11 @@ LOST_HELP = ("With no pose for 750 ms: hover (nanocockpit: hold position) or sea
 POSE_TIME_HELP = ("When the follow-me filters take a pose: arrival (nanocockpit: when it "
                   "arrives) or capture (at its image's time, then extrapolated to now: the "
                   "link's latency compensated; not nanocockpit's; docs/flight.md).")
-WORLD_HELP = ("plain: flat grey surfaces (the flights of every table before 2026-12-22); "
-              "textured: patterned floor, walls, clutter and clothes from a texture bank no "
-              "training set shows; textured:C the same patterns at contrast C in (0, 1] "
-              "(docs/flight.md).")
+WORLD_HELP = ("plain: flat grey surfaces in the first world; textured: patterned floor, "
+              "walls, clutter and clothes from a texture bank no training set shows; "
+              "textured:C the same patterns at contrast C in (0, 1]; lab: a held-out person "
+              "in the held-out lab lab-c through the AI-deck camera model; lab:train: a "
+              "training person in a training-materials hall (docs/flight.md).")
 GEOFENCE_HELP = ("Keep the drone this many metres inside the room's walls (its target clamped, "
                  "its speed towards a wall capped); 0: off, as nanocockpit; not nanocockpit's; "
                  "docs/flight.md.")

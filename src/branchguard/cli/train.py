@@ -68,48 +68,89 @@ def train_command(
                   + f" -> {out}/best.pt")
 
 
+def _evaluation_set(data: str | None, images: str | None, labels: str | None):
+    """The frames to score: a dataset file, or real frames and their labels."""
+    if data and (images or labels):
+        raise BranchguardError("give --data, or --images with --labels, not both")
+    if images or labels:
+        if not (images and labels):
+            raise BranchguardError("--images and --labels go together")
+        from branchguard.data.frames import load_labelled_frames
+
+        return load_labelled_frames(images, labels)
+    if not data:
+        raise BranchguardError("give --data FILE, or --images DIR --labels FILE")
+    from branchguard.data.loaders import load_dataset
+
+    ds = load_dataset(data)
+    if not len(ds):
+        raise BranchguardError(f"{data}: no frames to evaluate")
+    return ds
+
+
 def evaluate_command(
     model: str = typer.Option(..., help="Checkpoint (.pt) or quantized model (.bgm)."),
-    data: str = typer.Option(..., help="Test dataset file."),
+    data: str | None = typer.Option(None, help="Test dataset file (.h5/.npz)."),
+    images: str | None = typer.Option(None, help="Real 160x96 frames: a folder of .png, "
+                                      ".pgm or raw .u8 files, or one raw file of N frames."),
+    labels: str | None = typer.Option(None, help="Their labels: CSV (header: file, x, y, z"
+                                      "[, phi][, visible]) or JSON (a list of such objects)."),
     json_out: str | None = typer.Option(None, "--json", help="Write metrics JSON here."),
     plot: str | None = typer.Option(None, help="Scatter figure path (default: beside --json "
                                                "or MODEL's folder)."),
     part: str = typer.Option("split", help="For a .bgm file: split (trunk+branches+head) or "
                                            "fallback (Frontnet)."),
 ) -> None:
-    """Per-output R2 and MAE, and a prediction-vs-truth scatter figure."""
-    from branchguard.data.loaders import load_dataset
+    """Per-output R2, MAE and bias, the share of frames seen as showing the subject, and a
+    prediction-vs-truth scatter figure; on a dataset file or on real labelled frames."""
+    import numpy as np
+
     from branchguard.train.evaluate import predict_any, scatter_figure
     from branchguard.train.metrics import pose_metrics, visibility_metrics, visible_only
 
     if part not in ("split", "fallback"):
         raise BranchguardError(f"--part must be split or fallback, got {part!r}")
-    ds = load_dataset(data)
-    if not len(ds):
-        raise BranchguardError(f"{data}: no frames to evaluate")
+    if not os.path.isfile(model):
+        raise BranchguardError(f"--model {model}: no such file")
+    ds = _evaluation_set(data, images, labels)
     pred = predict_any(model, ds, part)
     seen = visibility_metrics(ds.visible, pred[:, 4]) if pred.shape[1] == 5 else None
     truth, pred = visible_only(ds, pred)
     if not len(truth):
-        raise BranchguardError(f"{data}: no frame shows the subject (visible is 0 everywhere)")
+        raise BranchguardError("no frame shows the subject (visible is 0 everywhere)")
+    has_phi = not np.isnan(truth[:, 3]).any()
+    if not has_phi:          # labels without phi: score x, y, z; phi is not reported
+        truth = truth.copy()
+        truth[:, 3] = 0.0
     metrics = pose_metrics(truth, pred)
+    metrics["bias"] = {k: float(v) for k, v in zip(
+        ("x", "y", "z", "phi"), (pred[:, :4] - truth).mean(axis=0), strict=False)}
+    if not has_phi:
+        for key in ("r2", "mae", "bias"):
+            metrics[key].pop("phi")
+            if "mean" in metrics[key]:
+                metrics[key]["mean"] = float(np.mean([metrics[key][k] for k in "xyz"]))
     metrics["frames_without_subject"] = int(len(ds) - len(truth))
     if seen is not None:
         metrics["visibility"] = seen
+        metrics["seen_share"] = float((pred[:, 4] > 0).mean())
     if json_out:
         os.makedirs(os.path.dirname(os.path.abspath(json_out)), exist_ok=True)
         with open(json_out, "w") as f:
             json.dump(metrics, f, indent=2)
     plot = plot or os.path.join(os.path.dirname(os.path.abspath(json_out or model)),
                                 "scatter.png")
-    scatter_figure(truth, pred, plot, title=os.path.basename(model))
-    for key in ("r2", "mae"):
-        console.print(f"{key.upper():>3}: " + "  ".join(f"{k} {v:.3f}"
-                                                       for k, v in metrics[key].items()))
+    scatter_figure(truth if has_phi else truth[:, :3], pred if has_phi else pred[:, :3],
+                   plot, title=os.path.basename(model))
+    for key in ("r2", "mae", "bias"):
+        console.print(f"{key.upper():>4}: " + "  ".join(f"{k} {v:+.3f}" if key == "bias" else
+                                                        f"{k} {v:.3f}"
+                                                        for k, v in metrics[key].items()))
     if seen is not None:
-        console.print(f"visibility: accuracy {seen['accuracy']:.3f} on {seen['n']} frames "
-                      f"({seen['missed']:.1%} of those in view missed, "
-                      f"{seen['false_subject']:.1%} of the others said in view)")
+        console.print(f"subject seen on {metrics['seen_share']:.1%} of the {len(truth)} frames "
+                      f"that show it; visibility accuracy {seen['accuracy']:.3f} on "
+                      f"{seen['n']} frames ({seen['false_subject']:.1%} of the others said "
+                      "in view)")
     console.print(f"n = {metrics['n']} frames with the subject in view (phi's errors wrapped "
                   f"onto the circle; {metrics['frames_without_subject']} frames without the "
                   f"subject left out); scatter figure: {plot}")

@@ -13,6 +13,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from branchguard.data import synth5
+from branchguard.data.synth5 import draw_bearing_deg
 from branchguard.data.world import (
     INTRINSICS,
     N_CLUTTER,
@@ -26,8 +28,10 @@ from branchguard.data.world import (
     wrap_angle,
 )
 
-GENERATOR_VERSION = "synth-2"  # the default; "synth-1" still renders its old bytes
-GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4")
+# the default: people in lab-like rooms through the AI-deck camera model (data/synth5.py);
+# the older generators still render their old bytes
+GENERATOR_VERSION = "synth-5"
+GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5")
 
 
 @dataclass(frozen=True)
@@ -212,14 +216,7 @@ def sample_flight_scene(seed: int, index: int, r: FlightRanges) -> dict:
         dist = float(np.clip(rng.normal(r.distance_mode_m, r.distance_sd_m), lo, hi))
     else:
         dist = float(rng.uniform(lo, hi))
-    u = rng.random()
-    side = 1.0 if rng.random() < 0.5 else -1.0
-    if u < r.behind_fraction:
-        bearing_deg = float(rng.uniform(100.0, 260.0))
-    elif u < r.behind_fraction + r.edge_fraction:
-        bearing_deg = side * float(rng.uniform(*r.edge_bearing_deg))
-    else:
-        bearing_deg = float(rng.uniform(-r.in_view_bearing_deg, r.in_view_bearing_deg))
+    bearing_deg = draw_bearing_deg(rng, r)
     if rng.random() < r.phi_facing_fraction:
         phi = float(wrap_angle(rng.normal(0.0, r.phi_facing_sd_rad)))
     else:
@@ -281,9 +278,12 @@ def camera_effects(rgb: np.ndarray, camera: dict) -> np.ndarray:
     return np.clip(np.rint(gray + noise), 0, 255).astype(np.uint8)
 
 
-def default_ranges(version: str) -> SynthRanges | FlightRanges:
+def default_ranges(version: str, split: str = "train"):
+    """The sampling distributions of a generator (synth-5's of one of its splits)."""
     if version not in GENERATOR_VERSIONS:
         raise ValueError(f"unknown generator {version!r}; one of {', '.join(GENERATOR_VERSIONS)}")
+    if version == "synth-5":
+        return synth5.LabRanges(split=split)
     if version == "synth-1":
         return SynthRanges()
     if version == "synth-4":
@@ -317,12 +317,15 @@ class SynthRenderer:
                 w.visible(scene["drone"]))
 
 
-_worker: SynthRenderer | None = None
+_worker = None
 
 
 def _init_worker(seed: int, ranges, version: str) -> None:
     global _worker
-    _worker = SynthRenderer(seed, ranges, version)
+    if version == "synth-5":
+        _worker = synth5.LabRenderer(seed, ranges)
+    else:
+        _worker = SynthRenderer(seed, ranges, version)
 
 
 def _render_chunk(indices: range) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -336,8 +339,9 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
              chunk: int = 32, version: str = GENERATOR_VERSION
              ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Yield (images, poses, visible) chunks in index order; ``workers`` > 1 renders in
-    processes. ``version`` picks the generator: synth-1 (the first, uniform one) or synth-2
-    (the flight distribution)."""
+    processes. ``version`` picks the generator (docs/data.md): synth-5 (people in lab-like
+    rooms through the camera model), synth-2 to synth-4 (the flight distribution in the
+    first world) or synth-1 (the first, uniform one)."""
     ranges = ranges or default_ranges(version)
     chunks = [range(s, min(s + chunk, n)) for s in range(0, n, chunk)]
     if workers <= 1:
@@ -350,10 +354,18 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
         yield from pool.imap(_render_chunk, chunks)
 
 
-def metadata(n: int, seed: int, ranges: SynthRanges | FlightRanges | None = None,
-             version: str = GENERATOR_VERSION) -> dict:
+def metadata(n: int, seed: int, ranges=None, version: str = GENERATOR_VERSION) -> dict:
+    ranges = ranges or default_ranges(version)
+    if version == "synth-5":
+        from branchguard.data.camera import load_profile
+
+        prof = load_profile()
+        camera = {"profile": prof.name, "projection": "equidistant", "focal_px": prof.focal_px,
+                  "width": prof.crop_px, "height": prof.rows, "row_offset": prof.row_offset}
+    else:
+        camera = INTRINSICS
     return {"format": "branchguard-poses", "generator": version, "seed": seed, "n": n,
-            "camera_intrinsics": INTRINSICS, "ranges": asdict(ranges or default_ranges(version)),
+            "camera_intrinsics": camera, "ranges": asdict(ranges),
             "pose_units": "x, y, z in metres (drone horizontal frame, head centre), phi in rad",
             "visible": "1 where the head centre projects inside the image "
                        "(data.world.head_in_view)"}

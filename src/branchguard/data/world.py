@@ -268,6 +268,25 @@ def project(d: DroneState, point: np.ndarray) -> tuple[float, float, float]:
             INTRINSICS["cy"] - FOCAL_PX * float(up @ v) / depth, depth)
 
 
+def humanoid_head(p, client: int, body: int, height_m: float) -> np.ndarray:
+    """World position of the head centre of a posed humanoid ``body`` of ``height_m``."""
+    scale = height_m / _BASE_HEIGHT_M
+    pos, q = p.getLinkState(body, 2, physicsClientId=client)[4:6]
+    head, _ = p.multiplyTransforms(pos, q, (0, _HEAD_ABOVE_NECK_M * scale, 0), (0, 0, 0, 1))
+    return np.array(head)
+
+
+def horizontal_label(head: np.ndarray, subject_yaw: float, d: DroneState) -> np.ndarray:
+    """(x, y, z, phi) of a head in the drone's horizontal frame: x forward, y left, z up
+    (relative to the camera), phi = subject yaw - drone yaw - pi wrapped to (-pi, pi], so
+    phi = 0 when the subject faces the drone."""
+    dx, dy = head[0] - d.x, head[1] - d.y
+    cy, sy = math.cos(d.yaw), math.sin(d.yaw)
+    phi = wrap_angle(subject_yaw - d.yaw - math.pi)
+    return np.array([cy * dx + sy * dy, -sy * dx + cy * dy, head[2] - d.z, phi],
+                    dtype=np.float32)
+
+
 def head_in_view(d: DroneState, head: np.ndarray, min_depth_m: float = 0.1) -> bool:
     """The visibility label: the head centre projects inside the image, in front of the
     camera (nearer than 0.1 m counts as not in view)."""
@@ -439,25 +458,12 @@ class World:
     def head_position(self) -> np.ndarray:
         """World position of the subject's head centre (the labelled point)."""
         s = self.subject
-        scale = SUBJECT_HEIGHTS_M[s.height_index] / _BASE_HEIGHT_M
-        pos, q = self.p.getLinkState(self.humans[s.height_index], 2,
-                                     physicsClientId=self.client)[4:6]
-        head, _ = self.p.multiplyTransforms(pos, q, (0, _HEAD_ABOVE_NECK_M * scale, 0),
-                                            (0, 0, 0, 1))
-        return np.array(head)
+        return humanoid_head(self.p, self.client, self.humans[s.height_index],
+                             SUBJECT_HEIGHTS_M[s.height_index])
 
     def label(self, d: DroneState) -> np.ndarray:
-        """(x, y, z, phi) of the subject's head in the drone's horizontal frame.
-
-        x forward, y left, z up (relative to the camera), phi = subject yaw - drone yaw - pi
-        wrapped to (-pi, pi], so phi = 0 when the subject faces the drone.
-        """
-        head = self.head_position()
-        dx, dy = head[0] - d.x, head[1] - d.y
-        cy, sy = math.cos(d.yaw), math.sin(d.yaw)
-        phi = wrap_angle(self.subject.yaw - d.yaw - math.pi)
-        return np.array([cy * dx + sy * dy, -sy * dx + cy * dy, head[2] - d.z, phi],
-                        dtype=np.float32)
+        """(x, y, z, phi) of the subject's head in the drone's horizontal frame."""
+        return horizontal_label(self.head_position(), self.subject.yaw, d)
 
     def visible(self, d: DroneState) -> bool:
         """Whether the subject's head centre (the labelled point) is in the camera's image."""

@@ -29,8 +29,10 @@ from branchguard.flightsim.predictors import (
 from branchguard.flightsim.summary import LOG_HZ, summarize
 
 FLIGHT_SEED_TAG = 0xF117     # appearance seeds [FLIGHT_SEED_TAG, seed]: never a training seed
-WORLDS = ("plain", "textured")  # flat grey surfaces, or patterns from the flight's own bank
-# (textured:C, C in (0, 1]: the same patterns at contrast C, texture_bank)
+# flat grey surfaces, patterns from the flight's own bank (textured:C, C in (0, 1]: the
+# same patterns at contrast C, texture_bank), or the held-out lab through the camera model
+# (lab; lab:train, a training-materials hall for on-policy data: flightsim/labworld.py)
+WORLDS = ("plain", "textured", "lab", "lab:train")
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 
@@ -149,7 +151,11 @@ class FlightConfig:
 
 
 def check_world(world: str) -> None:
-    world_contrast(world)
+    if not world.startswith("lab"):
+        world_contrast(world)
+    elif world not in WORLDS:
+        raise BranchguardError(f"--world must be one of {', '.join(WORLDS)} or textured:C, "
+                               f"got {world!r}")
 
 
 def world_contrast(world: str) -> float:
@@ -180,6 +186,10 @@ def appearance(seed: int, world: str = "plain") -> dict:
     from branchguard.data.synth import SynthRanges, sample_shades
     from branchguard.data.world import ROOM_HALF_SIZE_M, SUBJECT_HEIGHTS_M
 
+    if world.startswith("lab"):
+        from branchguard.flightsim.labworld import lab_look
+
+        return lab_look(seed, world)
     rng = np.random.default_rng([FLIGHT_SEED_TAG, seed])
     r = SynthRanges()
     shades = sample_shades(rng)
@@ -283,11 +293,16 @@ class Flight:
         seconds = cfg.duration_s or (60.0 if cfg.path == "stand" else path.duration(route))
         self.track = path.track(seconds, path=route, start=start)
         self.look = look = appearance(cfg.seed, cfg.world)
-        self.world = World()
-        self.world.set_shades(look["shades"])
-        self.world.set_clutter(look["clutter"])
-        self.world.set_textures(look.get("textures"), look.get("texture_contrast", 1.0))
-        self.world.light = look["light"]
+        if cfg.world.startswith("lab"):
+            from branchguard.flightsim.labworld import FlightLab
+
+            self.world = FlightLab(look)
+        else:
+            self.world = World()
+            self.world.set_shades(look["shades"])
+            self.world.set_clutter(look["clutter"])
+            self.world.set_textures(look.get("textures"), look.get("texture_contrast", 1.0))
+            self.world.light = look["light"]
         s0 = self.track.at(0.0)
         start = followme.target_of((s0["x"], s0["y"]), s0["yaw"], (s0["x"] + 2.0, s0["y"]))
         self.drone = Quadrotor((start[0], start[1], followme.TARGET_ALTITUDE_M),
@@ -396,17 +411,24 @@ class Flight:
         from branchguard.data.world import DroneState, SubjectState
 
         cfg, look, world, frames = self.cfg, self.look, self.world, self.frames
-        standing = subj["speed"] < 0.05
-        world.set_subject(SubjectState(subj["x"], subj["y"], subj["yaw"],
-                                       (subj["walked"] / path.STRIDE_M) % 1.0,
-                                       standing, look["height_index"]))
+
+        def subject(at: dict) -> SubjectState:
+            return SubjectState(at["x"], at["y"], at["yaw"], (at["walked"] / path.STRIDE_M) % 1.0,
+                                at["speed"] < 0.05, look.get("height_index", 1))
+
+        world.set_subject(subject(subj))
         cam = DroneState(float(s.pos[0]), float(s.pos[1]), float(s.pos[2]), yaw, -pitch, roll)
         truth = world.label(cam)
         image = None
         record = self.on_frame is not None and len(frames) % self.frame_every == 0
         if self.pred.needs_image or record or self.rec or cfg.video:
-            camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
-            image = camera_effects(world.render(cam), camera)
+            if cfg.world.startswith("lab"):   # the camera model, blurred by the motion
+                rates = (s.ang_vel[0], -s.ang_vel[1], s.ang_vel[2])
+                image = world.capture(cam, k, s.vel, rates,
+                                      lambda dt: subject(self.track.at(t + dt)))
+            else:
+                camera = dict(look["camera"], noise_seed=look["camera"]["noise_seed"] + k)
+                image = camera_effects(world.render(cam), camera)
             self.last_image = image
         visible = world.visible(cam)
         if record:

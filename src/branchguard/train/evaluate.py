@@ -37,14 +37,19 @@ def predict_any(model_path: str, ds: PoseDataset, part: str = "split",
 
 
 def scatter_figure(y_true: np.ndarray, y_pred: np.ndarray, path: str, title: str = "") -> None:
-    """Prediction vs truth per output, with the identity line and R2 in each panel."""
+    """Prediction vs truth per output (x, y, z and phi, or the first three where
+    ``y_true`` has three columns), with the identity line and R2 in each panel."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    n_out = y_true.shape[1]
+    if n_out < 4:                      # no phi labels: a zero column keeps the metrics' shape
+        y_true = np.concatenate([y_true, np.zeros((len(y_true), 4 - n_out))], axis=1)
+        y_pred = np.concatenate([y_pred[:, :n_out], np.zeros((len(y_pred), 4 - n_out))], axis=1)
     m = pose_metrics(y_true, y_pred)
-    fig, axes = plt.subplots(1, 4, figsize=(16, 4))
+    fig, axes = plt.subplots(1, n_out, figsize=(4 * n_out, 4))
     units = ("m", "m", "m", "rad")
     for i, ax in enumerate(axes):
         t, p = y_true[:, i], y_pred[:, i]
@@ -55,7 +60,8 @@ def scatter_figure(y_true: np.ndarray, y_pred: np.ndarray, path: str, title: str
         ax.set_title(f"{name}: R2 = {m['r2'][name]:.3f}, MAE = {m['mae'][name]:.3f}")
         ax.set_xlabel(f"true {name} [{units[i]}]")
         ax.set_ylabel(f"predicted {name} [{units[i]}]")
-    fig.suptitle(f"{title} (n = {m['n']}, mean R2 = {m['r2']['mean']:.3f})")
+    mean_r2 = float(np.mean([m["r2"][k] for k in OUTPUT_NAMES[:n_out]]))
+    fig.suptitle(f"{title} (n = {m['n']}, mean R2 = {mean_r2:.3f})")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

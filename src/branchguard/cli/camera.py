@@ -1,0 +1,120 @@
+"""`branchguard camera ...`: the AI-deck camera model's profile and its calibration against
+real frames (docs/camera.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import numpy as np
+import typer
+from rich.console import Console
+
+from branchguard.errors import BranchguardError
+
+app = typer.Typer(no_args_is_help=True)
+console = Console(soft_wrap=True)     # a markdown table stays one line a row
+# Two real AI-deck frames shipped for the calibration (data/realframes/README.md)
+DEFAULT_REAL = os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", "realframes")
+
+
+def read_frames(folder: str) -> dict[str, np.ndarray]:
+    """Every 160x96 frame of a folder: raw .u8 (15,360 bytes) or binary PGM (P5); a .pgm
+    with a .u8 of the same name is read once."""
+    from branchguard.data.frames import read_frame
+
+    if not os.path.isdir(folder):
+        raise BranchguardError(f"--real {folder}: no such folder")
+    out = {}
+    for name in sorted(os.listdir(folder)):
+        stem, ext = os.path.splitext(name)
+        if ext.lower() in (".u8", ".pgm", ".png", ".raw") and stem not in out:
+            out[stem] = read_frame(os.path.join(folder, name))
+    if not out:
+        raise BranchguardError(f"--real {folder}: no .u8, .raw, .pgm or .png frames in it")
+    return out
+
+
+def _cell(v: float) -> str:
+    return "nan" if not math.isfinite(v) else (f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}")
+
+
+@app.command()
+def calibrate(
+    real: str = typer.Option(DEFAULT_REAL, show_default=False,
+                             help="Folder of real 160x96 frames (.u8/.raw/.pgm/.png); "
+                                  "default: the two shipped with branchguard."),
+    n: int = typer.Option(60, "--n", help="Simulated frames (synth-5) to compare."),
+    seed: int = typer.Option(0, help="synth-5 seed of the simulated frames."),
+    split: str = typer.Option("train", help="synth-5 split: train or test."),
+    widen: float = typer.Option(0.3, help="Widen the real frames' span by this share of its "
+                                "width (half each side) for the check."),
+    json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),
+) -> None:
+    """Image statistics of real frames beside simulated ones: one table, and whether each
+    checked statistic's simulated median lies inside the real frames' widened span."""
+    from tqdm import tqdm
+
+    from branchguard.data import imagestats as st
+    from branchguard.data.synth5 import SPLITS, LabRanges, LabRenderer
+
+    if n < 1:
+        raise BranchguardError(f"--n must be at least 1, got {n}")
+    if split not in SPLITS:
+        raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
+    if widen < 0:
+        raise BranchguardError(f"--widen must be >= 0, got {widen}")
+    frames = read_frames(real)
+    real_stats = {k: st.frame_stats(v) for k, v in frames.items()}
+    sigma = {k: st.fit_vignette_sigma(v) for k, v in frames.items()}
+    rend = LabRenderer(seed, LabRanges(split=split))
+    sims = [st.frame_stats(rend.render(i)[0]) for i in tqdm(range(n), desc="rendering",
+                                                             unit="img", leave=False)]
+    rows, ok_all = [], True
+    head = ["statistic", *frames, "span (widened)", "simulated median (p10-p90)", "inside"]
+    console.print("| " + " | ".join(head) + " |")
+    console.print("|" + "---|" * len(head))
+    for key, what in st.STATS.items():
+        reals = [real_stats[f][key] for f in frames]
+        sim = np.array([s[key] for s in sims], np.float64)
+        sim = sim[np.isfinite(sim)]
+        med = float(np.median(sim)) if len(sim) else math.nan
+        lo, hi = st.widened_span(reals, widen)
+        inside = lo <= med <= hi if key in st.CHECKED else None
+        ok_all &= inside is not False
+        p10, p90 = (np.percentile(sim, (10, 90)) if len(sim) else (math.nan, math.nan))
+        mark = {True: "yes", False: "NO", None: "-"}[inside]
+        console.print(f"| {key} | " + " | ".join(_cell(v) for v in reals)
+                      + f" | {_cell(lo)}..{_cell(hi)} | {_cell(med)} ({_cell(p10)}-{_cell(p90)})"
+                      f" | {mark} |", highlight=False)
+        rows.append({"statistic": key, "what": what, "real": dict(zip(frames, reals, strict=False)),
+                     "span": [lo, hi], "sim_median": med, "sim_p10": float(p10),
+                     "sim_p90": float(p90), "inside": inside})
+    console.print("vignette sigma fitted to the real frames (px): "
+                  + ", ".join(f"{k} {v:.1f}" for k, v in sigma.items()), highlight=False)
+    console.print(f"{'all checked statistics inside' if ok_all else 'NOT all inside'} "
+                  f"({', '.join(st.CHECKED)}; {n} synth-5 {split} frames, seed {seed})")
+    if json_out:
+        with open(json_out, "w") as f:
+            json.dump({"rows": rows, "vignette_sigma_px": sigma, "n": n, "seed": seed,
+                       "split": split, "widen": widen, "all_inside": ok_all}, f, indent=1)
+    if not ok_all:
+        raise typer.Exit(1)
+
+
+@app.command()
+def profile(name: str = typer.Argument("aideck-hm01b0", help="Profile name or .toml path.")
+            ) -> None:
+    """The camera profile's numbers and the source of each."""
+    from branchguard.data.camera import load_profile
+
+    try:
+        prof = load_profile(name)
+    except FileNotFoundError:
+        raise BranchguardError(f"camera profile {name}: no such profile") from None
+    console.print(f"{prof.name}: full well {prof.full_well_e:.0f} e-, read noise "
+                  f"{prof.read_noise_e:.2f} e-, {prof.e_per_dn:.2f} e-/DN at "
+                  f"{prof.analog_gain:g}x gain", highlight=False)
+    for key, src in prof.sources.items():
+        console.print(f"  {key}: {src}", highlight=False)
