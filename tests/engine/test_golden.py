@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from branchguard.engine import reference
+from branchguard.engine.backends import stage_runner
 from branchguard.engine.golden import cases, load
-from branchguard.engine.model import stage_runner
 from branchguard.engine.prepare import prepare
 
 GOLDEN = os.path.join(os.path.dirname(__file__), "golden")

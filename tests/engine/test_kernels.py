@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from branchguard.engine import reference
-from branchguard.engine.model import stage_runner
+from branchguard.engine.backends import stage_runner
 from branchguard.engine.ops import (
     Conv,
     Flatten,

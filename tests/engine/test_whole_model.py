@@ -106,14 +106,14 @@ def test_native_two_threads_and_every_path_equal_fast(int_model, batch):
 
 
 def test_native_without_a_compiler_is_a_clear_error(int_model, monkeypatch, tmp_path):
-    from branchguard.engine import model, native
+    from branchguard.engine import fastest_cpu_backend, native
     from branchguard.errors import BranchguardError
 
     monkeypatch.setattr(native, "_LIB", {})
     monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     with pytest.raises(BranchguardError, match="needs a C compiler"):
         Engine(int_model, "native")
-    assert model.fastest_cpu_backend() != "native"  # the default falls back
+    assert fastest_cpu_backend() != "native"  # the default falls back
 
 
 def test_branches_concatenate_in_order(int_model):

@@ -151,7 +151,7 @@ class Targeted:
     def __init__(self, model, target_x: float):
         from branchguard.engine import Engine
 
-        self.engine, self.model, self.target_x = Engine(model, "fast"), model, target_x
+        self.engine, self.model, self.target_x = Engine(model), model, target_x
         head = model.head
         lin = next(op for op in reversed(head.ops) if hasattr(op, "requant") and
                    not op.requant)

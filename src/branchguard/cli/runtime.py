@@ -21,11 +21,10 @@ from branchguard.cli.common import (
     parse_hostport,
     resolve_host,
 )
+from branchguard.engine import backends
 from branchguard.errors import BranchguardError
 
-BACKEND_HELP = ("Engine backend: native (fastest on a CPU; compiled with the system C "
-                "compiler on first use), int8 (needs torch and numba), fast (NumPy), torch "
-                "(CPU or CUDA) or reference.")
+BACKEND_HELP = backends.help_text()
 
 fog_app = typer.Typer(no_args_is_help=True)
 edge_app = typer.Typer(no_args_is_help=True)
@@ -47,9 +46,8 @@ def fog_serve(
     host: str = typer.Option("127.0.0.1", help="Address to listen on."),
     port: int = typer.Option(5005, help="TCP port (0: any free port)."),
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode only."),
-    backend: str | None = typer.Option(None, help=BACKEND_HELP + " Default: the fastest "
-                                                  "installed on the CPU (native, else int8, "
-                                                  "else fast); torch with --device cuda."),
+    backend: str | None = typer.Option(None, help=BACKEND_HELP + " With --device cuda: "
+                                                  "the GPU backend."),
     device: str = typer.Option("cpu", help="cpu, or cuda / cuda:N: the torch backend on a "
                                            "GPU (--pool ray: one GPU per replica)."),
     max_batch: int = typer.Option(16, help="Most trunk tensors computed in one batch."),
@@ -133,8 +131,6 @@ def fog_serve(
 def _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, backend,
                        max_payload, threads, transport, pool, replicas, metrics_port) -> None:
     """`fog serve`'s numbers and choices, each one line naming the option (exit 2)."""
-    from branchguard.engine import BACKENDS
-
     if not 0 <= port < 65536:
         raise BranchguardError(f"--port must be 0..65535, got {port}")
     if max_batch < 1:
@@ -145,9 +141,8 @@ def _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, bac
         raise BranchguardError(f"--budget-ms must be a positive number, got {budget_ms}")
     if not (math.isfinite(cost_scale) and cost_scale > 0):
         raise BranchguardError(f"--cost-scale must be a positive number, got {cost_scale}")
-    if backend is not None and backend not in BACKENDS:
-        raise BranchguardError(f"unknown backend {backend!r}: choose one of "
-                               f"{', '.join(BACKENDS)}")
+    if backend is not None:
+        backends.get(backend)                     # one line naming the choices
     check_payload(max_payload)
     check_threads(threads)
     if transport not in ("tcp", "cpx"):
@@ -165,9 +160,9 @@ def _check_fog_device(device: str, backend: str | None, pool: str) -> None:
 
     check_device_name(device)
     if device != "cpu":
-        if backend not in (None, "torch"):
-            raise BranchguardError(f"--device {device}: only the torch backend runs on a GPU, "
-                                   f"not {backend}")
+        if backend is not None and not backends.runs_on(backend, device):
+            raise BranchguardError(f"--device {device}: only the {backends.gpu_backend()} "
+                                   f"backend runs on a GPU, not {backend}")
         if pool == "local":  # a ray pool's GPUs are on its nodes, checked by RayPool
             check_device(device)
 
@@ -177,9 +172,10 @@ def _fog_backend(qm, backend: str | None, device: str, threads: int) -> str:
     on this model here (engine/choose.py, which says why)."""
     if backend is not None:
         return backend
-    if device != "cpu":
-        return "torch"
     from branchguard.engine import choose
+
+    if device != "cpu":
+        return backends.gpu_backend()
 
     choice = choose.choose(qm, threads)
     logging.getLogger("branchguard.fog").info("%s", choice.why)
@@ -261,8 +257,7 @@ def edge_run(
     json_out: str | None = typer.Option(None, "--json", help="Write every frame record and the "
                                                              "summary here (streamed)."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
-    backend: str | None = typer.Option(None, help=BACKEND_HELP + " Default: the fastest "
-                                                                  "installed."),
+    backend: str | None = typer.Option(None, help=BACKEND_HELP),
     threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
     max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
     transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
@@ -275,7 +270,7 @@ def edge_run(
     Exit status: 0 when the fog answered at least one frame in time; 3 when every frame ran
     but the fog never did (no fog, wrong key, overloaded); 2 for bad input or a refusal
     before the first frame."""
-    from branchguard.engine import BACKENDS, load_model
+    from branchguard.engine import load_model
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
     from branchguard.runtime.report import RunReport
@@ -294,9 +289,8 @@ def edge_run(
     dataset = None if source == "synth" else open_dataset(source)
     if loop and dataset is None:
         raise BranchguardError("--loop replays a dataset file; --source synth is endless")
-    if backend is not None and backend not in BACKENDS:
-        raise BranchguardError(f"unknown backend {backend!r}: choose one of "
-                               f"{', '.join(BACKENDS)}")
+    if backend is not None:
+        backends.get(backend)                     # one line naming the choices
     qm = load_model(model)
     if backend is None:
         from branchguard.engine import fastest_cpu_backend

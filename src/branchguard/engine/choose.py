@@ -12,7 +12,6 @@ made (``Choice.why``).
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import json
 import logging
 import os
@@ -23,6 +22,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from branchguard.engine import backends
+from branchguard.engine.model import Engine
 
 log = logging.getLogger("branchguard.engine")
 ENGINE_DIR = Path(__file__).parent
@@ -64,15 +66,17 @@ def cpu_name() -> str:
 def installed() -> list[str]:
     """The exact CPU backends this environment can run, in the order assumed when nothing
     can be measured (no model at hand)."""
-    from branchguard.engine import native
+    return backends.installed()
 
-    out = ["native"] if native.available() else []
-    if importlib.util.find_spec("torch") and importlib.util.find_spec("numba"):
-        out.append("int8")
-    if importlib.util.find_spec("torch"):
-        out.append("torch")
-    out.append("fast")
-    return out
+
+def fastest_cpu_backend(model=None, threads: int = 1) -> str:
+    """The backend every runtime (fog, edge, flight, evaluate) runs when none is named:
+    the exact CPU backend that computes ``model`` fastest here, measured once per CPU,
+    build, thread count and model and then cached; without a model, the first installed
+    of the registry's order. The same bits either way."""
+    if model is None:
+        return installed()[0]
+    return choose(model, threads).backend
 
 
 def _source_hash() -> str:
@@ -129,11 +133,8 @@ def _time(engine, images: np.ndarray, best: float | None) -> float:
 def choose(model, threads: int = 1, candidates: list[str] | None = None,
            use_cache: bool = True) -> Choice:
     """The fastest installed exact CPU backend for ``model`` with ``threads`` threads."""
-    from branchguard.engine import native
-    from branchguard.engine.model import Engine
-
     cands = candidates or installed()
-    isa = native.isa() if "native" in cands else None
+    isa = next((p for p in map(backends.code_path, cands) if p), None)
     cpu = cpu_name()
     key = "|".join([cpu, isa or "-", _source_hash(), f"T{threads}", model.fingerprint[:16],
                     ",".join(cands)])
@@ -154,7 +155,7 @@ def choose(model, threads: int = 1, candidates: list[str] | None = None,
         times[b] = round(1000 * _time(e, images, min(times.values()) / 1000 if times
                                       else None), 3)
     if not times:
-        return Choice("fast", {}, False, key, cpu, isa)
+        return Choice(backends.PORTABLE, {}, False, key, cpu, isa)
     best = min(times, key=times.get)
     choice = Choice(best, times, False, key, cpu, isa)
     if use_cache:

@@ -2,28 +2,14 @@
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from branchguard.engine import reference
+from branchguard.engine import backends, reference
 from branchguard.engine.ops import Stage, merge_branches
 from branchguard.engine.prepare import StagePlan, prepare
 from branchguard.errors import BranchguardError
-
-BACKENDS = ("reference", "fast", "torch", "int8", "native")
-
-
-def fastest_cpu_backend(model: IntegerModel | None = None, threads: int = 1) -> str:
-    """The exact CPU backend that computes ``model`` fastest here, measured once per CPU,
-    build, thread count and model and then cached (engine/choose.py); without a model, the
-    first installed of native, int8, torch, fast. The same bits either way."""
-    from branchguard.engine import choose
-
-    if model is None:
-        return choose.installed()[0]
-    return choose.choose(model, threads).backend
 
 
 @dataclass(eq=False)
@@ -120,39 +106,6 @@ class IntegerModel:
         return values[:4], True
 
 
-def stage_runner(plan: StagePlan, backend: str, device: str = "cpu", threads: int = 1):
-    """A callable computing one prepared stage on ``backend`` (batched NCHW in and out)."""
-    if backend == "reference":
-        return functools.partial(reference.run_stage, plan.stage)
-    if backend == "fast":
-        from branchguard.engine.fast import FastStage
-
-        return FastStage(plan)
-    if backend == "int8":
-        if device != "cpu":
-            raise BranchguardError("the int8 backend runs on the CPU only; use torch for "
-                                   f"device {device!r}")
-        try:
-            from branchguard.engine.int8 import Int8Stage
-        except ImportError as exc:
-            raise BranchguardError(f"the int8 backend needs torch and numba ({exc}); "
-                                   "install them or use the fast backend") from None
-        return Int8Stage(plan, threads)
-    if backend == "torch":
-        from branchguard.engine.torch_backend import TorchStage, check_device
-
-        check_device(device)
-        return TorchStage(plan, device, threads)
-    if backend == "native":
-        if device != "cpu":
-            raise BranchguardError("the native backend runs on the CPU only; use torch for "
-                                   f"device {device!r}")
-        from branchguard.engine.native import NativeStage
-
-        return NativeStage(plan, threads)
-    raise BranchguardError(f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
-
-
 class Engine:
     """Same calls on every backend: trunk, branch i, all branches, head, fallback (batched).
 
@@ -162,11 +115,9 @@ class Engine:
     from spin-waiting threads (measured here to slow GEMMs 100-fold).
     """
 
-    def __init__(self, model: IntegerModel, backend: str = "fast", device: str = "cpu",
-                 threads: int = 1):
-        if backend not in BACKENDS:
-            raise BranchguardError(
-                f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+    def __init__(self, model: IntegerModel, backend: str = backends.PORTABLE,
+                 device: str = "cpu", threads: int = 1):
+        backends.get(backend)
         if threads < 1:
             raise BranchguardError(f"threads must be at least 1, got {threads}")
         from threadpoolctl import threadpool_limits
@@ -175,7 +126,8 @@ class Engine:
         self.model, self.backend, self.threads = model, backend, threads
         plans = dict(model.plans)
         plans["branches"] = prepare(merge_branches(model.branches), "branches")
-        self._run = {k: stage_runner(p, backend, device, threads) for k, p in plans.items()}
+        self._run = {k: backends.stage_runner(p, backend, device, threads)
+                     for k, p in plans.items()}
         self._in = {k: p.in_shape for k, p in plans.items()}
 
     def _call(self, stage: str, x: np.ndarray) -> np.ndarray:

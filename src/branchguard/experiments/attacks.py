@@ -148,7 +148,7 @@ def security_timeline(model_path: str, workdir: str, phases: TimelinePhases,
     from branchguard.sim.sources import synth_sequence
 
     qm = load_model(model_path)
-    oracle = Engine(qm, "fast")
+    oracle = Engine(qm)
     start = phases.normal + 1
     verify_from = start + phases.unverified
     end = verify_from + phases.verified

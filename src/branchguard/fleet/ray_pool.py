@@ -111,7 +111,7 @@ class RayPool:
     model share one deployment, named by its fingerprint."""
 
     def __init__(self, model_path: str, fingerprint: str, replicas: int = 1,
-                 backend: str = "native", threads: int = 1, address: str | None = None,
+                 backend: str | None = None, threads: int = 1, address: str | None = None,
                  timeout_s: float = 2.0, device: str = "cpu"):
         try:
             import ray
@@ -124,8 +124,13 @@ class RayPool:
         if device not in ("cpu", "cuda"):
             raise BranchguardError(f"--pool ray: --device must be cpu or cuda (each replica "
                                    f"uses the GPU Ray gives it), got {device!r}")
-        if device == "cuda" and backend != "torch":
-            raise BranchguardError(f"--device cuda needs the torch backend, not {backend}")
+        from branchguard.engine import backends, fastest_cpu_backend
+
+        backend = backend or (backends.gpu_backend() if device == "cuda"
+                              else fastest_cpu_backend())
+        if not backends.runs_on(backend, device):
+            raise BranchguardError(f"--device {device} needs the {backends.gpu_backend()} "
+                                   f"backend, not {backend}")
         self.fingerprint, self.replicas, self.timeout_s = fingerprint, replicas, timeout_s
         self.concurrency = 2 * replicas  # per replica: one batch computing, one in transit
         self._own_ray = not ray.is_initialized() and address is None

@@ -81,9 +81,9 @@ class EdgeConfig:
     on_alarm: OnAlarm = OnAlarm.FALLBACK
     recovery_frames: int = 30       # verified frames since the last alarm before trust returns
     key: bytes | None = None        # pre-shared key: authenticated mode
-    backend: str = field(default_factory=fastest_cpu_backend)  # no model: native where it builds:
-                                    # the edge verifies in time on any CPU (the CLI passes
-                                    # the measured choice, engine/choose.py)
+    backend: str | None = None      # None: engine.fastest_cpu_backend() when the runtime
+                                    # starts (the CLI passes the measured choice); building
+                                    # a config does no work
     name: str = "edge"
     backoff_s: tuple[float, float] = (0.1, 2.0)  # reconnect backoff: first, max
     max_payload: int = DEFAULT_MAX_PAYLOAD
@@ -159,7 +159,7 @@ class EdgeRuntime:
         cfg.check(model)
         self._clock = clock or time.perf_counter
         self.model, self.cfg = model, cfg
-        self.engine = Engine(model, cfg.backend, threads=cfg.threads)
+        self.engine = Engine(model, cfg.backend or fastest_cpu_backend(), threads=cfg.threads)
         self.engine.warm_up()
         self.monitor = TrustMonitor(cfg.recovery_frames)
         self.trunk_shape = tuple(model.trunk.out_shape)

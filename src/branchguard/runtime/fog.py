@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from branchguard.engine import Engine, IntegerModel
+from branchguard.engine import Engine, IntegerModel, backends
 from branchguard.protocol import (
     DEFAULT_MAX_PAYLOAD,
     NEED_DATA,
@@ -100,10 +100,7 @@ class FogServer:
             engine.warm_up()
             pool = LocalPool(engine)
         self.pool = pool
-        self.native_isa = None
-        if self.cfg.backend == "native":
-            from branchguard.engine import native
-            self.native_isa = native.isa()
+        self.native_isa = backends.code_path(self.cfg.backend)
         self.backend_label = self.cfg.backend + (f" ({self.native_isa})" if self.native_isa
                                                  else "")
         self.trunk_shape = tuple(model.trunk.out_shape)
@@ -265,7 +262,8 @@ class FogServer:
             return None
         writer.write(conn.send(Accept(self.offer.fingerprint, self.offer.branches,
                                       secrets.token_bytes(16))))
-        session = Session(self, conn, writer, peer, ev.name)
+        session = Session(conn, writer, peer, ev.name, self.model.num_branches,
+                          self.reply_hook)
         session.auth = bool(ev.auth)
         self.sessions.add(session)
         if self.metrics is not None:
