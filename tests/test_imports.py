@@ -97,6 +97,84 @@ def test_imports_point_one_way():
             assert pkg not in reach(pkg, set()), f"{pkg} imports itself through others"
 
 
+def module_graph(root: pathlib.Path) -> dict[str, set[str]]:
+    """Module -> the modules of the same tree it imports, anywhere: at the top, inside
+    functions, under TYPE_CHECKING, as ``import a.b``, ``from a.b import c`` (module c where
+    a/b/c.py exists, else a.b) or a relative import."""
+    def name(p: pathlib.Path) -> str:
+        parts = list(p.relative_to(root.parent).with_suffix("").parts)
+        return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+    mods = {name(p): p for p in root.rglob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for mod, path in mods.items():
+        pkg = mod if path.name == "__init__.py" else mod.rpartition(".")[0]
+        for node in ast.walk(ast.parse(path.read_text())):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = pkg.split(".")[:len(pkg.split(".")) - node.level + 1]
+                    base = ".".join(up + ([base] if base else []))
+                targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in mods else base
+                           for a in node.names]
+            graph.setdefault(mod, set()).update(t for t in targets if t in mods and t != mod)
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The groups of modules that import each other round a loop (Tarjan's SCCs)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                group.append(w)
+                if w == v:
+                    break
+            if len(group) > 1:
+                out.append(sorted(group))
+
+    for v in list(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycle_between_modules():
+    """Not even through a function-local or a type-only import (issue 42)."""
+    assert cycles(module_graph(SRC)) == []
+
+
+def test_the_cycle_check_sees_function_local_and_package_imports(tmp_path):
+    """The old engine choose <-> model pair: each imported the other inside a function,
+    one of them as ``from package import module``."""
+    pkg = tmp_path / "pkg" / "engine"
+    pkg.mkdir(parents=True)
+    (tmp_path / "pkg" / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "choose.py").write_text("def f():\n    from pkg.engine.model import Engine\n")
+    (pkg / "model.py").write_text("def g():\n    from pkg.engine import choose\n")
+    (pkg / "other.py").write_text("from typing import TYPE_CHECKING\n"
+                                  "if TYPE_CHECKING:\n    from . import model\n")
+    assert cycles(module_graph(tmp_path / "pkg")) == [["pkg.engine.choose",
+                                                       "pkg.engine.model"]]
+
+
 def test_no_private_names_across_packages():
     """``from branchguard.X import _name`` only within package X."""
     for path in SRC.rglob("*.py"):

@@ -10,7 +10,7 @@ import numpy as np
 from branchguard.detection import attack_outcome
 
 if TYPE_CHECKING:
-    from branchguard.flightsim.flight import FlightConfig
+    from branchguard.flightsim.config import FlightConfig
 
 LOG_HZ = 20                  # rows of flight.json per simulated second
 

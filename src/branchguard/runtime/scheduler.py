@@ -6,21 +6,28 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from branchguard.protocol import Code, Decline
 from branchguard.runtime.metrics import FogMetrics
 
-if TYPE_CHECKING:
-    from branchguard.runtime.session import Session
-
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
+
+
+class Client(Protocol):
+    """What the scheduler needs of a session (runtime/session.py): whether it has closed,
+    and a slot to fill with a reply or a DECLINE."""
+
+    closed: bool
+
+    def fill(self, slot: list, result) -> None: ...
 
 
 class CostModel:
@@ -65,7 +72,7 @@ class CostModel:
 
 @dataclass(eq=False)
 class Job:
-    session: Session
+    session: Client
     seq: int
     tensor: np.ndarray
     arrival: float                  # monotonic seconds
@@ -86,21 +93,34 @@ class Scheduler:
         self.wake = asyncio.Event()
         self.batches = self.computed = self.served = 0
         self.declined = self.dropped = self.failed = 0
-        self._asking: dict[Session, float] = {}  # session -> when it last sent a frame
+        self._asking: dict[Client, float] = {}  # session -> when it last sent a frame
+        # session -> (frames served recently, exponentially forgotten; when last served)
+        self._credit: dict[Client, tuple[float, float]] = {}
 
     def submit(self, job: Job) -> None:
         now = time.monotonic()
         self._asking[job.session] = now
+        self._credit.setdefault(job.session, (0.0, now))   # "last served": when it came
         self.queue.append(job)
         self._shed(now)
         self.wake.set()
 
-    def forget(self, session: Session) -> None:
+    def forget(self, session: Client) -> None:
         """Drop the queued frames of a session that has closed."""
         before = len(self.queue)
         self.queue = [j for j in self.queue if j.session is not session]
         self._count("dropped", before - len(self.queue))
         self._asking.pop(session, None)
+        self._credit.pop(session, None)
+
+    def credit(self, session: Client, now: float) -> float:
+        """Frames served to ``session`` recently (exponentially forgotten): the fairness
+        measure that picks whom to decline."""
+        credit, t = self._credit.get(session, (0.0, now))
+        return credit * math.exp(-(now - t) / FAIRNESS_WINDOW_S)
+
+    def _served(self, session: Client, now: float) -> None:
+        self._credit[session] = (self.credit(session, now) + 1.0, now)
 
     def _count(self, outcome: str, n: int) -> None:
         setattr(self, outcome, getattr(self, outcome) + n)
@@ -111,14 +131,15 @@ class Scheduler:
         """Frames/s the pool computes with full batches in every slot."""
         return self.pool.concurrency * self.max_batch / self.cost.predict(self.max_batch)
 
-    def retry_after_ms(self, session: Session, now: float) -> int:
+    def retry_after_ms(self, session: Client, now: float) -> int:
         """When a declined session's next frame would be served: sessions that asked in the
         last second share the fog's full-batch rate evenly, so each gets one frame per
         (sessions / rate) seconds, less the time since it was last served (at most 2 s)."""
         for s, t in list(self._asking.items()):
             if now - t > FAIRNESS_WINDOW_S:
                 del self._asking[s]
-        wait = len(self._asking) / self.rate() - (now - session.last_served)
+        last = self._credit.get(session, (0.0, now))[1]
+        wait = len(self._asking) / self.rate() - (now - last)
         return int(1000 * min(max(wait, 0.0), 2.0))
 
     def _fit(self, start: float, i: int) -> int:
@@ -158,7 +179,8 @@ class Scheduler:
         while (late := self._first_late(now)) is not None:
             # of the frames up to the late one, decline the one whose session was served
             # most recently; ties: the newest
-            victim = max(range(late + 1), key=lambda j: (self.queue[j].session.credit(now), j))
+            victim = max(range(late + 1),
+                         key=lambda j: (self.credit(self.queue[j].session, now), j))
             job = self.queue.pop(victim)
             self._count("declined", 1)
             job.session.fill(job.slot, Decline(job.seq, Code.BUSY,
@@ -188,8 +210,11 @@ class Scheduler:
             self.metrics.compute.observe(seconds)
         us = int(1e6 * seconds)
         gone = 0
+        now = time.monotonic()
         for j, o in zip(batch, out, strict=True):
             gone += j.session.closed
+            if not j.session.closed:
+                self._served(j.session, now)
             j.session.fill(j.slot, (o.tobytes(), us))
         self._count("served", len(batch) - gone)
         self._count("dropped", gone)

@@ -6,18 +6,11 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import math
-import time
 from collections import deque
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from branchguard.protocol import Branches, Connection, Decline, LocalProtocolError, State
-from branchguard.runtime.scheduler import FAIRNESS_WINDOW_S
-
-if TYPE_CHECKING:
-    from branchguard.runtime.fog import FogServer
 
 MAX_PENDING = 16          # frames of one edge accepted but not yet written: then stop reading
 
@@ -45,10 +38,10 @@ class Session:
     """One accepted edge: its protocol connection, and its replies written in seq order
     (a frame declined at once waits behind an earlier frame still being computed)."""
 
-    def __init__(self, server: FogServer, conn: Connection, writer: asyncio.StreamWriter,
-                 peer: str, name: str):
-        self.server, self.conn, self.writer, self.peer, self.name = (server, conn, writer,
-                                                                     peer, name)
+    def __init__(self, conn: Connection, writer: asyncio.StreamWriter, peer: str, name: str,
+                 num_branches: int, hook: ReplyHook | None = None):
+        self.conn, self.writer, self.peer, self.name = conn, writer, peer, name
+        self.num_branches, self.hook = num_branches, hook
         self.slots: deque[list] = deque()       # [seq, result or None]
         self.outbox: asyncio.Queue = asyncio.Queue()
         self.room = asyncio.Event()             # set when pending() falls below MAX_PENDING
@@ -57,13 +50,7 @@ class Session:
         self.auth = False                       # set from its HELLO
         self.ended: str | None = None           # how it ended, for the fog's edge book
         self.book: int | None = None            # its key in the metrics' EdgeBook
-        self._credit = 0.0
-        self._credit_t = self.last_served = time.monotonic()
         self.sender = asyncio.create_task(self._send_loop())
-
-    def credit(self, now: float) -> float:
-        """Frames served recently (exponentially forgotten): who has had the most."""
-        return self._credit * math.exp(-(now - self._credit_t) / FAIRNESS_WINDOW_S)
 
     def pending(self) -> int:
         """Frames accepted and not yet handed to the transport."""
@@ -81,9 +68,6 @@ class Session:
         if isinstance(result, Decline):
             self.declined += 1
         else:
-            now = time.monotonic()
-            self._credit, self._credit_t = self.credit(now) + 1.0, now
-            self.last_served = now
             self.served += 1
         while self.slots and self.slots[0][1] is not None:
             self.outbox.put_nowait(self.slots.popleft())
@@ -95,7 +79,7 @@ class Session:
             self.room.set()  # the reader waits for room only while this loop runs
 
     async def _send(self) -> None:
-        hook, n = self.server.reply_hook, self.server.model.num_branches
+        hook, n = self.hook, self.num_branches
         with contextlib.suppress(asyncio.CancelledError, ConnectionError, LocalProtocolError):
             while True:
                 seq, result = await self.outbox.get()
