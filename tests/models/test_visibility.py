@@ -183,4 +183,5 @@ def test_evaluate_reports_visibility_and_wrapped_phi(vis_model, tmp_path):
     m = json.loads((tmp_path / "m.json").read_text())
     assert m["n"] == 4 and m["frames_without_subject"] == 2
     assert m["visibility"]["n"] == 6 and m["visibility"]["in_view"] == 4
-    assert "visibility: accuracy" in r.stdout and "wrapped" in r.stdout
+    assert "visibility accuracy" in r.stdout and "wrapped" in r.stdout
+    assert "subject seen on" in r.stdout and 0.0 <= m["seen_share"] <= 1.0

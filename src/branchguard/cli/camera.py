@@ -36,6 +36,23 @@ def read_frames(folder: str) -> dict[str, np.ndarray]:
     return out
 
 
+def run_meta() -> dict:
+    """Where a measurement was made: the CPU, the commit, the command line."""
+    import subprocess
+    import sys
+
+    from branchguard.engine.choose import cpu_name
+
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, timeout=10, cwd=os.path.dirname(__file__)
+                                ).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        commit = "unknown"
+    return {"machine": f"{cpu_name()}, {os.cpu_count()} cores", "commit": commit,
+            "command": "branchguard " + " ".join(sys.argv[1:])}
+
+
 def _cell(v: float) -> str:
     return "nan" if not math.isfinite(v) else (f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}")
 
@@ -51,6 +68,8 @@ def calibrate(
     widen: float = typer.Option(0.3, help="Widen the real frames' span by this share of its "
                                 "width (half each side) for the check."),
     json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),
+    figure: str = typer.Option("", help="Also draw the real frames, simulated ones and "
+                               "their brightness against the radius (PNG)."),
 ) -> None:
     """Image statistics of real frames beside simulated ones: one table, and whether each
     checked statistic's simulated median lies inside the real frames' widened span."""
@@ -69,8 +88,9 @@ def calibrate(
     real_stats = {k: st.frame_stats(v) for k, v in frames.items()}
     sigma = {k: st.fit_vignette_sigma(v) for k, v in frames.items()}
     rend = LabRenderer(seed, LabRanges(split=split))
-    sims = [st.frame_stats(rend.render(i)[0]) for i in tqdm(range(n), desc="rendering",
-                                                             unit="img", leave=False)]
+    images = [rend.render(i)[0] for i in tqdm(range(n), desc="rendering", unit="img",
+                                              leave=False)]
+    sims = [st.frame_stats(im) for im in images]
     rows, ok_all = [], True
     head = ["statistic", *frames, "span (widened)", "simulated median (p10-p90)", "inside"]
     console.print("| " + " | ".join(head) + " |")
@@ -98,9 +118,49 @@ def calibrate(
     if json_out:
         with open(json_out, "w") as f:
             json.dump({"rows": rows, "vignette_sigma_px": sigma, "n": n, "seed": seed,
-                       "split": split, "widen": widen, "all_inside": ok_all}, f, indent=1)
+                       "split": split, "widen": widen, "all_inside": ok_all,
+                       "meta": run_meta()}, f, indent=1)
+    if figure:
+        calibration_figure(frames, images, figure)
+        console.print(f"figure: {figure}")
     if not ok_all:
         raise typer.Exit(1)
+
+
+def calibration_figure(real: dict[str, np.ndarray], sims: list[np.ndarray], path: str) -> None:
+    """Real frames, the first simulated ones, and the radial 95th-percentile brightness of
+    each real frame beside the simulated frames' median and 10-90 % band."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from branchguard.data.imagestats import radial_envelope
+
+    shown = list(real.items()) + [(f"simulated {i}", im) for i, im in enumerate(sims[:4])]
+    fig = plt.figure(figsize=(13, 6.5))
+    for k, (name, im) in enumerate(shown):
+        ax = fig.add_subplot(3, 3, k + 1)
+        ax.imshow(im, cmap="gray", vmin=0, vmax=255)
+        ax.set_title(name, fontsize=9)
+        ax.axis("off")
+    ax = fig.add_subplot(3, 3, (7, 9))
+    for name, im in real.items():
+        r, v = radial_envelope(im)
+        ax.plot(r, v, lw=2, label=f"real: {name}")
+    curves = [radial_envelope(im) for im in sims]
+    length = min(len(c[0]) for c in curves)
+    stack = np.array([c[1][:length] for c in curves])
+    r = curves[0][0][:length]
+    ax.fill_between(r, *np.percentile(stack, (10, 90), axis=0), alpha=0.3, color="gray",
+                    label="simulated, 10-90 %")
+    ax.plot(r, np.median(stack, axis=0), "k--", label="simulated, median")
+    ax.set_xlabel("radius from the image centre [px]")
+    ax.set_ylabel("95th-percentile brightness")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 @app.command()

@@ -1,0 +1,77 @@
+"""Write docs/results/*.md from the measurements' JSON kept beside them (docs/results/*.json).
+
+    python benchmarks/results.py            # every result page that has its JSON
+
+Each JSON holds what a benchmark or command measured plus ``meta``: the machine, the
+commit and the command that produced it; each page is regenerated, never edited by hand.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+import sys
+
+RESULTS = pathlib.Path(__file__).resolve().parent.parent / "docs" / "results"
+
+
+def _cell(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "nan"
+        return f"{v:.4f}" if abs(v) < 10 else f"{v:.2f}"
+    return str(v)
+
+
+def _meta_lines(meta: dict) -> list[str]:
+    return [f"Machine: {meta['machine']}. Commit: `{meta['commit']}`. Command:", "",
+            f"    {meta['command']}", ""]
+
+
+def camera(doc: dict) -> str:
+    """The calibration table of `branchguard camera calibrate --json`."""
+    frames = list(doc["rows"][0]["real"])
+    out = ["# Camera calibration: simulated frames beside real AI-deck frames", "",
+           *_meta_lines(doc["meta"]),
+           f"{doc['n']} synth-5 {doc['split']} frames (seed {doc['seed']}) against the two "
+           "real frames shipped in src/branchguard/data/realframes; the span is the real "
+           f"frames' widened by {doc['widen']:.0%} of its width (half each side); docs/camera.md "
+           "defines each statistic.", "",
+           "| statistic | " + " | ".join(frames) + " | span (widened) | simulated median "
+           "(p10-p90) | inside |", "|" + "---|" * (len(frames) + 4)]
+    for r in doc["rows"]:
+        inside = {True: "yes", False: "**no**", None: "-"}[r["inside"]]
+        out.append(f"| {r['statistic']} | " + " | ".join(_cell(r["real"][f]) for f in frames)
+                   + f" | {_cell(r['span'][0])}..{_cell(r['span'][1])} | "
+                   f"{_cell(r['sim_median'])} ({_cell(r['sim_p10'])}-{_cell(r['sim_p90'])}) | "
+                   f"{inside} |")
+    sig = ", ".join(f"{k} {v:.1f} px" for k, v in doc["vignette_sigma_px"].items())
+    out += ["", f"Vignette sd fitted to the real frames: {sig}.",
+            "All checked statistics inside." if doc["all_inside"] else
+            "Not all checked statistics are inside.", ""]
+    return "\n".join(out)
+
+
+PAGES = {"camera": camera}
+
+
+def main() -> int:
+    wrote = 0
+    for name, render in PAGES.items():
+        src = RESULTS / f"{name}.json"
+        if not src.exists():
+            continue
+        (RESULTS / f"{name}.md").write_text(render(json.loads(src.read_text())))
+        print(f"wrote {RESULTS / f'{name}.md'}")
+        wrote += 1
+    if not wrote:
+        print(f"no result JSON in {RESULTS}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
