@@ -52,3 +52,17 @@ def test_metrics_count_frames_sessions_refusals_and_batches(tiny_model_file, sta
     assert labels <= {"outcome", "code", "le", "replica"} and all(n.startswith("branchguard_")
                                                                   for n in names)
     assert {v for _, ls in m for label, v in ls if label == "replica"} == {"local"}
+
+
+def test_no_metrics_has_every_series_of_fog_metrics():
+    """A fog without --metrics-port calls the same series on NoMetrics (which keeps
+    nothing), so the runtime needs no `if metrics` of its own."""
+    from branchguard.runtime.metrics import FogMetrics, NoMetrics
+
+    real, null = FogMetrics(), NoMetrics()
+    series = {k for k, v in vars(real).items() if k not in ("registry",)}
+    assert series <= set(vars(null)), series - set(vars(null))
+    null.frames.labels("served").inc(3)
+    null.batch.observe(4)
+    null.sessions.set(2)
+    assert null.edges.opened(object()) is None and not null.enabled and real.enabled

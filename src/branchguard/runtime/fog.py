@@ -50,7 +50,7 @@ from branchguard.protocol import (
     cpx,
     refusal,
 )
-from branchguard.runtime.metrics import FogMetrics
+from branchguard.runtime.metrics import FogMetrics, NoMetrics
 from branchguard.runtime.pool import LocalPool
 from branchguard.runtime.scheduler import CostModel, Job, Scheduler
 from branchguard.runtime.session import MAX_PENDING, ReplyHook, Session
@@ -93,7 +93,7 @@ class FogServer:
         self.model, self.cfg = model, cfg
         self.reply_hook = reply_hook
         self._on_event = on_event
-        self.metrics = metrics
+        self.metrics = metrics = metrics if metrics is not None else NoMetrics()
         self.metrics_port: int | None = None  # set by whoever serves the metrics
         if pool is None:
             engine = Engine(model, self.cfg.backend, self.cfg.device, self.cfg.threads)
@@ -109,8 +109,8 @@ class FogServer:
         if self.cfg.cost_scale != 1.0:  # fault injection: a wrong start-up measurement
             self.cost.a *= self.cfg.cost_scale
             self.cost.c *= self.cfg.cost_scale
-        if metrics is not None:
-            metrics.replicas.set(pool.replicas)
+        metrics.replicas.set(pool.replicas)
+        if metrics.enabled:
             pool.observe = lambda replica, s: metrics.replica_compute.labels(replica).observe(s)
         self.offer = Offer.for_model(model, self.cfg.key is not None, self.cfg.max_payload)
         self.sessions: set[Session] = set()
@@ -130,7 +130,7 @@ class FogServer:
             self.refused_busy += 1
             refuse = Refuse(Code.BUSY, f"server busy: {len(self.sessions)} sessions open, the "
                                        f"most this fog serves (--max-sessions)")
-        if refuse is not None and self.metrics is not None:
+        if refuse is not None:
             self.metrics.refusals.labels(str(int(refuse.code))).inc()
         return refuse
 
@@ -178,8 +178,7 @@ class FogServer:
             reader, writer = CpxStreamReader(reader), CpxStreamWriter(writer)
         conn = Connection(Role.FOG, self.cfg.max_payload, self.cfg.key)
         self.connections += 1
-        if self.metrics is not None:
-            self.metrics.connections.inc()
+        self.metrics.connections.inc()
         session: Session | None = None
         budget = self.cfg.budget_ms / 1000
         high_water = 4 * (conn.max_payload + 64)
@@ -229,8 +228,7 @@ class FogServer:
             log.warning("edge %s CPX error: %s", peer, exc)
             if session is not None:
                 session.ended = f"ERROR {int(Code.MALFORMED)} sent: CPX: {exc}"
-            if self.metrics is not None:
-                self.metrics.errors.labels(str(int(Code.MALFORMED))).inc()
+            self.metrics.errors.labels(str(int(Code.MALFORMED))).inc()
             self.emit("protocol-error", peer=peer, code=int(Code.MALFORMED),
                       reason=f"CPX: {exc}", frames=session.served if session else 0)
         except (ConnectionError, OSError) as exc:
@@ -245,12 +243,11 @@ class FogServer:
                 session.close()
                 self.sessions.discard(session)
                 self.scheduler.forget(session)
-                if self.metrics is not None:
-                    self.metrics.sessions.set(len(self.sessions))
-                    if session.book is not None:
-                        self.metrics.edges.closed(session.book, session.ended or
-                                                  ("fog stopped" if self._stopping else
-                                                   "connection closed"))
+                self.metrics.sessions.set(len(self.sessions))
+                if session.book is not None:
+                    self.metrics.edges.closed(session.book, session.ended or
+                                              ("fog stopped" if self._stopping else
+                                               "connection closed"))
 
     def _greet(self, conn: Connection, writer, peer: str, ev: Hello) -> Session | None:
         """Answer a HELLO: REFUSE (None), or ACCEPT and the new session."""
@@ -266,9 +263,8 @@ class FogServer:
                           self.reply_hook)
         session.auth = bool(ev.auth)
         self.sessions.add(session)
-        if self.metrics is not None:
-            self.metrics.sessions.set(len(self.sessions))
-            session.book = self.metrics.edges.opened(session)
+        self.metrics.sessions.set(len(self.sessions))
+        session.book = self.metrics.edges.opened(session)
         log.info("edge %s (%s) accepted, %s mode", peer, ev.name or "unnamed",
                  "authenticated" if ev.auth else "plain")
         self.emit("accepted", peer=peer, name=ev.name, auth=bool(ev.auth))
@@ -281,10 +277,9 @@ class FogServer:
         log.warning("edge %s protocol error: %s", peer, ev.reason)
         if session is not None:
             session.ended = f"ERROR {int(ev.code)} sent: {ev.reason}"
-        if self.metrics is not None:
-            self.metrics.errors.labels(str(int(ev.code))).inc()
-            if ev.code == Code.AUTH_FAILED:
-                self.metrics.auth_failures.inc()
+        self.metrics.errors.labels(str(int(ev.code))).inc()
+        if ev.code == Code.AUTH_FAILED:
+            self.metrics.auth_failures.inc()
         self.emit("protocol-error", peer=peer, code=int(ev.code), reason=ev.reason,
                   frames=session.served if session else 0)
 

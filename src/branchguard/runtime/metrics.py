@@ -21,8 +21,49 @@ from branchguard.protocol import Code
 OUTCOMES = ("served", "declined", "dropped", "failed")
 
 
+class _NullSeries:
+    """A metric that records nothing (NoMetrics)."""
+
+    def labels(self, *_values) -> _NullSeries:
+        return self
+
+    def inc(self, _amount: float = 1) -> None:
+        pass
+
+    def observe(self, _value: float) -> None:
+        pass
+
+    def set(self, _value: float) -> None:
+        pass
+
+
+class _NullBook:
+    def opened(self, _session) -> None:
+        return None
+
+    def closed(self, _key, _ended: str) -> None:
+        pass
+
+
+class NoMetrics:
+    """FogMetrics's interface recording nothing: a fog without --metrics-port calls the
+    same methods and nothing is kept."""
+
+    enabled = False
+
+    def __init__(self) -> None:
+        series = _NullSeries()
+        for name in ("frames", "batch", "queue_wait", "compute", "replica_compute",
+                     "sessions", "connections", "refusals", "errors", "auth_failures",
+                     "replicas"):
+            setattr(self, name, series)
+        self.edges = _NullBook()
+
+
 class FogMetrics:
     """What a running fog exposes; see docs/fleet.md for each metric."""
+
+    enabled = True
 
     def __init__(self) -> None:
         from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram

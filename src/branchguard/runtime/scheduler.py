@@ -15,7 +15,7 @@ from typing import Protocol
 import numpy as np
 
 from branchguard.protocol import Code, Decline
-from branchguard.runtime.metrics import FogMetrics
+from branchguard.runtime.metrics import FogMetrics, NoMetrics
 
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
@@ -86,8 +86,10 @@ class Scheduler:
     after every change: by the cost model, every queued frame is answered before its
     deadline."""
 
-    def __init__(self, pool, cost: CostModel, max_batch: int, metrics: FogMetrics | None):
-        self.pool, self.cost, self.max_batch, self.metrics = pool, cost, max_batch, metrics
+    def __init__(self, pool, cost: CostModel, max_batch: int,
+                 metrics: FogMetrics | NoMetrics | None = None):
+        self.pool, self.cost, self.max_batch = pool, cost, max_batch
+        self.metrics = metrics if metrics is not None else NoMetrics()
         self.queue: list[Job] = []
         self.running: dict[asyncio.Task, float] = {}  # batch -> predicted end
         self.wake = asyncio.Event()
@@ -124,7 +126,7 @@ class Scheduler:
 
     def _count(self, outcome: str, n: int) -> None:
         setattr(self, outcome, getattr(self, outcome) + n)
-        if self.metrics is not None and n:
+        if n:
             self.metrics.frames.labels(outcome).inc(n)
 
     def rate(self) -> float:
@@ -206,8 +208,7 @@ class Scheduler:
         self.cost.observe(len(batch), seconds)
         self.batches += 1
         self.computed += len(batch)
-        if self.metrics is not None:
-            self.metrics.compute.observe(seconds)
+        self.metrics.compute.observe(seconds)
         us = int(1e6 * seconds)
         gone = 0
         now = time.monotonic()
@@ -230,10 +231,9 @@ class Scheduler:
                 continue
             b = self._fit(now, 0)
             batch, self.queue = self.queue[:b], self.queue[b:]
-            if self.metrics is not None:
-                self.metrics.batch.observe(b)
-                for j in batch:
-                    self.metrics.queue_wait.observe(now - j.arrival)
+            self.metrics.batch.observe(b)
+            for j in batch:
+                self.metrics.queue_wait.observe(now - j.arrival)
             t0 = time.perf_counter()
             task = asyncio.create_task(self._compute(batch, self._start(batch), t0))
             self.running[task] = now + self.cost.predict(b)
