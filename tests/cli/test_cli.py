@@ -161,7 +161,7 @@ def test_experiment_flight_attack_flies_the_planners_k(tmp_path):
               str(tmp_path / "x"))
     assert bad.returncode == 2 and "--recovery-frames must be" in bad.stderr
     bad = run("experiment", "flight-attack", "--on-alarm", "land", "--out", str(tmp_path / "x"))
-    assert bad.returncode == 2 and "--on-alarm must be hover, fallback or watch" in bad.stderr
+    assert bad.returncode == 2 and "--on-alarm must be one of fallback, hover, watch" in bad.stderr
     out = tmp_path / "fa"
     r = run("experiment", "flight-attack", "--seeds", "0", "--verify", "plan", "--duration",
             "4", "--attack-from", "1", "--attack-to", "3.5", "--path", "stand", "--out",

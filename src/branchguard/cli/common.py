@@ -122,8 +122,10 @@ def split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file, atta
            set_, device, link):
     from branchguard.flightsim.predictors import SplitOptions
 
-    return SplitOptions(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
-                        attack_via, tuple(set_), device, link)
+    return SplitOptions(verify=verify, on_alarm=on_alarm, deadline_ms=deadline_ms,
+                        recovery_frames=recovery_frames, key_file=key_file, attack=attack,
+                        attack_via=attack_via, attack_settings=tuple(set_), device=device,
+                        link=link)
 
 
 def warn_fog_share(share: float | None, what: str) -> None:

@@ -6,6 +6,7 @@ import time
 
 import typer
 
+from branchguard.cli import options
 from branchguard.errors import BranchguardError
 
 
@@ -14,8 +15,8 @@ def demo_command(
     frames: int = typer.Option(300, help="Frames in the sequence."),
     attack_from: int = typer.Option(100, help="First frame the fog tampers with."),
     attack_to: int = typer.Option(200, help="First frame after the tampering."),
-    verify: int = typer.Option(1, help="Branches verified per frame (K)."),
-    recovery_frames: int = typer.Option(30, help="Verified frames before trust returns."),
+    verify: int = options.VERIFY,
+    recovery_frames: int = options.RECOVERY_FRAMES,
     seed: int = typer.Option(0, help="Seed of the rendered sequence."),
     out: str | None = typer.Option(None, help="Output folder (default runs/demo-<timestamp>)."),
 ) -> None:
@@ -25,5 +26,5 @@ def demo_command(
     if frames < 1 or not 1 <= attack_from < attack_to:
         raise BranchguardError("need frames >= 1 and 1 <= --attack-from < --attack-to")
     out = out or time.strftime("runs/demo-%Y%m%d-%H%M%S")
-    run_demo(DemoConfig(model, frames, attack_from, attack_to, verify, 250.0, recovery_frames,
-                        seed, out))
+    run_demo(DemoConfig(model, frames, attack_from, attack_to, verify,
+                        recovery_frames=recovery_frames, seed=seed, out=out))

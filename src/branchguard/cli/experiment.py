@@ -9,6 +9,7 @@ import time
 
 import typer
 
+from branchguard.cli import options
 from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
 from branchguard.cli.options import (
     FEEDFORWARD_HELP,
@@ -162,7 +163,7 @@ def control_command(
                                                      "the whole path)."),
     predictors: str = typer.Option("mocap,frontnet,mbv2", help="Comma-separated predictors."),
     model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
-    verify: int = typer.Option(1, help="mbv2: branches verified per frame."),
+    verify: int = options.VERIFY,
     timing: str = typer.Option("model", help="model or host."),
     json_out: str = typer.Option("runs/control.json", "--json", help="Results (JSON); a "
                                                                      "markdown table beside it."),
@@ -233,11 +234,11 @@ def flight_attack_command(
     lost: str = typer.Option("hover", help=LOST_HELP),
     pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
     geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
-    on_alarm: str = typer.Option("hover", help="What a verifying edge does on an alarm: hover "
-                                               "(the paper's demonstration), fallback "
-                                               "(Frontnet onboard goes on following) or watch "
-                                               "(hover, turning to keep Frontnet's subject "
-                                               "in view; docs/flight.md)."),
+    on_alarm: str = typer.Option(options.ATTACK_REACTION,
+                                 help="What a verifying edge does on an alarm: hover (the "
+                                      "paper's demonstration), fallback (Frontnet onboard "
+                                      "goes on following) or watch (hover, turning to keep "
+                                      "Frontnet's subject in view; docs/flight.md)."),
     recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
                                                    "number, or 'plan': per K, the fewest after "
                                                    "which a one-branch attacker still at work "
@@ -259,10 +260,9 @@ def flight_attack_command(
     paths.route(path)  # a bad path or path file: one line, before any flight
     check_control(lost=lost, pose_time=pose_time, geofence_m=geofence)
     check_world(world)
-    from branchguard.runtime.edge import OnAlarm
+    from branchguard.runtime.edge import EdgeOptions
 
-    if on_alarm not in {m.value for m in OnAlarm}:
-        raise BranchguardError(f"--on-alarm must be hover, fallback or watch, got {on_alarm!r}")
+    EdgeOptions(on_alarm=on_alarm).reaction()
     recovery = recovery_frames.strip()
     if recovery != "plan" and not (recovery.isdigit() and int(recovery) >= 1):
         raise BranchguardError(f"--recovery-frames must be a number >= 1 or 'plan', got "

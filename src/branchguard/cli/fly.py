@@ -6,6 +6,7 @@ import time
 
 import typer
 
+from branchguard.cli import options
 from branchguard.cli.common import split_options, warn_fog_share
 from branchguard.cli.options import (
     FEEDFORWARD_HELP,
@@ -27,12 +28,10 @@ def fly_command(
     duration: float | None = typer.Option(None, help="Simulated seconds (default: the whole "
                                                      "path, 73.8 s; stand: 60 s)."),
     path: str = typer.Option("follow", help=PATH_HELP),
-    verify: int = typer.Option(1, help="mbv2: branches verified per frame (K; 0: off)."),
-    on_alarm: str = typer.Option("fallback", help="mbv2: fallback (Frontnet), hover, or watch "
-                                                  "(hover, turned to Frontnet's subject) on an "
-                                                  "alarm or a lost link."),
-    deadline_ms: float = typer.Option(250.0, help="mbv2: a later reply is link loss."),
-    recovery_frames: int = typer.Option(30, help="mbv2: verified frames before trust returns."),
+    verify: int = options.VERIFY,
+    on_alarm: str = options.ON_ALARM,
+    deadline_ms: float = options.DEADLINE_MS,
+    recovery_frames: int = options.RECOVERY_FRAMES,
     key_file: str | None = typer.Option(None, help="mbv2: authenticated mode with this key."),
     attack: str | None = typer.Option(None, help="mbv2: attack mode (docs/security.md), e.g. "
                                                  "targeted, tamper-one, drop."),

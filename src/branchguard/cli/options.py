@@ -2,6 +2,22 @@
 
 import typer
 
+from branchguard.runtime.options import EdgeOptions, OnAlarm
+
+_EDGE = EdgeOptions()
+# the edge's verification options (runtime/options.py), for every command that runs an edge
+VERIFY = typer.Option(_EDGE.verify, help="Branches recomputed and compared per frame (K; "
+                      "0: no verification).")
+ON_ALARM = typer.Option(_EDGE.on_alarm, help="On an alarm or a lost link: fallback (the "
+                        "onboard Frontnet's pose), hover (no pose: hold position) or watch "
+                        "(Frontnet's pose, source 'watch': for a drone that holds position "
+                        "and turns to it).")
+DEADLINE_MS = typer.Option(_EDGE.deadline_ms, help="A reply later than this many ms after "
+                           "sending T counts as a lost link.")
+RECOVERY_FRAMES = typer.Option(_EDGE.recovery_frames, help="Verified frames after the last "
+                               "alarm before trust returns.")
+ATTACK_REACTION = OnAlarm.HOVER.value   # the paper's demonstration: detect, hover, resume
+
 ARCH = typer.Option("mbv2", help="mbv2 (multi-branch MobileNetV2) or frontnet.")
 BRANCHES = typer.Option(8, help="mbv2: number of branches N.")
 TRUNK_CUT = typer.Option(3, help="mbv2: trunk cut ID 0..7 (docs/models.md).")

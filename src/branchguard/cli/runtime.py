@@ -12,6 +12,7 @@ import time
 
 import typer
 
+from branchguard.cli import options
 from branchguard.cli.common import (
     check_folder,
     check_payload,
@@ -245,13 +246,10 @@ def edge_run(
                                           "(long runs)."),
     fps: float = typer.Option(0.0, help="Frames per second, as a camera delivers them (0: "
                                         "each frame as soon as the last one is done)."),
-    verify: int = typer.Option(1, help="Branches recomputed and compared per frame (K)."),
-    deadline_ms: float = typer.Option(250.0, help="A later reply counts as link loss."),
-    on_alarm: str = typer.Option("fallback", help="fallback (onboard Frontnet), hover, or "
-                                                  "watch (Frontnet's pose, source 'watch': "
-                                                  "for a drone that holds position and turns "
-                                                  "to it)."),
-    recovery_frames: int = typer.Option(30, help="Verified frames before trust returns."),
+    verify: int = options.VERIFY,
+    deadline_ms: float = options.DEADLINE_MS,
+    on_alarm: str = options.ON_ALARM,
+    recovery_frames: int = options.RECOVERY_FRAMES,
     key_file: str | None = typer.Option(None, help="Pre-shared key: authenticated mode."),
     seed: int = typer.Option(0, help="Seed of the synthetic sequence."),
     json_out: str | None = typer.Option(None, "--json", help="Write every frame record and the "

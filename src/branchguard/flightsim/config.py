@@ -109,26 +109,18 @@ class FlightConfig:
             if a is None or b is None or not 0 <= a < b:
                 raise BranchguardError("--attack needs 0 <= --attack-from < --attack-to "
                                        "(seconds of flight)")
-        from branchguard.runtime.edge import OnAlarm
-
-        if s.on_alarm not in {m.value for m in OnAlarm}:   # the edge's reactions, one list
-            raise BranchguardError(f"--on-alarm must be fallback, hover or watch, got "
-                                   f"{s.on_alarm!r}")
-        if not 0 <= s.verify <= 64:
-            raise BranchguardError(f"--verify must be 0 (off) or a branch count, got {s.verify}")
         if s.key_file and not os.path.exists(s.key_file):
             raise BranchguardError(f"{s.key_file}: key file not found")
         from branchguard.planner.profiles import load_device, load_link
 
         load_device(s.device)
         load_link(s.link)
-        if self.predictor == "mbv2":
+        if self.predictor == "mbv2":       # the edge's options, against this model's N
             from branchguard.engine import load_model
-            from branchguard.runtime.edge import EdgeConfig
 
-            EdgeConfig(verify=s.verify, on_alarm=s.on_alarm,
-                       deadline_ms=s.deadline_ms,
-                       recovery_frames=s.recovery_frames).check(load_model(self.model))
+            qm = load_model(self.model)
+            qm.check_split()
+            s.check(qm.num_branches, qm.fallback is not None)
 
 
 def check_world(world: str) -> None:

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from branchguard.errors import BranchguardError
+from branchguard.runtime.options import EdgeOptions
 
 PREDICTORS = ("mocap", "frontnet", "mbv2", "synthetic")
 MOCAP_NOISE = (0.01, 0.01, 0.01, 0.02)     # sd of x, y, z (m) and phi (rad)
@@ -116,11 +117,9 @@ class Frontnet:
 
 
 @dataclass
-class SplitOptions:
-    verify: int = 1
-    on_alarm: str = "fallback"
-    deadline_ms: float = 250.0
-    recovery_frames: int = 30
+class SplitOptions(EdgeOptions):
+    """The edge's options (EdgeOptions) and the rest of a simulated split system."""
+
     key_file: str | None = None
     attack: str | None = None        # attack mode, switched on and off by the flight
     attack_via: str = "fog"          # fog (a compromised fog) or proxy (a man in the middle)

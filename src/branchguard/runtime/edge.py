@@ -11,9 +11,7 @@ and a reason, and the edge keeps reconnecting with backoff.
 from __future__ import annotations
 
 import contextlib
-import enum
 import logging
-import math
 import secrets
 import socket
 import time
@@ -42,20 +40,12 @@ from branchguard.protocol import (
     State,
     Trunk,
 )
+from branchguard.runtime.options import EdgeOptions, OnAlarm  # noqa: F401 - re-exported
 from branchguard.runtime.transport import CpxSocket
 from branchguard.runtime.trust import TrustMonitor, TrustState
 
 _rng = secrets.SystemRandom()
 log = logging.getLogger("branchguard.edge")
-
-
-class OnAlarm(str, enum.Enum):
-    """What the edge outputs when it cannot use the fog (alarm, recovery, link loss)."""
-
-    FALLBACK = "fallback"           # the onboard PULP-Frontnet's pose
-    HOVER = "hover"                 # no pose: the drone holds position
-    WATCH = "watch"                 # the onboard Frontnet's pose, for a drone that holds its
-                                    # position and only turns to keep the subject in view
 
 
 class FogRefused(BranchguardError):
@@ -71,15 +61,17 @@ class FogRefused(BranchguardError):
         return self.code == Code.BUSY
 
 
+_EDGE = EdgeOptions()
+
+
 @dataclass
 class EdgeConfig:
     host: str = "127.0.0.1"
     port: int = 5005
-    verify: int = 1                 # K branches recomputed per frame (0: no verification,
-                                    # trusting the fog blindly: for experiments only)
-    deadline_ms: float = 250.0      # reply later than this after sending T = link loss
-    on_alarm: OnAlarm = OnAlarm.FALLBACK
-    recovery_frames: int = 30       # verified frames since the last alarm before trust returns
+    verify: int = _EDGE.verify      # EdgeOptions: the defaults, the meaning, the check
+    deadline_ms: float = _EDGE.deadline_ms
+    on_alarm: OnAlarm = OnAlarm(_EDGE.on_alarm)
+    recovery_frames: int = _EDGE.recovery_frames
     key: bytes | None = None        # pre-shared key: authenticated mode
     backend: str | None = None      # None: engine.fastest_cpu_backend() when the runtime
                                     # starts (the CLI passes the measured choice); building
@@ -90,26 +82,15 @@ class EdgeConfig:
     threads: int = 1                # compute threads of the engine
     transport: str = "tcp"          # tcp, or cpx: messages in CPX packets (protocol/cpx.py)
 
+    @property
+    def options(self) -> EdgeOptions:
+        return EdgeOptions(self.verify, getattr(self.on_alarm, "value", self.on_alarm),
+                           self.deadline_ms, self.recovery_frames)
+
     def check(self, model: IntegerModel) -> None:
         """Every option a user can get wrong, checked before any work starts."""
         model.check_split()
-        if not 0 <= self.verify <= model.num_branches:
-            raise BranchguardError(f"--verify must be in 1..{model.num_branches} (0 disables "
-                                   f"verification), got {self.verify}")
-        try:
-            self.on_alarm = OnAlarm(self.on_alarm)
-        except ValueError:
-            raise BranchguardError(f"--on-alarm must be fallback, hover or watch, got "
-                                   f"{self.on_alarm!r}") from None
-        if self.on_alarm is not OnAlarm.HOVER and model.fallback is None:
-            raise BranchguardError(f"--on-alarm {self.on_alarm.value} needs a model file with a "
-                                   "fallback")
-        if not (math.isfinite(self.deadline_ms) and self.deadline_ms > 0):
-            raise BranchguardError(f"--deadline-ms must be a positive number of milliseconds, "
-                                   f"got {self.deadline_ms}")
-        if self.recovery_frames < 1:
-            raise BranchguardError(f"--recovery-frames must be at least 1, got "
-                                   f"{self.recovery_frames}")
+        self.on_alarm = self.options.check(model.num_branches, model.fallback is not None)
         if self.transport not in ("tcp", "cpx"):
             raise BranchguardError(f"--transport must be tcp or cpx, got {self.transport!r}")
         need = max(int(np.prod(model.trunk.out_shape)),

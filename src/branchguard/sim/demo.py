@@ -17,7 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from branchguard.detection import attack_outcome
+from branchguard.runtime.options import EdgeOptions
 from branchguard.sim.figures import timeline_figure
+
+_EDGE = EdgeOptions()
 
 
 @dataclass
@@ -26,9 +29,9 @@ class DemoConfig:
     frames: int = 300
     attack_from: int = 100          # first tampered frame (seq)
     attack_to: int = 200            # first frame after the attack
-    verify: int = 1
-    deadline_ms: float = 250.0
-    recovery_frames: int = 30
+    verify: int = _EDGE.verify            # runtime/options.py: the edge's defaults
+    deadline_ms: float = _EDGE.deadline_ms
+    recovery_frames: int = _EDGE.recovery_frames
     seed: int = 0
     out: str = ""
 
