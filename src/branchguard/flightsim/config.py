@@ -98,7 +98,7 @@ class FlightConfig:
         s = self.split
         if self.split.attack:
             # (the mode and its --set values are checked by the CLI with attacks/, which
-            # sim/ does not import; the fog or proxy refuses them too)
+            # flightsim/ does not import; the fog or proxy refuses them too)
             if self.predictor != "mbv2":
                 raise BranchguardError("--attack acts on the split system: use --predictor "
                                        "mbv2")

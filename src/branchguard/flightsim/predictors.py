@@ -44,7 +44,7 @@ HOST_WAIT_MS = 2000.0
 @dataclass
 class Prediction:
     pose: np.ndarray | None
-    source: str                   # mocap, fallback (Frontnet), fog, hover
+    source: str                   # mocap, synthetic, fog, fallback (Frontnet), watch, hover
     trust: str                    # TRUSTED, ALARM, RECOVERING, LINK_LOST (mbv2); "" otherwise
     latency_s: float
     verified: list | None = None

@@ -65,11 +65,6 @@ class FGap:
 
 
 @dataclass(eq=False)
-class FFlatten:
-    pass
-
-
-@dataclass(eq=False)
 class FLinear:
     weight: torch.Tensor
     bias: torch.Tensor

@@ -13,7 +13,7 @@ import json
 import math
 import os
 import time
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import torch
@@ -303,9 +303,3 @@ def _atomic_save(obj: dict, path: str) -> None:
     os.replace(path + ".partial", path)
 
 
-def config_from_dict(d: dict) -> TrainConfig:
-    names = {f.name for f in fields(TrainConfig)}
-    unknown = set(d) - names
-    if unknown:
-        raise BranchguardError(f"unknown training option(s): {', '.join(sorted(unknown))}")
-    return TrainConfig(**d)

@@ -6,9 +6,10 @@ of outputs, depthwise convolutions, the residual add, pools and the linear layer
 the reference's own int64 arithmetic; docs/integer-spec.md section 9 proves the rewritings.
 
 One source holds a path per instruction set, chosen at run time by what the CPU has
-(``ISAS``, fastest first: AVX512-VNNI, AVX-512BW, AVX-VNNI, AVX2 on x86-64; NEON with the
-dot-product extension, then plain NEON, on ARM64; portable C anywhere), the same bits on
-each. ``BRANCHGUARD_NATIVE_ISA=vnni|avx512bw|avxvnni|avx2|neon|neon-nodot|portable`` forces
+(``supported_isas()``, fastest first: AVX512-VNNI, AVX-512BW, AVX-VNNI, AVX2 on x86-64;
+NEON with the dot-product extension, then plain NEON, on ARM64; portable C anywhere), the
+same bits on each.
+``BRANCHGUARD_NATIVE_ISA=vnni|avx512bw|avxvnni|avx2|neon|neon-nodot|portable`` forces
 one (an unsupported one is an error that names what the CPU has); ``set_isa`` does the same
 in a running process, and ``isa()`` names the path in use.
 Samples run one after another through the whole stage (one sample's activations stay in
@@ -127,8 +128,6 @@ def library() -> ctypes.CDLL:
         ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
         ctypes.c_int, ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
     want = os.environ.get("BRANCHGUARD_NATIVE_ISA", "").strip().lower() or None
-    if os.environ.get("BRANCHGUARD_NATIVE_SIMD") == "0" and want is None:
-        want = "portable"  # the older switch
     _select(lib, want, "BRANCHGUARD_NATIVE_ISA=")
     _LIB["lib"], _LIB["path"] = lib, so
     return lib
@@ -175,11 +174,6 @@ def supported_isas() -> list[str]:
     lib = library()
     order = ("vnni", "avx512bw", "avxvnni", "avx2", "neon", "neon-nodot", "portable")
     return [n for n in order if lib.bg_native_supported(ISA_IDS[n])]
-
-
-def set_simd(allowed: bool) -> bool:
-    """The best path (True) or the portable one (False); returns whether a SIMD path runs."""
-    return set_isa(None if allowed else "portable") != "portable"
 
 
 def available() -> bool:
