@@ -65,22 +65,20 @@ def prediction_quality(folders: list[str]) -> dict:
     """How good the poses were in flight (every frame that produced one, before a crash):
     the share of frames with the head in the camera's view; over those, R2 and MAE per
     output and the bias of x (predicted - true) by true distance."""
-    from branchguard.data.world import INTRINSICS
-
-    pose, truth = [], []
+    pose, truth, seen = [], [], []
     for d in folders:
         with open(os.path.join(d, "flight.json")) as f:
             for fr in json.load(f)["frames"]:
                 if fr["pose"] is not None:
                     pose.append(fr["pose"])
                     truth.append(fr["truth"])
+                    seen.append(bool(fr["visible"]))   # the world's own camera and label
     if not pose:
         return {"frames": 0}
     p, t = np.array(pose), np.array(truth)
     err = p - t
     err[:, 3] = (err[:, 3] + np.pi) % (2 * np.pi) - np.pi
-    half = np.arctan(INTRINSICS["width"] / 2 / INTRINSICS["fx"])
-    in_view = (t[:, 0] > 0.2) & (np.abs(np.arctan2(t[:, 1], np.maximum(t[:, 0], 1e-6))) < half)
+    in_view = np.array(seen)
     v = in_view if in_view.sum() > 1 else np.ones(len(t), bool)
     r2 = 1 - (err[v] ** 2).sum(0) / ((t[v] - t[v].mean(0)) ** 2).sum(0)
     bins = [(-np.inf, 1.0), (1.0, 1.3), (1.3, 1.7), (1.7, np.inf)]
