@@ -13,6 +13,7 @@ import math
 import pathlib
 import sys
 
+POSE = ("x", "y", "z", "phi")
 RESULTS = pathlib.Path(__file__).resolve().parent.parent / "docs" / "results"
 
 
@@ -55,7 +56,46 @@ def camera(doc: dict) -> str:
     return "\n".join(out)
 
 
-PAGES = {"camera": camera}
+def models(doc: dict) -> str:
+    """The held-out table of benchmarks/held_out.py --json."""
+    pub = doc["published"]
+    out = ["# The shipped networks on held-out people in a held-out room", "",
+           *_meta_lines(doc["meta"]),
+           f"Test set: `{doc['data']}` ({doc['generator']}, split {doc['split']}: subjects "
+           "14-16 in lab-c, never in training); the frames with the head in view. MAE in m "
+           "(phi in rad, on the circle), R2, bias = mean(predicted - true); 'seen' = share of "
+           "those frames the network says show the subject; 'false' = share of frames "
+           "without the subject it says show one.", "",
+           "| network | n | MAE x | MAE y | MAE z | MAE phi | R2 x | R2 y | R2 z | R2 phi | "
+           "R2 mean | bias x | seen | false |", "|" + "---|" * 14]
+    for name, r in doc["rows"].items():
+        m, q, b = r["mae"], r["r2"], r["bias"]
+        out.append(f"| {name} | {r['n']} | " + " | ".join(f"{m[k]:.3f}" for k in POSE)
+                   + " | " + " | ".join(f"{q[k]:.3f}" for k in (*POSE, "mean"))
+                   + f" | {b['x']:+.3f} | {r['seen_share']:.1%} | "
+                   f"{r['said_seen_without_subject']:.1%} |")
+    m, q = pub["mae"], pub["r2"]
+    out.append(f"| {pub['name']} | - | " + " | ".join(f"{m[k]:.2f}" for k in POSE)
+               + " | " + " | ".join(f"{q[k]:.2f}" for k in POSE)
+               + f" | {sum(q.values()) / 4:.2f} | - | - | - |")
+    out += ["", "On the two real AI-deck frames (a person is in view in each):", "",
+            "| network | " + " | ".join(next(iter(doc["real"].values()))) + " |",
+            "|" + "---|" * (1 + len(next(iter(doc["real"].values()))))]
+    for name, frames in doc["real"].items():
+        out.append(f"| {name} | " + " | ".join(
+            ("seen" if v["seen"] else "**not seen**") + f" (x {v['pose'][0]:.2f} m)"
+            for v in frames.values()) + " |")
+    if "previous" in doc:
+        out += ["", f"The files these replaced ({doc['previous']['about']}), on the same test "
+                "set:", "", "| network | MAE x | MAE y | MAE z | MAE phi | R2 mean | seen |",
+                "|---|---|---|---|---|---|---|"]
+        for name, r in doc["previous"]["rows"].items():
+            out.append(f"| {name} | " + " | ".join(f"{r['mae'][k]:.3f}" for k in POSE)
+                       + f" | {r['r2']['mean']:.3f} | {r['seen_share']:.1%} |")
+    return "\n".join(out + [""])
+
+
+PAGES = {"camera": camera, "models": models}
 
 
 def main() -> int:
