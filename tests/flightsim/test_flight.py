@@ -160,8 +160,10 @@ def test_an_attacked_flight_is_detected_hovers_and_resumes(tmp_path):
 
     split = SplitOptions(verify=1, on_alarm="hover", recovery_frames=5, attack="tamper-all",
                          attack_settings=("magnitude=flip",))
+    # the lab world: the shipped models were trained on it (docs/models.md), so a pose
+    # missing after trust returns would be the alarm's, not a network's
     s, out = _fly(tmp_path, "mbv2", duration_s=7.0, split=split, attack_from_s=2.0,
-                  attack_to_s=3.5)
+                  attack_to_s=3.5, world="lab")
     a = s["attack"]
     period = 0.158169
     # every branch is altered, so the first attacked frame's check fails: detected when that
