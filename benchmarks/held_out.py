@@ -14,8 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
-import subprocess
 import sys
 
 # ICRA'23 NAS paper, Table I: PULP-Frontnet 160x32 on its real test set (unseen subjects)
@@ -25,15 +23,9 @@ PUBLISHED = {"name": "real PULP-Frontnet 160x32 on real test frames (ICRA'23 NAS
 
 
 def _meta(argv: list[str]) -> dict:
-    from branchguard.engine.choose import cpu_name
+    from branchguard.cli.camera import run_meta
 
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True, timeout=10).stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        commit = "unknown"
-    return {"machine": f"{cpu_name()}, {os.cpu_count()} cores, {platform.machine()}",
-            "commit": commit, "command": "python benchmarks/held_out.py " + " ".join(argv)}
+    return run_meta() | {"command": "python benchmarks/held_out.py " + " ".join(argv)}
 
 
 def score(model: str, ds, part: str) -> dict:

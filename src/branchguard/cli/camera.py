@@ -49,8 +49,19 @@ def run_meta() -> dict:
                                 ).stdout.strip() or "unknown"
     except (OSError, subprocess.SubprocessError):
         commit = "unknown"
-    return {"machine": f"{cpu_name()}, {os.cpu_count()} cores", "commit": commit,
+    return {"machine": f"{cpu_name()}, {os.cpu_count()} cores{_flags()}", "commit": commit,
             "command": "branchguard " + " ".join(sys.argv[1:])}
+
+
+def _flags() -> str:
+    """The x86 SIMD flags that decide the engine's paths, as /proc/cpuinfo lists them."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            words = set(f.read().split())
+    except OSError:
+        return ""
+    have = [w for w in ("avx2", "avx512bw", "avx512_vnni") if w in words]
+    return ", " + " ".join(have) if have else ""
 
 
 def _cell(v: float) -> str:
