@@ -88,6 +88,9 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                     help="processes for the reference pass")
     ap.add_argument("--backends", default="fast,torch,int8,native")
+    ap.add_argument("--json", default=None, metavar="FILE",
+                    help="also write the rows and the machine, commit and command (for "
+                         "docs/results/exactness.md: python benchmarks/results.py)")
     ap.add_argument("--arm64", type=int, default=0, metavar="N",
                     help="also the ARM64 paths on the first N frames, under qemu-aarch64")
     args = ap.parse_args()
@@ -121,7 +124,7 @@ def main() -> None:
 
         torch.set_num_threads(args.threads)
     n_out = 3 + qm.num_branches + 1  # trunk, branches, grouped, head, fallback
-    failed = False
+    failed, rows = False, []
     print(f"model {qm.fingerprint[:16]}, {args.frames} frames, {args.threads} thread(s), "
           f"{n_out} stage outputs per frame and batch size")
     for name, e in engines.items():
@@ -147,14 +150,30 @@ def main() -> None:
                     mismatches += not (got.dtype == want.dtype and np.array_equal(got, want))
                 compared += len(outs)
         failed |= mismatches > 0
+        rows.append({"backend": name, "outputs": compared, "mismatches": mismatches,
+                     "sha256": digest.hexdigest()[:32]})
         print(f"  {name:<6} {compared} outputs (batch 1 and 8), mismatches vs reference: "
               f"{mismatches}, sha256 {digest.hexdigest()[:32]}")
     if args.arm64:
-        failed |= _arm64(qm, images[:args.arm64], ref, args.arm64)
+        failed |= _arm64(qm, images[:args.arm64], ref, args.arm64, rows)
+    if args.json:
+        _write_json(args, qm, rows)
     sys.exit(1 if failed else 0)
 
 
-def _arm64(qm, images, ref, n: int) -> bool:
+def _write_json(args, qm, rows: list[dict]) -> None:
+    import json
+
+    from branchguard.cli.camera import run_meta
+
+    meta = run_meta() | {"command": "python benchmarks/exactness.py " + " ".join(sys.argv[1:])}
+    doc = {"meta": meta, "model": args.model, "fingerprint": qm.fingerprint[:16],
+           "frames": args.frames, "seed": args.seed, "threads": args.threads, "rows": rows}
+    with open(args.json, "w") as f:
+        json.dump(doc, f, indent=1)
+
+
+def _arm64(qm, images, ref, n: int, rows: list[dict]) -> bool:
     """The ARM64 paths under qemu on the first n frames: trunk, all branches, head, fallback,
     each stage fed the reference's input; True on any mismatch."""
     import numpy as np
@@ -184,6 +203,9 @@ def _arm64(qm, images, ref, n: int) -> bool:
                 mismatches += not np.array_equal(got, ref[k][s:s + 8])
                 compared += 1
         bad |= mismatches > 0
+        rows.append({"backend": f"native:{isa} (qemu-aarch64 -cpu {cpu}, first {n} frames)",
+                     "outputs": compared, "mismatches": mismatches,
+                     "sha256": digest.hexdigest()[:32]})
         print(f"  arm64 {isa} (qemu -cpu {cpu}, ran {run.last_isa}): {n} frames, {compared} "
               f"stage outputs (batch 8), mismatches vs reference: {mismatches}, "
               f"sha256 {digest.hexdigest()[:32]} ({time.time() - t0:.0f} s)")

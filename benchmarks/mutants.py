@@ -1,5 +1,5 @@
 """Tests that can fail: break the code on purpose, one mutation at a time, and run the test
-that names the behaviour; each must fail (docs/benchmarks.md "Tests that can fail").
+that names the behaviour; each must fail (docs/results/tests.md).
 
     python benchmarks/mutants.py                 # all (about 7 minutes here)
     python benchmarks/mutants.py proxy flight    # those whose name contains a word

@@ -4,6 +4,9 @@
 
 Each JSON holds what a benchmark or command measured plus ``meta``: the machine, the
 commit and the command that produced it; each page is regenerated, never edited by hand.
+A page with its own renderer (PAGES) is written by it; any other JSON is a record page:
+``{"title", "about", "sections": [{"title", "meta", "text": [...], "tables": [{"caption",
+"columns", "rows"}], "notes": [...]}]}``, each section with its own ``meta``.
 """
 
 from __future__ import annotations
@@ -95,16 +98,74 @@ def models(doc: dict) -> str:
     return "\n".join(out + [""])
 
 
-PAGES = {"camera": camera, "models": models}
+def exactness(doc: dict) -> str:
+    """The table of benchmarks/exactness.py --json."""
+    out = ["# Bit-exactness: every backend against the reference", "",
+           *_meta_lines(doc["meta"]),
+           f"Model `{doc['model']}` (fingerprint {doc['fingerprint']}...), {doc['frames']} "
+           f"random uint8 frames (seed {doc['seed']}), {doc['threads']} thread(s). Each backend "
+           "runs every frame at batch 1 and again at batch 8; every stage output (trunk, each "
+           "branch, all branches grouped, head, fallback) is compared with the pure-Python "
+           "reference's (docs/integer-spec.md).", "",
+           "| backend | outputs compared | mismatches | sha256 of all outputs (first 32 hex) |",
+           "|---|---|---|---|"]
+    for r in doc["rows"]:
+        out.append(f"| {r['backend']} | {r['outputs']:,} | {r['mismatches']} | "
+                   f"`{r['sha256']}` |")
+    digests = {r["sha256"] for r in doc["rows"] if "qemu" not in r["backend"]}
+    bad = sum(r["mismatches"] for r in doc["rows"])
+    out += ["", ("One digest for every backend run on all frames; " if len(digests) == 1 else
+                 f"{len(digests)} different digests; ")
+            + ("0 mismatches in all." if bad == 0 else f"**{bad} mismatches**."), ""]
+    return "\n".join(out)
+
+
+def _as_written(v) -> str:
+    """A record's value as it was transcribed (its digits are the measurement's)."""
+    return "-" if v is None else str(v)
+
+
+def _table(t: dict) -> list[str]:
+    out = [t["caption"], ""] if t.get("caption") else []
+    out += ["| " + " | ".join(_as_written(c) for c in t["columns"]) + " |",
+            "|" + "---|" * len(t["columns"])]
+    out += ["| " + " | ".join(_as_written(v) for v in row) + " |" for row in t["rows"]]
+    return out + [""]
+
+
+def sections(doc: dict) -> str:
+    """A record page: sections of measured tables, each with its machine, commit, command."""
+    out = [f"# {doc['title']}", ""] + ([doc["about"], ""] if doc.get("about") else [])
+    for sec in doc["sections"]:
+        out += [f"## {sec['title']}", "", *_meta_lines(sec["meta"])]
+        for para in sec.get("text", []):
+            out += [para, ""]
+        for t in sec.get("tables", []):
+            out += _table(t)
+        for note in sec.get("notes", []):
+            out.append(f"- {note}")
+        if sec.get("notes"):
+            out.append("")
+    return "\n".join(out)
+
+
+PAGES = {"camera": camera, "models": models, "exactness": exactness}
+
+
+def render(name: str, doc: dict) -> str:
+    """The page for docs/results/NAME.json: its own renderer, or the record page."""
+    if name in PAGES:
+        return PAGES[name](doc)
+    if "sections" not in doc:
+        raise ValueError(f"docs/results/{name}.json has no renderer and no 'sections'")
+    return sections(doc)
 
 
 def main() -> int:
     wrote = 0
-    for name, render in PAGES.items():
-        src = RESULTS / f"{name}.json"
-        if not src.exists():
-            continue
-        (RESULTS / f"{name}.md").write_text(render(json.loads(src.read_text())))
+    for src in sorted(RESULTS.glob("*.json")):
+        name = src.stem
+        (RESULTS / f"{name}.md").write_text(render(name, json.loads(src.read_text())))
         print(f"wrote {RESULTS / f'{name}.md'}")
         wrote += 1
     if not wrote:

@@ -11,13 +11,43 @@ RESULTS = pathlib.Path(__file__).parent.parent / "docs" / "results"
 
 def test_every_page_is_what_its_json_renders():
     results = load_tool("results")
-    pages = [p for p in RESULTS.glob("*.json") if p.stem in results.PAGES]
+    pages = sorted(RESULTS.glob("*.json"))
     assert pages, "no result JSON kept"
     for src in pages:
         doc = json.loads(src.read_text())
-        assert {"machine", "commit", "command"} <= set(doc["meta"]), src.name
-        assert (RESULTS / f"{src.stem}.md").read_text() == results.PAGES[src.stem](doc), \
+        metas = [doc["meta"]] if "meta" in doc else [s["meta"] for s in doc["sections"]]
+        for meta in metas:
+            assert {"machine", "commit", "command"} <= set(meta), src.name
+        assert (RESULTS / f"{src.stem}.md").read_text() == results.render(src.stem, doc), \
             f"docs/results/{src.stem}.md is stale: run python benchmarks/results.py"
+
+
+def test_every_results_page_has_its_json():
+    """No page edited by hand: each .md under docs/results comes from a .json beside it."""
+    for page in RESULTS.glob("*.md"):
+        assert page.with_suffix(".json").exists(), f"{page.name} has no JSON"
+
+
+def test_a_record_page_renders_its_sections_and_tables():
+    results = load_tool("results")
+    doc = {"title": "T", "sections": [
+        {"title": "S", "meta": {"machine": "m", "commit": "c", "command": "run it"},
+         "text": ["para"], "tables": [{"caption": "cap", "columns": ["a", "b"],
+                                       "rows": [[1, 0.5], ["x", None]]}], "notes": ["n"]}]}
+    page = results.render("whatever", doc)
+    assert page.startswith("# T\n") and "## S" in page and "    run it" in page
+    assert "| a | b |" in page and "| 1 | 0.5 |" in page and "| x | - |" in page
+    assert "- n" in page
+
+
+def test_the_exactness_page_says_when_digests_differ():
+    results = load_tool("results")
+    doc = {"meta": {"machine": "m", "commit": "c", "command": "x"}, "model": "m.bgm",
+           "fingerprint": "ab", "frames": 3, "seed": 0, "threads": 1,
+           "rows": [{"backend": "fast", "outputs": 39, "mismatches": 0, "sha256": "aa"},
+                    {"backend": "int8", "outputs": 39, "mismatches": 2, "sha256": "bb"}]}
+    page = results.exactness(doc)
+    assert "2 different digests" in page and "**2 mismatches**" in page
 
 
 def test_the_models_page_shows_every_row_and_the_published_one():

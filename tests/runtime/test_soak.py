@@ -1,5 +1,5 @@
 """benchmarks/soak.py at 10^4 frames: a real fog restarted mid-run, reconnecting edges that
-verify every branch, and not one false alarm (the 10^6-frame run is in docs/benchmarks.md)."""
+verify every branch, and not one false alarm (the 10^6-frame run is in docs/results/runtime.md)."""
 
 import json
 import os

@@ -1,5 +1,5 @@
 """`branchguard engine info`: which CPU paths and backends this machine runs, and which the
-default picks (docs/benchmarks.md, "Every CPU")."""
+default picks (docs/benchmarks.md, "The engine"; docs/results/engine.md)."""
 
 from __future__ import annotations
 

@@ -42,7 +42,7 @@ POSE_TIME_HELP = ("When the follow-me filters take a pose: arrival (nanocockpit:
 WORLD_HELP = ("plain: flat grey surfaces in the first world; textured: patterned floor, "
               "walls, clutter and clothes from a texture bank no training set shows; "
               "textured:C the same patterns at contrast C in (0, 1]; lab: a held-out person "
-              "in the held-out lab lab-c through the AI-deck camera model; lab:train: a "
+              "in the held-out lab lab-c through the AI-deck camera model; lab:train, a "
               "training person in a training-materials hall (docs/flight.md).")
 GEOFENCE_HELP = ("Keep the drone this many metres inside the room's walls (its target clamped, "
                  "its speed towards a wall capped); 0: off, as nanocockpit; not nanocockpit's; "

@@ -35,7 +35,7 @@ CONTROL_HZ = 100
 # What the velocity feed-forward follows: "subject" (nanocockpit: the subject's translation)
 # or "target" (the target's own velocity: the subject's plus the turn of the 1.5 m arm,
 # omega x arm, which a subject turning at omega otherwise leaves as a lag of
-# tau * omega * 1.5 m; docs/flight.md, "Why mocap trails")
+# tau * omega * 1.5 m; docs/flight.md, "Why the perfect predictor trails")
 FEEDFORWARDS = ("subject", "target")
 # What the drone does once no pose has come for HOVER_AFTER_S: "hover" (nanocockpit: hold
 # position and heading) or "search" (not nanocockpit's: hold position and turn at SEARCH_RATE

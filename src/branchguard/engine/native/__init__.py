@@ -100,7 +100,7 @@ def library() -> ctypes.CDLL:
         # a barrier spins this many rounds, then sleeps. Its default (300,000) spins for
         # milliseconds, so a waiting thread steals the core that its partner, preempted by
         # another process, needs: 13x slower at two threads beside a CPU burner, measured;
-        # 3,000 costs little when idle (docs/benchmarks.md, "Every CPU")
+        # 3,000 costs little when idle (docs/benchmarks.md, "The engine"; docs/results/engine.md)
         os.environ.setdefault("GOMP_SPINCOUNT", str(SPINCOUNT))
     with contextlib.suppress(OSError):  # a read-only cache: nothing will prune it either
         os.utime(so)  # "used now": prune() keeps what any process loaded recently
