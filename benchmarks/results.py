@@ -6,7 +6,8 @@ Each JSON holds what a benchmark or command measured plus ``meta``: the machine,
 commit and the command that produced it; each page is regenerated, never edited by hand.
 A page with its own renderer (PAGES) is written by it; any other JSON is a record page:
 ``{"title", "about", "sections": [{"title", "meta", "text": [...], "tables": [{"caption",
-"columns", "rows"}], "notes": [...]}]}``, each section with its own ``meta``.
+"columns", "rows"}], "figures": [{"alt", "file"}], "notes": [...]}]}``, each section with
+its own ``meta`` (figures are files in docs/img/).
 """
 
 from __future__ import annotations
@@ -142,6 +143,8 @@ def sections(doc: dict) -> str:
             out += [para, ""]
         for t in sec.get("tables", []):
             out += _table(t)
+        for fig in sec.get("figures", []):
+            out += [f"![{fig['alt']}](../img/{fig['file']})", ""]
         for note in sec.get("notes", []):
             out.append(f"- {note}")
         if sec.get("notes"):

@@ -33,11 +33,12 @@ def test_a_record_page_renders_its_sections_and_tables():
     doc = {"title": "T", "sections": [
         {"title": "S", "meta": {"machine": "m", "commit": "c", "command": "run it"},
          "text": ["para"], "tables": [{"caption": "cap", "columns": ["a", "b"],
-                                       "rows": [[1, 0.5], ["x", None]]}], "notes": ["n"]}]}
+                                       "rows": [[1, 0.5], ["x", None]]}], "notes": ["n"],
+         "figures": [{"alt": "f", "file": "f.png"}]}]}
     page = results.render("whatever", doc)
     assert page.startswith("# T\n") and "## S" in page and "    run it" in page
     assert "| a | b |" in page and "| 1 | 0.5 |" in page and "| x | - |" in page
-    assert "- n" in page
+    assert "- n" in page and "![f](../img/f.png)" in page
 
 
 def test_the_exactness_page_says_when_digests_differ():
