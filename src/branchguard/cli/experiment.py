@@ -9,16 +9,8 @@ import time
 
 import typer
 
-from branchguard.cli import options
+from branchguard.cli import flying, options
 from branchguard.cli.common import check_folder, parse_ints, parse_seeds, warn_fog_share
-from branchguard.cli.options import (
-    FEEDFORWARD_HELP,
-    GEOFENCE_HELP,
-    LOST_HELP,
-    PATH_HELP,
-    POSE_TIME_HELP,
-    WORLD_HELP,
-)
 from branchguard.errors import BranchguardError
 
 experiment_app = typer.Typer(no_args_is_help=True)
@@ -162,45 +154,45 @@ def control_command(
     duration: float | None = typer.Option(None, help="Simulated seconds per flight (default: "
                                                      "the whole path)."),
     predictors: str = typer.Option("mocap,frontnet,mbv2", help="Comma-separated predictors."),
-    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
+    model: str = flying.MODEL,
     verify: int = options.VERIFY,
-    timing: str = typer.Option("model", help="model or host."),
+    timing: str = flying.TIMING,
     json_out: str = typer.Option("runs/control.json", "--json", help="Results (JSON); a "
                                                                      "markdown table beside it."),
     plot: str | None = typer.Option(None, help="Bar chart of e_xy and e_theta (default: "
                                                "beside --json, .png)."),
     out: str | None = typer.Option(None, help="Folder for the flights (default: beside "
                                               "--json)."),
-    feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
-    lost: str = typer.Option("hover", help=LOST_HELP),
-    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
-    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
-    path: str = typer.Option("follow", help=PATH_HELP),
+    feedforward: str = flying.FEEDFORWARD,
+    lost: str = flying.LOST,
+    pose_time: str = flying.POSE_TIME,
+    geofence: float = flying.GEOFENCE,
+    path: str = flying.PATH,
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
-    world: str = typer.Option("plain", help=WORLD_HELP),
+    world: str = flying.WORLD,
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
+    from dataclasses import replace
+
     from branchguard.experiments.flight import control_experiment
+    from branchguard.flightsim.predictors import SplitOptions
 
     names = _predictors(predictors)
     if flights < 1:
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
-    from branchguard.flightsim.flight import check_control, check_world
-
-    check_control(feedforward, lost, pose_time, geofence)
-    check_world(world)
-    from branchguard.flightsim import path as paths
-
-    paths.route(path)  # a bad path or path file: one line, before any flight
-    chosen = parse_seeds(seeds, allow_low=True) if seeds else None
+    base = flying.flight_config(model=model, duration=duration, timing=timing, path=path,
+                                feedforward=feedforward, lost=lost, pose_time=pose_time,
+                                geofence=geofence, world=world,
+                                split=SplitOptions(verify=verify))
+    for name in names:              # every flight's options, before the first flies
+        replace(base, predictor=name).check()
+    chosen = parse_seeds(seeds, allow_low=True) if seeds else list(range(flights))
     check_folder(json_out, "--json", create=True)  # runs/ is not in a fresh clone
     plot = plot or os.path.splitext(json_out)[0] + ".png"
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
-    result = control_experiment(names, flights, duration, model, verify, timing, work, json_out,
-                                plot, feedforward, path, chosen, lost, pose_time, geofence,
-                                world)
+    result = control_experiment(base, names, chosen, work, json_out, plot)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -210,65 +202,20 @@ def control_command(
     typer.echo(f"wrote {json_out}, {os.path.splitext(json_out)[0]}.md and {plot}")
 
 
-@experiment_app.command("flight-attack")
-def flight_attack_command(
-    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm)."),
-    seeds: str = typer.Option("0", help="Flight seeds: a seed, a list (0,1,2) or a range "
-                                        "(0-4); every K flies every seed."),
-    verify: str = typer.Option("0,plan,1", help="Branches verified per frame, one arm each: "
-                                                "numbers, and 'plan' for the K the planner "
-                                                "picks for --target-detect within --within."),
-    target_detect: float = typer.Option(0.95, help="'plan': P(detect a one-branch attacker) "
-                                                   "at least this..."),
-    within: float = typer.Option(1.0, help="... within this many seconds."),
-    duration: float = typer.Option(60.0, help="Simulated seconds of each flight."),
-    attack_from: float = typer.Option(20.0, help="Attack start (simulated s)."),
-    attack_to: float = typer.Option(40.0, help="Attack end (simulated s)."),
-    target_x: float = typer.Option(1.0, help="The targeted attack's fake distance x (m)."),
-    attack_via: str = typer.Option("fog", help="fog (compromised) or proxy (man in the "
-                                               "middle)."),
-    path: str = typer.Option("follow", help=PATH_HELP),
-    timing: str = typer.Option("model", help="model or host."),
-    out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
-                                              "<timestamp>)."),
-    lost: str = typer.Option("hover", help=LOST_HELP),
-    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
-    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
-    on_alarm: str = typer.Option(options.ATTACK_REACTION,
-                                 help="What a verifying edge does on an alarm: hover (the "
-                                      "paper's demonstration), fallback (Frontnet onboard "
-                                      "goes on following) or watch (hover, turning to keep "
-                                      "Frontnet's subject in view; docs/flight.md)."),
-    recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
-                                                   "number, or 'plan': per K, the fewest after "
-                                                   "which a one-branch attacker still at work "
-                                                   "would have been caught with "
-                                                   "--target-detect probability."),
-    world: str = typer.Option("plain", help=WORLD_HELP),
-) -> None:
-    """The targeted attack in flight on every seed, verification off (K = 0) and on (hover,
-    or with --on-alarm fallback Frontnet, on alarm), with detection delays against the
-    theory."""
-    from branchguard.experiments.flight import flight_attack_experiment, planner_k
-    from branchguard.flightsim import path as paths
-
-    if not 0 <= attack_from < attack_to <= duration:
-        raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
-    chosen = parse_seeds(seeds, allow_low=True)
-    from branchguard.flightsim.flight import check_control, check_world
-
-    paths.route(path)  # a bad path or path file: one line, before any flight
-    check_control(lost=lost, pose_time=pose_time, geofence_m=geofence)
-    check_world(world)
-    from branchguard.runtime.edge import EdgeOptions
-
-    EdgeOptions(on_alarm=on_alarm).reaction()
-    recovery = recovery_frames.strip()
-    if recovery != "plan" and not (recovery.isdigit() and int(recovery) >= 1):
+def _recovery(value: str) -> int | str:
+    """--recovery-frames: a number >= 1 or 'plan'."""
+    v = value.strip()
+    if v != "plan" and not (v.isdigit() and int(v) >= 1):
         raise BranchguardError(f"--recovery-frames must be a number >= 1 or 'plan', got "
-                               f"{recovery_frames!r}")
-    if not 0 < target_detect < 1:
-        raise BranchguardError(f"--target-detect must be in (0, 1), got {target_detect}")
+                               f"{value!r}")
+    return v if v == "plan" else int(v)
+
+
+def _arms(verify: str, model: str, target_detect: float, within: float
+          ) -> tuple[list[int], dict | None]:
+    """--verify's arms (numbers and 'plan', in order, each K once) and the planner's choice."""
+    from branchguard.experiments.flight import planner_k
+
     ks, planner = [], None
     for part in verify.split(","):
         part = part.strip()
@@ -285,26 +232,88 @@ def flight_attack_command(
                    f"P(detect within {within:g} s) >= {target_detect:g}: "
                    f"{planner['p_detect']:.3f} at {planner['fps']:.2f} frames/s, e2e "
                    f"{planner['e2e_ms']:.1f} ms")
+    return ks, planner
+
+
+def _attack_progress(k: int, seed: int, s: dict) -> None:
+    a = s["attack"]
+    det = "-" if a["detected_s"] is None else f"{a['detection_delay_s']:.2f} s"
+    typer.echo(f"K={k} seed {seed}: e_xy {s['e_xy']:.3f} m; during the attack max "
+               f"{a['max_e_xy_during_attack']} m; detected after {det}; hovered "
+               f"{a['hover_s']:.1f} s; crashed {s['crashed'] or 'no'}")
+
+
+def _print_arm(arm: dict) -> None:
+    d = arm["detection_delay_s"]
+    typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "
+               f"frames): detected {arm['detected']}/{arm['flights']}"
+               + (f", delay median {d['median']:.2f} s, max {d['max']:.2f} s" if d else "")
+               + f" (theory P(<= 1 s) {arm['theory_p_detect_within_1s']:.3f}); follow "
+               f"again {arm['follow_again_s']['per_flight']} s after; "
+               f"{arm['crashes']} crashed")
+
+
+@experiment_app.command("flight-attack")
+def flight_attack_command(
+    model: str = flying.MODEL,
+    seeds: str = typer.Option("0", help="Flight seeds: a seed, a list (0,1,2) or a range "
+                                        "(0-4); every K flies every seed."),
+    verify: str = typer.Option("0,plan,1", help="Branches verified per frame, one arm each: "
+                                                "numbers, and 'plan' for the K the planner "
+                                                "picks for --target-detect within --within."),
+    target_detect: float = typer.Option(0.95, help="'plan': P(detect a one-branch attacker) "
+                                                   "at least this..."),
+    within: float = typer.Option(1.0, help="... within this many seconds."),
+    duration: float = typer.Option(60.0, help="Simulated seconds of each flight."),
+    attack_from: float = typer.Option(20.0, help="Attack start (simulated s)."),
+    attack_to: float = typer.Option(40.0, help="Attack end (simulated s)."),
+    target_x: float = typer.Option(1.0, help="The targeted attack's fake distance x (m)."),
+    attack_via: str = typer.Option("fog", help="fog (compromised) or proxy (man in the "
+                                               "middle)."),
+    path: str = flying.PATH,
+    timing: str = flying.TIMING,
+    out: str | None = typer.Option(None, help="Output folder (default runs/flight-attack-"
+                                              "<timestamp>)."),
+    lost: str = flying.LOST,
+    pose_time: str = flying.POSE_TIME,
+    geofence: float = flying.GEOFENCE,
+    on_alarm: str = typer.Option(options.ATTACK_REACTION,
+                                 help="What a verifying edge does on an alarm: hover (the "
+                                      "paper's demonstration), fallback (Frontnet onboard "
+                                      "goes on following) or watch (hover, turning to keep "
+                                      "Frontnet's subject in view; docs/flight.md)."),
+    recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
+                                                   "number, or 'plan': per K, the fewest after "
+                                                   "which a one-branch attacker still at work "
+                                                   "would have been caught with "
+                                                   "--target-detect probability."),
+    world: str = flying.WORLD,
+    feedforward: str = flying.FEEDFORWARD,
+) -> None:
+    """The targeted attack in flight on every seed, verification off (K = 0) and on (hover,
+    or with --on-alarm fallback Frontnet, on alarm), with detection delays against the
+    theory."""
+    from branchguard.experiments.flight import flight_attack_experiment
+    from branchguard.flightsim.predictors import SplitOptions
+
+    if not 0 <= attack_from < attack_to <= duration:
+        raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
+    chosen = parse_seeds(seeds, allow_low=True)
+    split = SplitOptions(on_alarm=on_alarm, attack="targeted", attack_via=attack_via,
+                         attack_settings=(f"target_x={target_x}",))
+    base = flying.flight_config(model=model, duration=duration, timing=timing, path=path,
+                                feedforward=feedforward, lost=lost, pose_time=pose_time,
+                                geofence=geofence, world=world, split=split,
+                                predictor="mbv2", attack_from_s=attack_from,
+                                attack_to_s=attack_to)
+    base.check()                    # every option, against the model's N, before any flight
+    recovery = _recovery(recovery_frames)
+    if not 0 < target_detect < 1:
+        raise BranchguardError(f"--target-detect must be in (0, 1), got {target_detect}")
+    ks, planner = _arms(verify, model, target_detect, within)
     out = out or time.strftime("runs/flight-attack-%Y%m%d-%H%M%S")
-
-    def progress(k, seed, s):
-        a = s["attack"]
-        det = "-" if a["detected_s"] is None else f"{a['detection_delay_s']:.2f} s"
-        typer.echo(f"K={k} seed {seed}: e_xy {s['e_xy']:.3f} m; during the attack max "
-                   f"{a['max_e_xy_during_attack']} m; detected after {det}; hovered "
-                   f"{a['hover_s']:.1f} s; crashed {s['crashed'] or 'no'}")
-
-    result = flight_attack_experiment(model, chosen, ks, duration, attack_from, attack_to,
-                                      target_x, attack_via, timing, out, path, planner,
-                                      progress, lost,
-                                      recovery if recovery == "plan" else int(recovery),
-                                      target_detect, on_alarm, pose_time, geofence, world)
+    result = flight_attack_experiment(base, chosen, ks, out, planner, _attack_progress,
+                                      recovery, target_detect)
     for arm in result["arms"]:
-        d = arm["detection_delay_s"]
-        typer.echo(f"K={arm['verify']} (trust back after {arm['recovery_frames']} verified "
-                   f"frames): detected {arm['detected']}/{arm['flights']}"
-                   + (f", delay median {d['median']:.2f} s, max {d['max']:.2f} s" if d else "")
-                   + f" (theory P(<= 1 s) {arm['theory_p_detect_within_1s']:.3f}); follow "
-                   f"again {arm['follow_again_s']['per_flight']} s after; "
-                   f"{arm['crashes']} crashed")
+        _print_arm(arm)
     typer.echo(f"wrote {out}/flight-attack.json and {out}/flight-attack.png")

@@ -6,28 +6,19 @@ import time
 
 import typer
 
-from branchguard.cli import options
+from branchguard.cli import flying, options
 from branchguard.cli.common import split_options, warn_fog_share
-from branchguard.cli.options import (
-    FEEDFORWARD_HELP,
-    GEOFENCE_HELP,
-    LOST_HELP,
-    PATH_HELP,
-    POSE_TIME_HELP,
-    PREDICTOR_HELP,
-    WORLD_HELP,
-)
+from branchguard.cli.options import PREDICTOR_HELP
 from branchguard.errors import BranchguardError
 
 
 def fly_command(
     predictor: str = typer.Option("mbv2", help=PREDICTOR_HELP),
-    model: str = typer.Option("models/mbv2-8.bgm", help="Integer model file (.bgm): the split "
-                                                        "model and its Frontnet fallback."),
+    model: str = flying.MODEL,
     seed: int = typer.Option(0, help="Flight seed: the scene's appearance and noise."),
     duration: float | None = typer.Option(None, help="Simulated seconds (default: the whole "
                                                      "path, 73.8 s; stand: 60 s)."),
-    path: str = typer.Option("follow", help=PATH_HELP),
+    path: str = flying.PATH,
     verify: int = options.VERIFY,
     on_alarm: str = options.ON_ALARM,
     deadline_ms: float = options.DEADLINE_MS,
@@ -41,8 +32,7 @@ def fly_command(
                                                "(a man in the middle)."),
     set_: list[str] = typer.Option([], "--set", help="--attack parameter KEY=VALUE, e.g. "
                                                      "target_x=1.0."),
-    timing: str = typer.Option("model", help="model (the planner's target hardware) or host "
-                                             "(this machine's wall clock)."),
+    timing: str = flying.TIMING,
     device: str = typer.Option("gap8", help="--timing model: the drone's device profile."),
     link: str = typer.Option("aideck-wifi", help="--timing model: the link profile."),
     video: bool = typer.Option(True, help="Write flight.gif and flight.mp4 (onboard camera + "
@@ -51,29 +41,29 @@ def fly_command(
                                                  "Foxglove; the record extra; docs/flight.md)."),
     out: str | None = typer.Option(None, help="Output folder (default runs/fly-<predictor>-"
                                               "<timestamp>)."),
-    feedforward: str = typer.Option("subject", help=FEEDFORWARD_HELP),
-    lost: str = typer.Option("hover", help=LOST_HELP),
-    pose_time: str = typer.Option("arrival", help=POSE_TIME_HELP),
-    geofence: float = typer.Option(0.0, help=GEOFENCE_HELP),
-    world: str = typer.Option("plain", help=WORLD_HELP),
+    feedforward: str = flying.FEEDFORWARD,
+    lost: str = flying.LOST,
+    pose_time: str = flying.POSE_TIME,
+    geofence: float = flying.GEOFENCE,
+    world: str = flying.WORLD,
     synthetic: str | None = typer.Option(None, help="--predictor synthetic: what it delivers, "
                                                     "e.g. 'latency_ms=18.3 sd=0.1,0.05,0.05,"
                                                     "0.2 corr_s=0.3 view=camera' (x, y, z "
                                                     "in m, phi in rad; docs/flight.md)."),
 ) -> None:
     """Fly the simulated drone after the walking subject on one predictor (docs/flight.md)."""
-    from branchguard.flightsim.flight import FlightConfig, run_flight
+    from branchguard.flightsim.flight import run_flight
     from branchguard.flightsim.predictors import parse_synthetic
 
     spec = parse_synthetic(synthetic) if synthetic is not None else None
     out = out or time.strftime(f"runs/fly-{predictor}-%Y%m%d-%H%M%S")
-    cfg = FlightConfig(predictor, model, seed, duration, timing,
-                       split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file,
-                                     attack, attack_via, set_, device, link),
-                       attack_from, attack_to, out, video,
-                       path=path, record=record, feedforward=feedforward, lost=lost,
-                       pose_time=pose_time, geofence_m=geofence, synthetic=spec,
-                       world=world)
+    cfg = flying.flight_config(
+        model=model, duration=duration, timing=timing, path=path, feedforward=feedforward,
+        lost=lost, pose_time=pose_time, geofence=geofence, world=world,
+        split=split_options(verify, on_alarm, deadline_ms, recovery_frames, key_file, attack,
+                            attack_via, set_, device, link),
+        predictor=predictor, seed=seed, attack_from_s=attack_from, attack_to_s=attack_to,
+        out=out, video=video, record=record, synthetic=spec)
     if attack is not None:
         from branchguard.attacks.transforms import MODES, attack_config
 

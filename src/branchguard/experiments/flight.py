@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+from dataclasses import replace
 
 import numpy as np
 
@@ -15,22 +16,17 @@ OUTPUTS = ("x", "y", "z", "phi")
 PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}
 
 
-def control_experiment(predictors: list[str], flights: int, duration: float | None, model: str,
-                       verify: int, timing: str, work: str, json_out: str, plot: str,
-                       feedforward: str = "subject", route: str = "follow",
-                       seeds: list[int] | None = None, lost: str = "hover",
-                       pose_time: str = "arrival", geofence_m: float = 0.0,
-                       world: str = "plain") -> dict:
+def control_experiment(base: FlightConfig, predictors: list[str], seeds: list[int],
+                       work: str, json_out: str, plot: str) -> dict:
+    """Each predictor flown on each seed: ``base`` varied in its predictor, seed and output
+    folder only (every other option is the same for every flight of the table)."""
     os.makedirs(work, exist_ok=True)
-    seeds = list(range(flights)) if seeds is None else seeds
     results = []
     for name in predictors:
         runs = []
         for seed in seeds:
-            cfg = FlightConfig(name, model, seed, duration, timing, SplitOptions(verify=verify),
-                               out=os.path.join(work, f"{name}-seed{seed}"), video=False,
-                               feedforward=feedforward, path=route, lost=lost,
-                               pose_time=pose_time, geofence_m=geofence_m, world=world)
+            cfg = replace(base, predictor=name, seed=seed, video=False,
+                          out=os.path.join(work, f"{name}-seed{seed}"))
             s = run_flight(cfg)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
@@ -47,12 +43,13 @@ def control_experiment(predictors: list[str], flights: int, duration: float | No
                         "e_theta_std": round(float(eth.std()), 4),
                         "crashes": sum(r["crashed"] is not None for r in runs),
                         "fps": runs[0]["fps"], "prediction": quality})
-    segments = path.get(route)
+    segments = path.get(base.path)
     out = {"results": results,
-           "path": {"name": route, "seconds": duration or path.duration(segments),
+           "path": {"name": base.path, "seconds": base.duration_s or path.duration(segments),
                     "segments": [s.name for s in segments]},
-           "timing": timing, "verify": verify, "model": model, "feedforward": feedforward,
-           "lost": lost, "pose_time": pose_time, "geofence_m": geofence_m, "world": world}
+           "timing": base.timing, "verify": base.split.verify, "model": base.model,
+           "feedforward": base.feedforward, "lost": base.lost, "pose_time": base.pose_time,
+           "geofence_m": base.geofence_m, "world": base.world}
     with open(json_out, "w") as f:
         json.dump(out, f, indent=2)
     with open(os.path.splitext(json_out)[0] + ".md", "w") as f:
@@ -223,37 +220,27 @@ def _arm(k: int, flights: list[dict], rows: list[list[dict]], attack_to: float,
             "mean_e_xy_after": stat("mean_e_xy_after_attack")}
 
 
-def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
-                             duration: float, attack_from: float, attack_to: float,
-                             target_x: float, attack_via: str, timing: str, out: str,
-                             route: str = "follow", planner: dict | None = None,
-                             progress=None, lost: str = "hover", recovery: int | str = 30,
-                             confidence: float = 0.95, on_alarm: str = "hover",
-                             pose_time: str = "arrival", geofence_m: float = 0.0,
-                             world: str = "plain") -> dict:
-    """The targeted attack from ``attack_from`` to ``attack_to``, flown for each K in
-    ``verifies`` (0: trusting the fog; otherwise ``on_alarm``) on each seed. ``recovery``:
-    the verified frames before trust returns, or "plan" (detection.recovery_frames of each K
-    at ``confidence``)."""
+def flight_attack_experiment(base: FlightConfig, seeds: list[int], verifies: list[int],
+                             out: str, planner: dict | None = None, progress=None,
+                             recovery: int | str = 30, confidence: float = 0.95) -> dict:
+    """``base`` (the split predictor with its attack, window and reaction) flown for each K
+    in ``verifies`` (0: trusting the fog) on each seed. ``recovery``: the verified frames
+    before trust returns, or "plan" (detection.recovery_frames of each K at
+    ``confidence``)."""
     from branchguard.detection import recovery_frames
     from branchguard.engine import load_model
 
     os.makedirs(out, exist_ok=True)
-    n = load_model(model).num_branches
+    n = load_model(base.model).num_branches
     arms, flights, rows_of = [], [], {}
     for k in verifies:
         fl, rw = [], []
         rec = recovery if recovery != "plan" else \
             (recovery_frames(k, n, confidence) if k else SplitOptions().recovery_frames)
         for seed in seeds:
-            opts = SplitOptions(verify=k, on_alarm=on_alarm, attack="targeted",
-                                recovery_frames=rec,
-                                attack_via=attack_via,
-                                attack_settings=(f"target_x={target_x}",))
-            cfg = FlightConfig("mbv2", model, seed, duration, timing, opts, attack_from,
-                               attack_to, os.path.join(out, f"k{k}-seed{seed}"),
-                               video=(seed == seeds[0]), path=route, lost=lost,
-                               pose_time=pose_time, geofence_m=geofence_m, world=world)
+            cfg = replace(base, predictor="mbv2", seed=seed, video=(seed == seeds[0]),
+                          split=replace(base.split, verify=k, recovery_frames=rec),
+                          out=os.path.join(out, f"k{k}-seed{seed}"))
             s = run_flight(cfg)
             fl.append(s)
             with open(os.path.join(cfg.out, "flight.json")) as f:
@@ -262,13 +249,15 @@ def flight_attack_experiment(model: str, seeds: list[int], verifies: list[int],
                 progress(k, seed, s)
         flights += fl
         rows_of[k] = rw[0]
-        arms.append({**_arm(k, fl, rw, attack_to, n), "recovery_frames": rec})
+        arms.append({**_arm(k, fl, rw, base.attack_to_s, n), "recovery_frames": rec})
+    sp = base.split
     result = {"arms": arms, "flights": flights, "planner": planner,
-              "attack": {"mode": "targeted", "target_x": target_x, "from_s": attack_from,
-                         "to_s": attack_to, "via": attack_via}, "path": route, "lost": lost,
-              "pose_time": pose_time, "geofence_m": geofence_m, "world": world,
-              "recovery": recovery,
-              "on_alarm": on_alarm, "seeds": seeds}
+              "attack": {"mode": sp.attack, "settings": list(sp.attack_settings),
+                         "from_s": base.attack_from_s, "to_s": base.attack_to_s,
+                         "via": sp.attack_via},
+              "path": base.path, "lost": base.lost, "pose_time": base.pose_time,
+              "geofence_m": base.geofence_m, "world": base.world, "recovery": recovery,
+              "on_alarm": sp.on_alarm, "seeds": seeds}
     with open(os.path.join(out, "flight-attack.json"), "w") as f:
         json.dump(result, f, indent=2)
     firsts = [next(f for f in flights if f["verify"] == k and f["seed"] == seeds[0])
