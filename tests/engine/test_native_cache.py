@@ -43,11 +43,11 @@ def test_loading_marks_the_library_used_so_that_no_other_process_prunes_it():
     assert path.name.startswith("bg_native-") and path in native.cached_libraries(path.parent)
     week_ago = time.time() - 8 * 86400
     os.utime(path, (week_ago, week_ago))
-    prev, lib = native.isa(), native._LIB.pop("lib")
+    prev, lib = native.isa(), native.loader._LIB.pop("lib")
     try:
         native.library()  # loads (the same file) again, as a new process would
     finally:
-        native._LIB["lib"] = lib
+        native.loader._LIB["lib"] = lib
         native.set_isa(prev)
     assert time.time() - path.stat().st_mtime < 600
     assert path not in native.prune(cache=path.parent)  # in use: not stale

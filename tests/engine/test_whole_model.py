@@ -109,7 +109,7 @@ def test_native_without_a_compiler_is_a_clear_error(int_model, monkeypatch, tmp_
     from branchguard.engine import fastest_cpu_backend, native
     from branchguard.errors import BranchguardError
 
-    monkeypatch.setattr(native, "_LIB", {})
+    monkeypatch.setattr(native.loader, "_LIB", {})
     monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     with pytest.raises(BranchguardError, match="needs a C compiler"):
         Engine(int_model, "native")

@@ -16,6 +16,11 @@ DEADLINE_MS = typer.Option(_EDGE.deadline_ms, help="A reply later than this many
                            "sending T counts as a lost link.")
 RECOVERY_FRAMES = typer.Option(_EDGE.recovery_frames, help="Verified frames after the last "
                                "alarm before trust returns.")
+# what the fog and the edge both take
+ENGINE_THREADS = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba).")
+MAX_PAYLOAD = typer.Option(1 << 20, help="Largest message payload in bytes.")
+TRANSPORT = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the AI-deck's "
+                                     "Wi-Fi carries them (docs/protocol.md s. 11).")
 ATTACK_REACTION = OnAlarm.HOVER.value   # the paper's demonstration: detect, hover, resume
 
 ARCH = typer.Option("mbv2", help="mbv2 (multi-branch MobileNetV2) or frontnet.")

@@ -58,9 +58,9 @@ def fog_serve(
                                                 "--deadline-ms by the link's round trip."),
     max_sessions: int = typer.Option(512, help="Sessions served at once; more edges are "
                                               "refused as busy."),
-    max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
+    max_payload: int = options.MAX_PAYLOAD,
     port_file: str | None = typer.Option(None, help="Write the bound port here once listening."),
-    threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
+    threads: int = options.ENGINE_THREADS,
     events: str | None = typer.Option(None, help="Append one JSON line per event here "
                                                  "(listening, accepted, refused, closed, "
                                                  "stopped)."),
@@ -84,9 +84,7 @@ def fog_serve(
     attack_switch: bool = typer.Option(False, help="--malicious: attack only between SIGUSR1 "
                                                    "and SIGUSR2 (the frame window is "
                                                    "ignored; an 'attack' event each time)."),
-    transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
-                                              "AI-deck's Wi-Fi carries them (docs/protocol.md "
-                                              "s. 11)."),
+    transport: str = options.TRANSPORT,
     cost_scale: float = typer.Option(1.0, help="Fault injection: multiply the start-up cost "
                                                "measurement by this (the fog must heal from "
                                                "a wrong estimate; docs/runtime.md)."),
@@ -115,18 +113,24 @@ def fog_serve(
     backend = _fog_backend(qm, backend, device, threads)   # the one place it is decided
     cfg = FogConfig(backend, key, max_batch, max_payload, budget_ms, max_sessions, threads,
                     transport, device, cost_scale)
-    compute_pool = None
-    if pool == "ray":
-        from branchguard.fleet.ray_pool import RayPool
-
-        compute_pool = RayPool(os.path.abspath(model), qm.fingerprint, replicas, backend,
-                               threads, ray_address, device=device)
+    compute_pool = _compute_pool(pool, model, qm, replicas, backend, threads, ray_address,
+                                 device)
     server = FogServer(qm, cfg, hook, event_writer(events), pool=compute_pool, metrics=metrics)
     server.metrics_port = bound_metrics
     try:
         asyncio.run(server.serve(sock, on_ready(port_file)))
     finally:
         server.close()
+
+
+def _compute_pool(pool, model, qm, replicas, backend, threads, ray_address, device):
+    """None (the fog computes in its own process) or the Ray Serve pool of --pool ray."""
+    if pool != "ray":
+        return None
+    from branchguard.fleet.ray_pool import RayPool
+
+    return RayPool(os.path.abspath(model), qm.fingerprint, replicas, backend, threads,
+                   ray_address, device=device)
 
 
 def _check_fog_options(port, max_batch, max_sessions, budget_ms, cost_scale, backend,
@@ -235,6 +239,34 @@ def _raise_stop(signum, frame):
     raise _Stop
 
 
+def _check_edge_numbers(frames: int, seed: int, fps: float, max_payload: int,
+                        threads: int) -> None:
+    if frames < 1:
+        raise BranchguardError(f"--frames must be at least 1, got {frames}")
+    if seed < 0:
+        raise BranchguardError(f"--seed must be 0 or more, got {seed}")
+    if not (math.isfinite(fps) and fps >= 0):
+        raise BranchguardError(f"--fps must be 0 or a positive number, got {fps}")
+    check_payload(max_payload)
+    check_threads(threads)
+
+
+def _first_connect(edge, report, fog: str, on_alarm: str) -> None:
+    """Connect before the first frame; a fog that is down or busy is flown through on the
+    reaction (the edge reconnects by itself), a refusal that will not pass ends the run."""
+    from branchguard.runtime.edge import FogRefused
+
+    try:
+        edge.connect()
+    except FogRefused as exc:
+        if not exc.transient:
+            report.close(report.summary(edge.stats, 0.0))
+            raise
+        print(f"{exc}; starting on the {on_alarm}", file=sys.stderr)
+    except OSError as exc:
+        print(f"fog not reachable at {fog} ({exc}); starting on the {on_alarm}", file=sys.stderr)
+
+
 @edge_app.command("run")
 def edge_run(
     model: str = typer.Option(..., help="Integer model file (.bgm), the same as the fog's."),
@@ -256,10 +288,9 @@ def edge_run(
                                                              "summary here (streamed)."),
     jsonl: bool = typer.Option(False, help="Print one JSON line per frame on stdout."),
     backend: str | None = typer.Option(None, help=BACKEND_HELP),
-    threads: int = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numba)."),
-    max_payload: int = typer.Option(1 << 20, help="Largest message payload in bytes."),
-    transport: str = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the "
-                                              "AI-deck sends them (docs/protocol.md s. 11)."),
+    threads: int = options.ENGINE_THREADS,
+    max_payload: int = options.MAX_PAYLOAD,
+    transport: str = options.TRANSPORT,
     record: str | None = typer.Option(None, help="Also write an MCAP recording here (camera, "
                                                  "poses, trust; the record extra)."),
 ) -> None:
@@ -270,18 +301,11 @@ def edge_run(
     before the first frame."""
     from branchguard.engine import load_model
     from branchguard.protocol.crypto import load_key
-    from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
+    from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
     from branchguard.runtime.report import RunReport
     from branchguard.sim.sources import dataset_frames, open_dataset, synth_sequence
 
-    if frames < 1:
-        raise BranchguardError(f"--frames must be at least 1, got {frames}")
-    if seed < 0:
-        raise BranchguardError(f"--seed must be 0 or more, got {seed}")
-    if not (math.isfinite(fps) and fps >= 0):
-        raise BranchguardError(f"--fps must be 0 or a positive number, got {fps}")
-    check_payload(max_payload)
-    check_threads(threads)
+    _check_edge_numbers(frames, seed, fps, max_payload, threads)
     host, port = parse_hostport(fog)
     resolve_host(host, port, f"--fog {fog}")
     dataset = None if source == "synth" else open_dataset(source)
@@ -308,15 +332,7 @@ def edge_run(
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
                         format="branchguard edge: %(message)s")
     edge = EdgeRuntime(qm, cfg)
-    try:
-        edge.connect()
-    except FogRefused as exc:
-        if not exc.transient:
-            report.close(report.summary(edge.stats, 0.0))
-            raise
-        print(f"{exc}; starting on the {on_alarm}", file=sys.stderr)
-    except OSError as exc:
-        print(f"fog not reachable at {fog} ({exc}); starting on the {on_alarm}", file=sys.stderr)
+    _first_connect(edge, report, fog, on_alarm)
     src = synth_sequence(frames, seed) if dataset is None else dataset_frames(dataset, frames,
                                                                                loop)
     summary = _edge_frames(edge, src, report, recorder, fps, jsonl)

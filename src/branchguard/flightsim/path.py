@@ -13,6 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+try:
+    import tomllib
+except ImportError:  # Python 3.10 (the tomli dependency), as planner/profiles.py
+    import tomli as tomllib
+
 STRIDE_M = 1.15     # metres per cycle of the walk clip (two steps)
 BLEND_S = 0.5
 
@@ -84,20 +89,32 @@ def load(file: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
     same ground walked faster or slower) and an optional ``start`` (x, y, yaw; default the
     base's), checked whole: every value in range and the subject inside the room for the
     whole path."""
-    import json
-
-    from branchguard.data.world import ROOM_HALF_SIZE_M
     from branchguard.errors import BranchguardError
 
-    if file.endswith(".toml"):
-        try:
-            import tomllib  # Python 3.11+
-        except ImportError:
-            try:
-                import tomli as tomllib
-            except ImportError:
-                raise BranchguardError(f"--path {file}: TOML needs Python 3.11 or the tomli "
-                                       "package; write the path as JSON instead") from None
+    doc = _read(file)
+    unknown = set(doc) - {"segments", "start", "base", "pace"}
+    if unknown:
+        raise BranchguardError(f"--path {file}: unknown key {sorted(unknown)[0]!r} (segments, "
+                               "start, base, pace)")
+    doc, base_start = _with_base(file, doc)
+    pace = doc.get("pace", 1.0)
+    if isinstance(pace, bool) or not isinstance(pace, (int, float)) or \
+            not math.isfinite(pace) or not PACE[0] <= pace <= PACE[1]:
+        raise BranchguardError(f"--path {file}: pace must be a number in [{PACE[0]}, {PACE[1]}], "
+                               f"got {pace!r}")
+    segments = tuple(_segment(file, i, seg, pace) for i, seg in enumerate(doc["segments"]))
+    if duration(segments) > LIMITS["seconds"][1]:
+        raise BranchguardError(f"--path {file}: {duration(segments):.1f} s in all, over 600 s")
+    start = _start(file, doc, base_start)
+    _check_inside(file, segments, start)
+    return segments, start
+
+
+def _read(file: str) -> dict:
+    """The file's document (TOML or JSON by its extension), a table."""
+    import json
+
+    from branchguard.errors import BranchguardError
 
     try:
         with open(file, "rb") as f:
@@ -106,19 +123,22 @@ def load(file: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
         raise BranchguardError(f"--path {file}: {exc.strerror}") from None
     try:
         doc = tomllib.loads(raw.decode()) if file.endswith(".toml") else json.loads(raw)
-    except (ValueError, UnicodeDecodeError) as exc:
+    except (ValueError, UnicodeDecodeError) as exc:   # TOMLDecodeError is a ValueError
         raise BranchguardError(f"--path {file}: not valid {file.rsplit('.', 1)[1].upper()}: "
                                f"{exc}") from None
     if not isinstance(doc, dict):
         raise BranchguardError(f"--path {file}: needs a non-empty list 'segments'")
-    unknown = set(doc) - {"segments", "start", "base", "pace"}
-    if unknown:
-        raise BranchguardError(f"--path {file}: unknown key {sorted(unknown)[0]!r} (segments, "
-                               "start, base, pace)")
+    return doc
+
+
+def _with_base(file: str, doc: dict) -> tuple[dict, tuple[float, float, float]]:
+    """``doc`` with a ``base``'s segments filled in, and the default start: a built-in path
+    as the segments ({"base": "follow", "pace": 0.5} is follow walked at half its speed and
+    turn rate, each segment twice as long: the same ground covered)."""
+    from branchguard.errors import BranchguardError
+
     base_start = START
     if "base" in doc:
-        # a built-in path as the segments: {"base": "follow", "pace": 0.5} is follow walked at
-        # half its speed and turn rate, each segment twice as long (the same ground covered)
         if "segments" in doc:
             raise BranchguardError(f"--path {file}: give either 'segments' or 'base', not both")
         if doc["base"] not in PATHS:
@@ -129,51 +149,66 @@ def load(file: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
         base_start = STARTS.get(doc["base"], START)
     if not isinstance(doc.get("segments"), list) or not doc["segments"]:
         raise BranchguardError(f"--path {file}: needs a non-empty list 'segments' (or a 'base')")
-    pace = doc.get("pace", 1.0)
-    if isinstance(pace, bool) or not isinstance(pace, (int, float)) or \
-            not math.isfinite(pace) or not PACE[0] <= pace <= PACE[1]:
-        raise BranchguardError(f"--path {file}: pace must be a number in [{PACE[0]}, {PACE[1]}], "
-                               f"got {pace!r}")
+    return doc, base_start
 
-    def number(where, table, key, lo, hi, default=None):
-        v = table.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise BranchguardError(f"--path {file}: {where}: {key} must be a number, got {v!r}")
-        if not lo <= v <= hi or (key == "seconds" and v <= 0):
-            raise BranchguardError(f"--path {file}: {where}: {key} {v} is outside "
-                                   f"{'(' if key == 'seconds' else '['}{lo}, {hi}]")
-        return float(v)
 
-    segments = []
-    for i, seg in enumerate(doc["segments"]):
-        where = f"segment {i + 1}"
-        if not isinstance(seg, dict):
-            raise BranchguardError(f"--path {file}: {where} is not a table")
-        extra = set(seg) - {"name", "seconds", "speed", "turn"}
-        if extra:
-            raise BranchguardError(f"--path {file}: {where}: unknown key {sorted(extra)[0]!r} "
-                                   "(name, seconds, speed, turn)")
-        name = seg.get("name", where)
-        if not isinstance(name, str):
-            raise BranchguardError(f"--path {file}: {where}: name must be text")
-        seconds = number(where, seg, "seconds", *LIMITS["seconds"])
-        speed = number(where, seg, "speed", *LIMITS["speed"], 0.0)
-        turn = number(where, seg, "turn", *LIMITS["turn"], 0.0)
-        if pace != 1.0:  # the same ground at another pace; the limits hold after it too
-            seconds, speed, turn = seconds / pace, speed * pace, turn * pace
-            if not (speed <= LIMITS["speed"][1] and abs(turn) <= LIMITS["turn"][1]):
-                raise BranchguardError(f"--path {file}: {where}: at pace {pace:g} its speed "
-                                       f"{speed:g} m/s or turn {turn:g} rad/s is out of range")
-        segments.append(Segment(name, seconds, speed, turn))
-    if duration(segments) > LIMITS["seconds"][1]:
-        raise BranchguardError(f"--path {file}: {duration(segments):.1f} s in all, over 600 s")
+def _number(file: str, where: str, table: dict, key: str, lo: float, hi: float,
+            default=None) -> float:
+    from branchguard.errors import BranchguardError
+
+    v = table.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise BranchguardError(f"--path {file}: {where}: {key} must be a number, got {v!r}")
+    if not lo <= v <= hi or (key == "seconds" and v <= 0):
+        raise BranchguardError(f"--path {file}: {where}: {key} {v} is outside "
+                               f"{'(' if key == 'seconds' else '['}{lo}, {hi}]")
+    return float(v)
+
+
+def _segment(file: str, i: int, seg, pace: float) -> Segment:
+    """Segment i of the file, checked, at the file's pace (the limits hold after it too)."""
+    from branchguard.errors import BranchguardError
+
+    where = f"segment {i + 1}"
+    if not isinstance(seg, dict):
+        raise BranchguardError(f"--path {file}: {where} is not a table")
+    extra = set(seg) - {"name", "seconds", "speed", "turn"}
+    if extra:
+        raise BranchguardError(f"--path {file}: {where}: unknown key {sorted(extra)[0]!r} "
+                               "(name, seconds, speed, turn)")
+    name = seg.get("name", where)
+    if not isinstance(name, str):
+        raise BranchguardError(f"--path {file}: {where}: name must be text")
+    seconds = _number(file, where, seg, "seconds", *LIMITS["seconds"])
+    speed = _number(file, where, seg, "speed", *LIMITS["speed"], 0.0)
+    turn = _number(file, where, seg, "turn", *LIMITS["turn"], 0.0)
+    if pace != 1.0:
+        seconds, speed, turn = seconds / pace, speed * pace, turn * pace
+        if not (speed <= LIMITS["speed"][1] and abs(turn) <= LIMITS["turn"][1]):
+            raise BranchguardError(f"--path {file}: {where}: at pace {pace:g} its speed "
+                                   f"{speed:g} m/s or turn {turn:g} rad/s is out of range")
+    return Segment(name, seconds, speed, turn)
+
+
+def _start(file: str, doc: dict, base_start) -> tuple[float, float, float]:
+    from branchguard.data.world import ROOM_HALF_SIZE_M
+    from branchguard.errors import BranchguardError
+
     st = doc.get("start", {"x": base_start[0], "y": base_start[1], "yaw": base_start[2]})
     if not isinstance(st, dict) or set(st) - {"x", "y", "yaw"}:
         raise BranchguardError(f"--path {file}: start must be a table of x, y, yaw")
     inside = ROOM_HALF_SIZE_M - 1.0
-    start = (number("start", st, "x", -inside, inside, base_start[0]),
-             number("start", st, "y", -inside, inside, base_start[1]),
-             number("start", st, "yaw", -math.pi, math.pi, base_start[2]))
+    return (_number(file, "start", st, "x", -inside, inside, base_start[0]),
+            _number(file, "start", st, "y", -inside, inside, base_start[1]),
+            _number(file, "start", st, "yaw", -math.pi, math.pi, base_start[2]))
+
+
+def _check_inside(file: str, segments, start) -> None:
+    """The subject stays 1 m inside the room's walls for the whole path."""
+    from branchguard.data.world import ROOM_HALF_SIZE_M
+    from branchguard.errors import BranchguardError
+
+    inside = ROOM_HALF_SIZE_M - 1.0
     tr = track(path=tuple(segments), start=start, dt=0.05)
     out = np.flatnonzero((np.abs(tr.x) > inside) | (np.abs(tr.y) > inside))
     if out.size:
@@ -181,7 +216,6 @@ def load(file: str) -> tuple[tuple[Segment, ...], tuple[float, float, float]]:
         raise BranchguardError(f"--path {file}: the subject leaves the room at t = "
                                f"{tr.t[k]:.1f} s (x {tr.x[k]:.1f}, y {tr.y[k]:.1f} m; the walls "
                                f"are at +-{ROOM_HALF_SIZE_M:g} m, 1 m of it kept free)")
-    return tuple(segments), start
 
 
 def duration(path=PATH) -> float:

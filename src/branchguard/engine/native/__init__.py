@@ -25,204 +25,47 @@ Needs NumPy and a C compiler; no torch, no Numba.
 
 from __future__ import annotations
 
-import contextlib
 import ctypes
-import os
-from pathlib import Path
 
 import numpy as np
 
-from branchguard.engine.native import build
-from branchguard.engine.native.build import (  # noqa: F401  (the package's interface)
+from branchguard.engine.native import build  # noqa: F401  (the package's interface)
+from branchguard.engine.native.build import (  # noqa: F401
     INCLUDES,
     SOURCE,
     _cache_dir,
     cached_libraries,
     prune,
 )
+from branchguard.engine.native.fits import (  # noqa: F401
+    RQU_BIAS,
+    _fits_rq32,
+    _fits_rqu,
+    _interleaved_taps,
+    _padded,
+    _wrap32,
+)
+from branchguard.engine.native.loader import (  # noqa: F401
+    _LIB,
+    ISA_IDS,
+    ISA_NAMES,
+    ISA_NEEDS,
+    SPINCOUNT,
+    IsaError,
+    _Op,
+    available,
+    isa,
+    library,
+    library_path,
+    pool_stats,
+    set_isa,
+    supported_isas,
+)
 from branchguard.engine.prepare import StagePlan, visit
 from branchguard.errors import BranchguardError
 
-# path names, in bg_native.c's numbering (ISA_PORTABLE = 0 ...)
-ISA_IDS = {"portable": 0, "avx2": 1, "avx512bw": 2, "avxvnni": 3, "vnni": 4, "neon-nodot": 5,
-           "neon": 6}
-ISA_NAMES = {v: k for k, v in ISA_IDS.items()}
-# what each path needs, for messages
-ISA_NEEDS = {"vnni": "AVX512-VNNI", "avx512bw": "AVX-512 F/BW/DQ/VL", "avxvnni": "AVX-VNNI",
-             "avx2": "AVX2 and FMA", "neon": "ARM64 with the dot-product extension",
-             "neon-nodot": "ARM64", "portable": "a C compiler"}
 OP_GEMM, OP_DEPTHWISE, OP_RESIDUAL, OP_MAXPOOL, OP_GAP, OP_FLATTEN = 1, 2, 3, 4, 5, 6
-SPINCOUNT = 3000  # GOMP_SPINCOUNT unless the user sets it or OMP_WAIT_POLICY (library())
 SLACK = 64  # bytes after every buffer: the dot product reads whole groups of 4 past a row
-
-
-def _interleaved_taps(wd: np.ndarray) -> np.ndarray:
-    """A 3 x 3 depthwise layer's weights (C, 9) in the order of bg_x512.inc's dw_row_ubs:
-    [C/64][group of four taps][vector i][lane k][tap in the group], where lane k of vector i
-    is channel 16 (k // 4) + 4 i + k % 4 of its 64; taps 9-11 and channels past C are 0.
-    Where C leaves 32 channels after its whole chunks (C = 32, 96, ...), the last chunk holds
-    those 32 twice: two pixels of them fill one vector (dw_pair_ubs)."""
-    c = wd.shape[0]
-    chunks = -(-c // 64)
-    w = np.zeros((chunks * 64, 12), np.int8)
-    w[:c, :9] = wd
-    if c % 64 == 32:
-        w[c:c + 32, :9] = wd[c - 32:]
-    ch, q, i, k, t = np.indices((chunks, 3, 4, 16, 4))
-    return w[64 * ch + 16 * (k // 4) + 4 * i + k % 4, 4 * q + t]
-
-
-class _Op(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_int32) for n in (
-        "kind", "src", "dst", "aux", "h", "w", "cin", "ho", "wo", "cout", "kh", "kw",
-        "stride", "pad", "groups", "kc", "kpad", "nc", "nblk", "lo", "hi", "out32", "kw4",
-        "nonneg", "rq32", "rqu")] + \
-        [(n, ctypes.c_void_p) for n in ("wp", "wd", "bias", "mult", "rnd", "shift", "mult2",
-                                        "rnd2", "shift2", "mx", "mb", "wp16", "bias_v",
-                                        "wd4", "rnd2u")]
-
-
-_LIB = {}
-
-
-class IsaError(BranchguardError):
-    """A forced path (BRANCHGUARD_NATIVE_ISA) that is unknown or that this CPU cannot run:
-    the user asked for it, so it is said, never silently replaced by another backend."""
-
-
-def library() -> ctypes.CDLL:
-    """The compiled backend, built once per source, compiler and flags (see module doc)."""
-    if "lib" in _LIB:
-        return _LIB["lib"]
-    cc, flags, so = build.library_file()
-    if "OMP_WAIT_POLICY" not in os.environ:
-        # libgomp reads this when it loads (with this library, below): a thread that waits at
-        # a barrier spins this many rounds, then sleeps. Its default (300,000) spins for
-        # milliseconds, so a waiting thread steals the core that its partner, preempted by
-        # another process, needs: 13x slower at two threads beside a CPU burner, measured;
-        # 3,000 costs little when idle (docs/benchmarks.md, "The engine"; docs/results/engine.md)
-        os.environ.setdefault("GOMP_SPINCOUNT", str(SPINCOUNT))
-    with contextlib.suppress(OSError):  # a read-only cache: nothing will prune it either
-        os.utime(so)  # "used now": prune() keeps what any process loaded recently
-    try:
-        lib = ctypes.CDLL(str(so))
-    except OSError:  # another process pruned it between the check and the load: build again
-        build.compile_library(cc, flags, so)
-        lib = ctypes.CDLL(str(so))
-    build.prune(keep=so)
-    for f in ("bg_native_init", "bg_native_supported"):
-        getattr(lib, f).restype = ctypes.c_int
-        getattr(lib, f).argtypes = [ctypes.c_int]
-    lib.bg_native_isa.restype = ctypes.c_int
-    lib.bg_native_pool_stats.restype = None
-    lib.bg_native_pool_stats.argtypes = [ctypes.POINTER(ctypes.c_long)]
-    lib.bg_native_kmax.restype = ctypes.c_int
-    lib.bg_native_cmax.restype = ctypes.c_int
-    lib.bg_native_run.restype = None
-    lib.bg_native_run.argtypes = [ctypes.POINTER(_Op), ctypes.c_int, ctypes.c_int,
-                                  ctypes.POINTER(ctypes.c_void_p), ctypes.c_void_p,
-                                  ctypes.c_int]
-    lib.bg_native_run_each.restype = None
-    lib.bg_native_run_each.argtypes = [
-        ctypes.POINTER(_Op), ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_long,
-        ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
-        ctypes.c_int, ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
-    want = os.environ.get("BRANCHGUARD_NATIVE_ISA", "").strip().lower() or None
-    _select(lib, want, "BRANCHGUARD_NATIVE_ISA=")
-    _LIB["lib"], _LIB["path"] = lib, so
-    return lib
-
-
-def library_path() -> Path | None:
-    """The file of the library this process loaded (None before library())."""
-    return _LIB.get("path")
-
-
-def _select(lib, name: str | None, where: str = "") -> str:
-    if name is not None and name not in ISA_IDS:
-        raise IsaError(f"{where}{name}: not a native path (one of {', '.join(ISA_IDS)})")
-    got = lib.bg_native_init(-1 if name is None else ISA_IDS[name])
-    if got < 0:
-        have = [n for n, i in ISA_IDS.items() if lib.bg_native_supported(i)]
-        raise IsaError(f"{where}{name}: this CPU lacks {ISA_NEEDS[name]} (it runs: "
-                       f"{', '.join(have)})")
-    return ISA_NAMES[got]
-
-
-def set_isa(name: str | None) -> str:
-    """Run every stage of this process on path ``name`` (None: the best this CPU has);
-    returns the path now in use. Tests run each path the machine has."""
-    return _select(library(), name)
-
-
-def isa() -> str:
-    """The path in use: one of ``ISA_IDS``."""
-    return ISA_NAMES[library().bg_native_isa()]
-
-
-def pool_stats() -> dict:
-    """The worker pool's counters since this process started (bg_pool.inc): calls it ran
-    (jobs), and how often a worker joined one, left one to the others because the cores were
-    taken by other processes (cold), or came after it had closed (late)."""
-    out = (ctypes.c_long * 4)()
-    library().bg_native_pool_stats(out)
-    return dict(zip(("jobs", "joined", "cold", "late"), out, strict=True))
-
-
-def supported_isas() -> list[str]:
-    """The paths this CPU runs, fastest first."""
-    lib = library()
-    order = ("vnni", "avx512bw", "avxvnni", "avx2", "neon", "neon-nodot", "portable")
-    return [n for n in order if lib.bg_native_supported(ISA_IDS[n])]
-
-
-def available() -> bool:
-    """Whether the backend builds and loads here; a bad BRANCHGUARD_NATIVE_ISA is raised."""
-    try:
-        library()
-        return True
-    except IsaError:
-        raise
-    except (BranchguardError, OSError):
-        return False
-
-
-def _fits_rq32(bound: int, mult: np.ndarray, shift: np.ndarray) -> bool:
-    """Whether ``(acc * M + 2^(S-1) + 128 * 2^S) >> S`` stays an int32, and its int64 sum
-    below 2^63, for every |acc| <= bound (exact Python integers, per channel)."""
-    for m, s in zip(mult.tolist(), shift.tolist(), strict=True):
-        r = (1 << (s - 1)) + (128 << s)
-        if s > 54 or bound * m + r >= 2**62:
-            return False
-        if (bound * m + r) >> s >= 2**31 or (r - bound * m) >> s < -2**31:
-            return False
-    return True
-
-
-RQU_BIAS = 1 << 30   # rnd2u = rnd2 + RQU_BIAS * 2^S: the shifted sum is q (+ 128) + RQU_BIAS
-
-
-def _fits_rqu(bound: int, mult: np.ndarray, rnd2: np.ndarray, shift: np.ndarray) -> bool:
-    """Whether ``acc * M + rnd2 + 2^30 * 2^S`` lies in [0, 2^63) and its shift by S in
-    [0, 2^31) for every |acc| <= bound (exact Python integers, per channel): then a logical
-    64-bit shift gives floor(...) exactly and its low 32 bits are q + 2^30 (AVX2's rq8)."""
-    for m, r, s in zip(mult.tolist(), rnd2.tolist(), shift.tolist(), strict=True):
-        lo = r - bound * abs(m) + (RQU_BIAS << s)
-        hi = r + bound * abs(m) + (RQU_BIAS << s)
-        if s > 62 or lo < 0 or hi >= 2**63 or hi >> s >= 2**31:
-            return False
-    return True
-
-
-def _wrap32(a) -> np.ndarray:
-    """int64 values modulo 2^32 as int32: the sums wrap the same way (spec section 9)."""
-    return np.asarray(a, np.int64).astype(np.uint32).view(np.int32)
-
-
-def _padded(a, n: int, dtype) -> np.ndarray:
-    out = np.zeros(n + 16, dtype)
-    out[:len(a)] = a
-    return out
 
 
 class NativeStage:
