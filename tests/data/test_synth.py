@@ -162,7 +162,7 @@ def test_synth_2_covers_what_a_flight_sees():
 
 
 def test_texture_banks_are_fixed_distinct_and_cover_every_family():
-    from branchguard.data.world import N_TEXTURES, TEXTURE_FAMILIES, TEXTURE_SIZE, texture_bank
+    from branchguard.data.textures import N_TEXTURES, TEXTURE_FAMILIES, TEXTURE_SIZE, texture_bank
 
     train, again, flight = texture_bank("train"), texture_bank("train"), texture_bank("flight")
     assert len(train) == len(flight) == N_TEXTURES
@@ -188,7 +188,7 @@ def test_texture_banks_are_fixed_distinct_and_cover_every_family():
 def test_png_writer_round_trips_through_pybullet(tmp_path, world):
     """The bank reaches the renderer through write_png: a half-black pattern on a wall
     darkens part of it and leaves the rest as bright as the plain wall."""
-    from branchguard.data.world import write_png
+    from branchguard.data.textures import write_png
 
     img = np.full((16, 16), 255, np.uint8)
     img[:, :8] = 0

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from branchguard.data import people as ppl
+from branchguard.data.textures import texture_bank, write_png
 from branchguard.data.world import (
     _BASE_HEIGHT_M,
     _BASE_SCALE,
@@ -33,8 +34,6 @@ from branchguard.data.world import (
     horizontal_label,
     humanoid_head,
     quiet_native_output,
-    texture_bank,
-    write_png,
 )
 
 FAR_AWAY = (0.0, 0.0, -60.0)

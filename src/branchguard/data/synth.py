@@ -15,10 +15,10 @@ import numpy as np
 
 from branchguard.data import synth5
 from branchguard.data.synth5 import draw_bearing_deg
+from branchguard.data.textures import N_TEXTURES
 from branchguard.data.world import (
     INTRINSICS,
     N_CLUTTER,
-    N_TEXTURES,
     ROOM_HALF_SIZE_M,
     SUBJECT_HEIGHTS_M,
     TEXTURED_SURFACES,

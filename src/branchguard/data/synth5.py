@@ -24,7 +24,8 @@ from branchguard.data.lab import (
     LabWorld,
     PersonState,
 )
-from branchguard.data.world import N_TEXTURES, DroneState, camera_axes, wrap_angle
+from branchguard.data.textures import N_TEXTURES
+from branchguard.data.world import DroneState, camera_axes, wrap_angle
 
 SPLITS = ("train", "test")
 
