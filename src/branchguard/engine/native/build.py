@@ -15,7 +15,8 @@ from pathlib import Path
 from branchguard.errors import BranchguardError
 
 SOURCE = Path(__file__).with_name("bg_native.c")
-INCLUDES = ("bg_x512.inc", "bg_x256.inc", "bg_neon.inc", "bg_pool.inc")
+INCLUDES = ("bg_portable.inc", "bg_ops.inc", "bg_x512.inc", "bg_x256.inc", "bg_neon.inc",
+            "bg_pool.inc")
 FLAGS = ["-O3", "-std=gnu11", "-fopenmp", "-fPIC", "-shared"]
 
 
