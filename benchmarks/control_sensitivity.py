@@ -124,7 +124,23 @@ def mean_of(rows: list[dict], key: str) -> float:
     return float(np.mean([r[key] for r in rows]))
 
 
-def main() -> int:
+class _Bad(Exception):
+    """A bad argument or input: one line, exit status 2."""
+
+
+OPTION_KEYS = ("path", "feedforward", "lost", "pose_time", "geofence_m", "model", "timing",
+               "world")
+OPTION_DEFAULTS = {"feedforward": "subject", "lost": "hover", "pose_time": "arrival",
+                   "geofence_m": 0.0, "world": "plain"}
+
+
+def _options(c: dict) -> dict:
+    """A control run's flight options (the ones every --from run must share)."""
+    return {k: (c["path"]["name"] if k == "path" else c.get(k, OPTION_DEFAULTS.get(k)))
+            for k in OPTION_KEYS}
+
+
+def _parse() -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--report", default=None, metavar="JSON",
                     help="only rewrite the table and figure of an earlier sensitivity.json")
@@ -136,47 +152,38 @@ def main() -> int:
     ap.add_argument("--out", default="runs/sensitivity")
     ap.add_argument("--lost", default=None, help="default: the control run's")
     ap.add_argument("--feedforward", default=None, help="default: the control run's")
-    args = ap.parse_args()
-    if args.report:
-        if not os.path.exists(args.report):
-            print(f"error: {args.report}: not found", file=sys.stderr)
-            return 2
-        with open(args.report) as f:
-            return write(json.load(f), os.path.dirname(args.report) or ".")
-    if not args.src:
-        print("error: --from (a control run's folder) is needed", file=sys.stderr)
-        return 2
+    return ap.parse_args()
 
+
+def _grid_spreads(text: str, jobs: int) -> list[float]:
     try:
-        sd_grid = [float(v) for v in args.sd_x.split(",")]
+        sd_grid = [float(v) for v in text.split(",")]
     except ValueError:
-        print(f"error: --sd-x must be numbers, got {args.sd_x!r}", file=sys.stderr)
-        return 2
-    if not sd_grid or any(not (0 <= v <= 5) for v in sd_grid) or not 1 <= args.jobs <= 64:
-        print("error: --sd-x values must be in [0, 5] m and --jobs in [1, 64]",
-              file=sys.stderr)
-        return 2
+        raise _Bad(f"--sd-x must be numbers, got {text!r}") from None
+    if not sd_grid or any(not (0 <= v <= 5) for v in sd_grid) or not 1 <= jobs <= 64:
+        raise _Bad("--sd-x values must be in [0, 5] m and --jobs in [1, 64]")
+    return sd_grid
+
+
+def _controls(sources: list[str]) -> list[tuple[str, dict]]:
+    """Each --from run's control.json, all with the same options."""
     controls = []
-    for src in args.src:
+    for src in sources:
         cj = os.path.join(src, "control.json")
         if not os.path.exists(cj):
-            print(f"error: {cj}: not found (run branchguard experiment control --json "
-                  f"{cj} first)", file=sys.stderr)
-            return 2
+            raise _Bad(f"{cj}: not found (run branchguard experiment control --json {cj} "
+                       "first)")
         with open(cj) as f:
             controls.append((src, json.load(f)))
-    keys = ("path", "feedforward", "lost", "pose_time", "geofence_m", "model", "timing",
-            "world")
-    defaults = {"feedforward": "subject", "lost": "hover", "pose_time": "arrival",
-                "geofence_m": 0.0, "world": "plain"}
+    if any(_options(c) != _options(controls[0][1]) for _, c in controls):
+        raise _Bad("the --from runs differ in their options: "
+                   + "; ".join(f"{src}: {_options(c)}" for src, c in controls))
+    return controls
 
-    def options(c: dict) -> dict:
-        return {k: (c["path"]["name"] if k == "path" else c.get(k, defaults.get(k)))
-                for k in keys}
-    if any(options(c) != options(controls[0][1]) for _, c in controls):
-        print("error: the --from runs differ in their options: "
-              + "; ".join(f"{src}: {options(c)}" for src, c in controls), file=sys.stderr)
-        return 2
+
+def _learned(controls: list[tuple[str, dict]]) -> dict:
+    """Per learned predictor: its flights (seeds, folders, e_xy, e_theta, crashes) over the
+    --from runs and its errors in them (error_stats)."""
     learned = {}
     for src, control in controls:
         flights = os.path.join(src, "control-flights")
@@ -194,28 +201,23 @@ def main() -> int:
                 L["crashes"] += f["crashed"] is not None
     if "frontnet" not in learned or "mbv2" not in learned or \
             sorted(learned["frontnet"]["seeds"]) != sorted(learned["mbv2"]["seeds"]):
-        print("error: the --from runs need frontnet and mbv2 flights on the same seeds",
-              file=sys.stderr)
-        return 2
+        raise _Bad("the --from runs need frontnet and mbv2 flights on the same seeds")
     for L in learned.values():
         L["stats"] = error_stats(L["folders"])
         L["e_xy"] = round(float(np.mean(L["per_flight"])), 4)
         L["e_theta"] = round(float(np.mean(L["per_flight_theta"])), 4)
         L["e_xy_60"] = round(float(np.mean([first_seconds(d) for d in L["folders"]])), 4)
-    control = controls[0][1]
-    seeds = learned["frontnet"]["seeds"]
-    opts = {"path": control["path"]["name"],
-            "feedforward": args.feedforward or control.get("feedforward", "subject"),
-            "lost": args.lost or control.get("lost", "hover"),
-            "pose_time": control.get("pose_time", "arrival"),
-            "geofence_m": control.get("geofence_m", 0.0)}
+    return learned
+
+
+def _jobs(learned: dict, sd_grid: list[float], opts: dict, work: str) -> list[dict]:
+    """The synthetic flights: each learned predictor mimicked (plain and robust spreads),
+    then the grid at each one's latency (y, z, phi scaled as Frontnet's robust spreads)."""
     fn = learned["frontnet"]["stats"]
     shape = [v / fn["robust_sd"][0] for v in fn["robust_sd"]]  # y, z, phi per m of x
-    corr = fn["corr_s"]
-    work = os.path.join(args.out, "flights")
-    os.makedirs(work, exist_ok=True)
+    seeds = learned["frontnet"]["seeds"]
     jobs = []
-    for name, L in learned.items():           # mimic each learned predictor
+    for name, L in learned.items():
         st = L["stats"]
         for spread in ("sd", "robust_sd"):
             for s in seeds:
@@ -224,20 +226,20 @@ def main() -> int:
                              "corr_s": st["corr_s"], "seed": s,
                              "out": os.path.join(work, f"mimic-{spread}-{name}-seed{s}"),
                              **opts})
-    for name, L in learned.items():           # the grid at each learned predictor's latency
+    for name, L in learned.items():
         for sx in sd_grid:
             for s in seeds:
                 jobs.append({"kind": "grid", "of": name,
                              "latency_ms": L["stats"]["latency_ms"],
-                             "sd": [round(sx * k, 5) for k in shape], "corr_s": corr,
+                             "sd": [round(sx * k, 5) for k in shape], "corr_s": fn["corr_s"],
                              "sd_x": sx, "seed": s,
                              "out": os.path.join(work, f"grid-{name}-sd{sx:g}-seed{s}"),
                              **opts})
-    from tqdm import tqdm
+    return jobs
 
-    with ProcessPoolExecutor(args.jobs) as pool:
-        done = list(tqdm(pool.map(fly, jobs), total=len(jobs), desc="synthetic flights",
-                         unit="flight"))
+
+def _summary(done: list[dict], learned: dict, sd_grid: list[float]) -> tuple[dict, dict]:
+    """(mimic, grid): the flown synthetic flights by kind, with their means."""
     mimic = {f"{name} {spread}": [d for d in done if d["kind"] == "mimic" and
                                   d["of"] == name and d["spread"] == spread]
              for name in learned for spread in ("sd", "robust_sd")}
@@ -251,15 +253,49 @@ def main() -> int:
             g["e_xy_60"] = round(mean_of(g["flights"], "e_xy_60"), 4)
             g["e_xy_sd"] = round(float(np.std([d["e_xy"] for d in g["flights"]])), 4)
             g["crashes"] = sum(d["crashed"] for d in g["flights"])
-    result = {"from": args.src, "seeds": sorted(seeds), "options": opts,
-              "calibrated_with": options(control), "shape": shape,
-              "corr_s": corr, "learned": learned,
-              "mimic": {n: {"e_xy": round(mean_of(m, "e_xy"), 4),
-                            "e_theta": round(mean_of(m, "e_theta"), 4),
-                            "e_xy_60": round(mean_of(m, "e_xy_60"), 4),
-                            "per_flight": [d["e_xy"] for d in m],
-                            "crashes": sum(d["crashed"] for d in m)} for n, m in mimic.items()},
-              "grid": grid}
+    mimic = {n: {"e_xy": round(mean_of(m, "e_xy"), 4), "e_theta": round(mean_of(m, "e_theta"), 4),
+                 "e_xy_60": round(mean_of(m, "e_xy_60"), 4),
+                 "per_flight": [d["e_xy"] for d in m], "crashes": sum(d["crashed"] for d in m)}
+             for n, m in mimic.items()}
+    return mimic, grid
+
+
+def main() -> int:
+    args = _parse()
+    try:
+        if args.report:
+            if not os.path.exists(args.report):
+                raise _Bad(f"{args.report}: not found")
+            with open(args.report) as f:
+                return write(json.load(f), os.path.dirname(args.report) or ".")
+        if not args.src:
+            raise _Bad("--from (a control run's folder) is needed")
+        sd_grid = _grid_spreads(args.sd_x, args.jobs)
+        controls = _controls(args.src)
+        learned = _learned(controls)
+    except _Bad as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    control = controls[0][1]
+    opts = {"path": control["path"]["name"],
+            "feedforward": args.feedforward or control.get("feedforward", "subject"),
+            "lost": args.lost or control.get("lost", "hover"),
+            "pose_time": control.get("pose_time", "arrival"),
+            "geofence_m": control.get("geofence_m", 0.0)}
+    work = os.path.join(args.out, "flights")
+    os.makedirs(work, exist_ok=True)
+    jobs = _jobs(learned, sd_grid, opts, work)
+    from tqdm import tqdm
+
+    with ProcessPoolExecutor(args.jobs) as pool:
+        done = list(tqdm(pool.map(fly, jobs), total=len(jobs), desc="synthetic flights",
+                         unit="flight"))
+    mimic, grid = _summary(done, learned, sd_grid)
+    fn = learned["frontnet"]["stats"]
+    result = {"from": args.src, "seeds": sorted(learned["frontnet"]["seeds"]),
+              "options": opts, "calibrated_with": _options(control),
+              "shape": [v / fn["robust_sd"][0] for v in fn["robust_sd"]],
+              "corr_s": fn["corr_s"], "learned": learned, "mimic": mimic, "grid": grid}
     return write(result, args.out)
 
 

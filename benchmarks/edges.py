@@ -40,18 +40,12 @@ def recorded_tensors(model_path: str, cache_dir: str) -> str:
     return path
 
 
-def _client(spec: dict) -> None:
-    import branchguard.runtime.edge as edge_mod
-    from branchguard.engine import load_model
-
-    qm = load_model(spec["model"])
-    data = np.load(spec["recorded"])
-    trunks, branches = data["trunks"], data["branches"]
-    n = qm.num_branches
+def _recorded_engine(trunks: np.ndarray, branches: np.ndarray, n: int, outputs: int):
+    """An Engine class whose calls the edge makes are answered from the recording: frame r
+    (an image filled with r) has trunk tensor r and its branches; the head and the fallback
+    answer zeros of the model's width (4, or 5 with the visibility output)."""
 
     class RecordedEngine:
-        """The engine calls the edge makes, answered from the recording."""
-
         def __init__(self, model, backend="fast", *args, **kwargs):
             self.current = 0
 
@@ -67,61 +61,76 @@ def _client(spec: dict) -> None:
             return branches[self.current][i * c:(i + 1) * c][None]
 
         def head(self, b):
-            return np.zeros((1, 4), np.int32)
+            return np.zeros((1, outputs), np.int32)
 
         def fallback(self, images):
-            return np.zeros((1, 4), np.int32)
+            return np.zeros((1, outputs), np.int32)
 
-    edge_mod.Engine = RecordedEngine
+    return RecordedEngine
+
+
+def _fly(edge_mod, qm, spec: dict, k: int, verify: int) -> dict:
+    """Edge k of this client: connect at the common start, then frames at --fps for
+    --seconds (each edge at its own phase of the period), counted by what became of them."""
     images = [np.full((96, 160), r, np.uint8) for r in range(RECORDED)]
+    cfg = edge_mod.EdgeConfig("127.0.0.1", spec["port"], verify=verify,
+                              deadline_ms=spec["deadline_ms"], name=f"bench-{spec['first'] + k}")
+    edge = edge_mod.EdgeRuntime(qm, cfg)
+    while time.time() < spec["start"]:
+        time.sleep(0.001)
+    try:
+        edge.connect()
+    except Exception as exc:  # noqa: BLE001 - a refusal or no fog: fly on the fallback
+        first_error = str(exc)
+    else:
+        first_error = ""
+    period = 1.0 / spec["fps"] if spec["fps"] else 0.0
+    # independent drones share no clock: each starts at its own phase of the period
+    next_t = time.monotonic() + float(np.random.default_rng(spec["first"] + k).uniform(0, period))
+    end = time.monotonic() + spec["seconds"]
+    out = {"frames": 0, "fog": 0, "mismatches": 0, "declined": 0, "late": 0, "lat_ms": [],
+           "first_error": first_error, "first_fog_s": None, "trace": []}
+    t0, i = time.monotonic(), k
+    while (now := time.monotonic()) < end:
+        if now < next_t:
+            time.sleep(next_t - now)
+        rec = edge.step(images[i % RECORDED])
+        i += 1
+        out["frames"] += 1
+        if spec.get("trace"):  # (wall time, 1 when the fog served the frame in time)
+            out["trace"].append((time.time(), int(rec.source == "fog")))
+        out["mismatches"] += rec.match is False
+        if rec.source == "fog":
+            out["fog"] += 1
+            out["lat_ms"].append(rec.ms.get("tx", 0.0) + rec.ms.get("wait", 0.0))
+            if out["first_fog_s"] is None:
+                out["first_fog_s"] = time.monotonic() - t0
+                if spec.get("until_first"):
+                    break
+        elif "declin" in rec.error or "busy" in rec.error:
+            out["declined"] += 1
+        elif rec.error.startswith(("late", "no reply")):
+            out["late"] += 1
+        next_t = max(next_t + period, time.monotonic() - period) if period else 0.0
+    edge.close()
+    out["reconnects"] = edge.reconnects
+    return out
+
+
+def _client(spec: dict) -> None:
+    import branchguard.runtime.edge as edge_mod
+    from branchguard.engine import load_model
+
+    qm = load_model(spec["model"])
+    data = np.load(spec["recorded"])
+    outputs = 5 if getattr(qm, "visibility", False) else 4   # an older tree has no visibility
+    edge_mod.Engine = _recorded_engine(data["trunks"], data["branches"], qm.num_branches,
+                                       outputs)
     results = [None] * spec["edges"]
-    verify = spec.get("verify") or n
+    verify = spec.get("verify") or qm.num_branches
 
     def run(k: int) -> None:
-        cfg = edge_mod.EdgeConfig("127.0.0.1", spec["port"], verify=verify,
-                                  deadline_ms=spec["deadline_ms"],
-                                  name=f"bench-{spec['first'] + k}")
-        edge = edge_mod.EdgeRuntime(qm, cfg)
-        while time.time() < spec["start"]:
-            time.sleep(0.001)
-        try:
-            edge.connect()
-        except Exception as exc:  # noqa: BLE001 - a refusal or no fog: fly on the fallback
-            first_error = str(exc)
-        else:
-            first_error = ""
-        period = 1.0 / spec["fps"] if spec["fps"] else 0.0
-        # independent drones share no clock: each starts at its own phase of the period
-        phase = float(np.random.default_rng(spec["first"] + k).uniform(0, period))
-        next_t = time.monotonic() + phase
-        end = time.monotonic() + spec["seconds"]
-        out = {"frames": 0, "fog": 0, "mismatches": 0, "declined": 0, "late": 0, "lat_ms": [],
-               "first_error": first_error, "first_fog_s": None, "trace": []}
-        t0, i = time.monotonic(), k
-        while (now := time.monotonic()) < end:
-            if now < next_t:
-                time.sleep(next_t - now)
-            rec = edge.step(images[i % RECORDED])
-            i += 1
-            out["frames"] += 1
-            if spec.get("trace"):  # (wall time, 1 when the fog served the frame in time)
-                out["trace"].append((time.time(), int(rec.source == "fog")))
-            out["mismatches"] += rec.match is False
-            if rec.source == "fog":
-                out["fog"] += 1
-                out["lat_ms"].append(rec.ms.get("tx", 0.0) + rec.ms.get("wait", 0.0))
-                if out["first_fog_s"] is None:
-                    out["first_fog_s"] = time.monotonic() - t0
-                    if spec.get("until_first"):
-                        break
-            elif "declin" in rec.error or "busy" in rec.error:
-                out["declined"] += 1
-            elif rec.error.startswith(("late", "no reply")):
-                out["late"] += 1
-            next_t = max(next_t + period, time.monotonic() - period) if period else 0.0
-        edge.close()
-        out["reconnects"] = edge.reconnects
-        results[k] = out
+        results[k] = _fly(edge_mod, qm, spec, k, verify)
 
     threads = [threading.Thread(target=run, args=(k,)) for k in range(spec["edges"])]
     for t in threads:

@@ -108,7 +108,7 @@ def _edges(model_path, port_file, n_edges, frames, reconnect_every, conn, progre
     conn.send(results)
 
 
-def main() -> None:
+def _parse() -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=1_000_000)
     ap.add_argument("--edges", type=int, default=4)
@@ -120,16 +120,40 @@ def main() -> None:
     args = ap.parse_args()
     if args.frames < 100 or args.edges < 1 or args.reconnect_every < 1:
         sys.exit("error: need --frames >= 100, --edges >= 1, --reconnect-every >= 1")
+    return args
+
+
+def _model(path: str | None, work: str) -> str:
+    if path is not None:
+        return path
+    from branchguard.engine.fileformat import save_model
+    from branchguard.engine.golden import tiny_split_model
+
+    path = os.path.join(work, "tiny.bgm")
+    save_model(tiny_split_model(2, 0), path)
+    return path
+
+
+def _sample(fog_pid: int, edges_pid: int, done: int, t: float, restarted) -> dict | None:
+    """RSS and open fds of both processes now (None while one is exiting: a zombie has no
+    VmRSS)."""
+    try:
+        f_rss, f_fd = _proc_stats(fog_pid)
+        e_rss, e_fd = _proc_stats(edges_pid)
+    except (FileNotFoundError, ProcessLookupError):
+        return None
+    if not (f_rss and e_rss):
+        return None
+    return {"frames": done, "t": round(t, 2), "fog_rss_mb": f_rss, "fog_fds": f_fd,
+            "edge_rss_mb": e_rss, "edge_fds": e_fd, "fog": 0 if restarted is None else 1}
+
+
+def _run(args, model: str, work: str):
+    """The soak itself: (the edges' results, samples, the frame the fog restarted at, s)."""
+    from tqdm import tqdm
+
     from branchguard.sim.launch import fog_process
 
-    work = tempfile.mkdtemp(prefix="bg-soak-")
-    model = args.model
-    if model is None:
-        from branchguard.engine.fileformat import save_model
-        from branchguard.engine.golden import tiny_split_model
-
-        model = os.path.join(work, "tiny.bgm")
-        save_model(tiny_split_model(2, 0), model)
     port_file = os.path.join(work, "port")
     fog = fog_process(model, work, "--threads", "1")
     with open(port_file, "w") as f:
@@ -141,8 +165,6 @@ def main() -> None:
     t0 = time.time()
     edges.start()
     samples, restarted, next_sample, results = [], None, 0, None
-    from tqdm import tqdm
-
     bar = tqdm(total=args.frames, unit="frame", desc="soak", mininterval=5, file=sys.stderr)
     try:
         while edges.is_alive():
@@ -153,16 +175,9 @@ def main() -> None:
             done = sum(progress[:])
             bar.update(done - bar.n)
             if done >= next_sample:
-                try:
-                    f_rss, f_fd = _proc_stats(fog.proc.pid)
-                    e_rss, e_fd = _proc_stats(edges.pid)
-                    if not (f_rss and e_rss):  # exiting (a zombie has no VmRSS): no sample
-                        raise ProcessLookupError
-                    samples.append({"frames": done, "t": round(time.time() - t0, 2),
-                                    "fog_rss_mb": f_rss, "fog_fds": f_fd, "edge_rss_mb": e_rss,
-                                    "edge_fds": e_fd, "fog": 0 if restarted is None else 1})
-                except (FileNotFoundError, ProcessLookupError):
-                    pass
+                sample = _sample(fog.proc.pid, edges.pid, done, time.time() - t0, restarted)
+                if sample is not None:
+                    samples.append(sample)
                 next_sample += args.sample_every
             if not args.no_restart and restarted is None and done >= args.frames // 2:
                 fog.stop()  # SIGTERM: CLOSE to every edge, then gone
@@ -180,28 +195,31 @@ def main() -> None:
         fog.stop()
         if edges.is_alive():
             edges.kill()
-    seconds = time.time() - t0
-    if not results or any(r is None for r in results):
-        sys.exit("error: an edge thread did not finish (see the fog log in " + work + ")")
+    return results, samples, restarted, time.time() - t0
+
+
+def _growth(samples: list[dict], total: int, restarted, key: str,
+            which: int | None = None) -> float | None:
+    """MB per 10^5 frames past the first 20 % of the process's life (least squares)."""
+    lo, hi = 0, total
+    if which == 0 and restarted is not None:
+        hi = restarted
+    if which == 1:
+        lo = restarted or 0
+    pts = [s for s in samples if s["frames"] >= lo + 0.2 * (hi - lo)
+           and (which is None or s["fog"] == which)]
+    if len(pts) < 3:
+        return None
+    x = np.array([p["frames"] for p in pts]) / 1e5
+    return float(np.polyfit(x, [p[key] for p in pts], 1)[0])
+
+
+def _report(results: list[dict], samples: list[dict], restarted, seconds: float,
+            n_edges: int) -> dict:
     e2e = np.concatenate([r["e2e"] for r in results])
     total = sum(r["frames"] for r in results)
-
-    def growth(key: str, which: int | None = None) -> float | None:
-        """MB per 10^5 frames past the first 20 % of the process's life."""
-        lo, hi = 0, total
-        if which == 0 and restarted is not None:
-            hi = restarted
-        if which == 1:
-            lo = restarted or 0
-        pts = [s for s in samples if s["frames"] >= lo + 0.2 * (hi - lo)
-               and (which is None or s["fog"] == which)]
-        if len(pts) < 3:
-            return None
-        x = np.array([p["frames"] for p in pts]) / 1e5
-        return float(np.polyfit(x, [p[key] for p in pts], 1)[0])
-
-    out = {
-        "frames": total, "edges": args.edges, "seconds": round(seconds, 1),
+    return {
+        "frames": total, "edges": n_edges, "seconds": round(seconds, 1),
         "frames_per_s": round(total / seconds, 1),
         # the fog is honest: every mismatch is a false alarm (and every ALARM frame follows one)
         "false_alarms": sum(r["mismatches"] for r in results),
@@ -211,21 +229,31 @@ def main() -> None:
         "fog_restarted_at": restarted,
         "e2e_ms": {q: round(float(np.percentile(e2e, p)), 3)
                    for q, p in (("p50", 50), ("p99", 99), ("p99.9", 99.9))},
-        "rss_growth_mb_per_1e5": {"edge": growth("edge_rss_mb"),
-                                  "fog (first)": growth("fog_rss_mb", 0),
-                                  "fog (after the restart)": growth("fog_rss_mb", 1)},
+        "rss_growth_mb_per_1e5": {
+            "edge": _growth(samples, total, restarted, "edge_rss_mb"),
+            "fog (first)": _growth(samples, total, restarted, "fog_rss_mb", 0),
+            "fog (after the restart)": _growth(samples, total, restarted, "fog_rss_mb", 1)},
         "fds": {k: [samples[0][k], samples[-1][k]] if samples else None
                 for k in ("edge_fds", "fog_fds")},
         "samples": samples,
     }
-    shown = {k: v for k, v in out.items() if k != "samples"}
-    print(json.dumps(shown, indent=1))
+
+
+def main() -> None:
+    args = _parse()
+    work = tempfile.mkdtemp(prefix="bg-soak-")
+    model = _model(args.model, work)
+    results, samples, restarted, seconds = _run(args, model, work)
+    if not results or any(r is None for r in results):
+        sys.exit("error: an edge thread did not finish (see the fog log in " + work + ")")
+    out = _report(results, samples, restarted, seconds, args.edges)
+    print(json.dumps({k: v for k, v in out.items() if k != "samples"}, indent=1))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=1)
     # growth is judged on runs long enough for warm-up to be over (a 10^4-frame run's RSS
     # still climbs with first-time allocations)
-    judged = total >= JUDGE_FROM
+    judged = out["frames"] >= JUDGE_FROM
     grew = [v for v in out["rss_growth_mb_per_1e5"].values() if v is not None and v > 1.0]
     fds = out["fds"]["edge_fds"]
     fds_grew = bool(fds) and fds[1] > fds[0] + 2
