@@ -17,90 +17,109 @@ from __future__ import annotations
 import numpy as np
 
 
-def _float_graph(plan, name: str):
-    import onnx
-    from onnx import TensorProto, helper, numpy_helper
+class _Graph:
+    """An ONNX graph built node by node: each emit_* appends the nodes of one plan op and
+    returns the name of its output."""
 
-    from branchguard.engine.prepare import (
-        ConvPlan,
-        FlattenPlan,
-        GapPlan,
-        LinearPlan,
-        MaxPoolPlan,
-        ResidualPlan,
-    )
+    def __init__(self):
+        from onnx import helper, numpy_helper
 
-    nodes, inits, counter = [], [], [0]
+        self.helper, self.numpy_helper = helper, numpy_helper
+        self.nodes, self.inits, self.counter = [], [], 0
 
-    def fresh(prefix: str) -> str:
-        counter[0] += 1
-        return f"{prefix}{counter[0]}"
+    def fresh(self, prefix: str) -> str:
+        self.counter += 1
+        return f"{prefix}{self.counter}"
 
-    def const(arr: np.ndarray, prefix: str) -> str:
-        n = fresh(prefix)
-        inits.append(numpy_helper.from_array(np.asarray(arr, np.float32), n))
+    def const(self, arr: np.ndarray, prefix: str) -> str:
+        n = self.fresh(prefix)
+        self.inits.append(self.numpy_helper.from_array(np.asarray(arr, np.float32), n))
         return n
 
-    def clip(x: str, lo: float, hi: float) -> str:
-        y = fresh("clip")
-        nodes.append(helper.make_node("Clip", [x, const(np.float32(lo), "lo"),
-                                               const(np.float32(hi), "hi")], [y]))
+    def node(self, kind: str, inputs, prefix: str, **attrs) -> str:
+        """A node named before its constant inputs (``inputs`` a callable that makes them):
+        the names, and so the graph's bytes, follow the order of the first version."""
+        y = self.fresh(prefix)
+        names = inputs() if callable(inputs) else inputs
+        self.nodes.append(self.helper.make_node(kind, names, [y], **attrs))
         return y
 
-    def emit(p, x: str) -> str:
+    def clip(self, x: str, lo: float, hi: float) -> str:
+        return self.node("Clip", lambda: [x, self.const(np.float32(lo), "lo"),
+                                          self.const(np.float32(hi), "hi")], "clip")
+
+    def emit(self, p, x: str) -> str:
+        from branchguard.engine.prepare import (
+            ConvPlan,
+            FlattenPlan,
+            GapPlan,
+            LinearPlan,
+            MaxPoolPlan,
+            ResidualPlan,
+        )
+
         if isinstance(p, ConvPlan):
-            op = p.op
-            f = np.ldexp(op.mult.astype(np.float64), -op.shift.astype(np.int64))
-            w = op.weight.astype(np.float64) * f[:, None, None, None]
-            b = op.bias.astype(np.float64) * f
-            y = fresh("conv")
-            kh, kw = op.weight.shape[2:]
-            nodes.append(helper.make_node(
-                "Conv", [x, const(w, "w"), const(b, "b")], [y], group=op.groups,
-                kernel_shape=[kh, kw], strides=[op.stride] * 2, pads=[op.padding] * 4))
-            return clip(y, op.lo, op.hi)
+            return self.conv(p.op, x)
         if isinstance(p, ResidualPlan):
-            y = x
-            for sub in p.body:
-                y = emit(sub, y)
-            s = np.ldexp(1.0, -p.shift.astype(np.int64))
-            mx = const((p.mult_x * s).reshape(1, -1, 1, 1), "mx")
-            mb = const((p.mult_body * s).reshape(1, -1, 1, 1), "mb")
-            a, c, d = fresh("rx"), fresh("rb"), fresh("add")
-            nodes.extend([helper.make_node("Mul", [x, mx], [a]),
-                          helper.make_node("Mul", [y, mb], [c]),
-                          helper.make_node("Add", [a, c], [d])])
-            return clip(d, -128, 127)
+            return self.residual(p, x)
         if isinstance(p, MaxPoolPlan):
-            y = fresh("pool")
-            nodes.append(helper.make_node("MaxPool", [x], [y], kernel_shape=[p.op.kernel] * 2,
-                                          strides=[p.op.stride] * 2))
-            return y
+            return self.node("MaxPool", [x], "pool", kernel_shape=[p.op.kernel] * 2,
+                             strides=[p.op.stride] * 2)
         if isinstance(p, GapPlan):
-            y = fresh("gap")
-            nodes.append(helper.make_node("GlobalAveragePool", [x], [y]))
-            return y
+            return self.node("GlobalAveragePool", [x], "gap")
         if isinstance(p, FlattenPlan):
-            y = fresh("flat")
-            nodes.append(helper.make_node("Flatten", [x], [y], axis=1))
-            return y
+            return self.node("Flatten", [x], "flat", axis=1)
         if isinstance(p, LinearPlan):
-            op = p.op
-            f = np.ldexp(op.mult.astype(np.float64), -op.shift.astype(np.int64)) \
-                if op.requant else np.ones(op.weight.shape[0])
-            y = fresh("fc")
-            nodes.append(helper.make_node(
-                "Gemm", [x, const(op.weight.astype(np.float64) * f[:, None], "w"),
-                         const(op.bias.astype(np.float64) * f, "b")], [y], transB=1))
-            return clip(y, op.lo, op.hi) if op.requant else y
+            return self.linear(p.op, x)
         raise TypeError(type(p).__name__)
 
+    def conv(self, op, x: str) -> str:
+        """The integer convolution's float equivalent: weights and bias times M * 2^-S, then
+        the clip to [lo, hi]."""
+        f = np.ldexp(op.mult.astype(np.float64), -op.shift.astype(np.int64))
+        w = op.weight.astype(np.float64) * f[:, None, None, None]
+        b = op.bias.astype(np.float64) * f
+        kh, kw = op.weight.shape[2:]
+        y = self.node("Conv", lambda: [x, self.const(w, "w"), self.const(b, "b")], "conv",
+                      group=op.groups, kernel_shape=[kh, kw], strides=[op.stride] * 2,
+                      pads=[op.padding] * 4)
+        return self.clip(y, op.lo, op.hi)
+
+    def residual(self, p, x: str) -> str:
+        """x * Mx * 2^-S + f(x) * Mb * 2^-S, clipped to [-128, 127]."""
+        y = x
+        for sub in p.body:
+            y = self.emit(sub, y)
+        s = np.ldexp(1.0, -p.shift.astype(np.int64))
+        mx = self.const((p.mult_x * s).reshape(1, -1, 1, 1), "mx")
+        mb = self.const((p.mult_body * s).reshape(1, -1, 1, 1), "mb")
+        a, c, d = self.fresh("rx"), self.fresh("rb"), self.fresh("add")
+        self.nodes.extend([self.helper.make_node("Mul", [x, mx], [a]),
+                           self.helper.make_node("Mul", [y, mb], [c]),
+                           self.helper.make_node("Add", [a, c], [d])])
+        return self.clip(d, -128, 127)
+
+    def linear(self, op, x: str) -> str:
+        f = np.ldexp(op.mult.astype(np.float64), -op.shift.astype(np.int64)) \
+            if op.requant else np.ones(op.weight.shape[0])
+        y = self.node("Gemm", lambda: [x, self.const(op.weight.astype(np.float64) * f[:, None],
+                                                     "w"),
+                                       self.const(op.bias.astype(np.float64) * f, "b")], "fc",
+                      transB=1)
+        return self.clip(y, op.lo, op.hi) if op.requant else y
+
+
+def _float_graph(plan, name: str):
+    import onnx
+    from onnx import TensorProto, helper
+
+    g = _Graph()
     out = "x"
     for p in plan.ops:
-        out = emit(p, out)
+        out = g.emit(p, out)
     inp = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", *plan.in_shape])
     outp = helper.make_tensor_value_info(out, TensorProto.FLOAT, ["B", *plan.out_shape])
-    graph = helper.make_graph(nodes, name, [inp], [outp], inits)
+    graph = helper.make_graph(g.nodes, name, [inp], [outp], g.inits)
     model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
     model.ir_version = 8
     onnx.checker.check_model(model)
