@@ -8,9 +8,8 @@
    options the same), each learned predictor's errors in flight
    (pose - truth over the frames with the head in view, phi wrapped): the spread of each
    axis, the correlation time of the x error (the lag where its autocorrelation first falls
-   below 1/e) and the latency (median).
-   Two spreads: the standard deviation, and a robust one (1.4826 x the median absolute
-   deviation, the standard deviation of a Gaussian without the errors' heavy tails).
+   below 1/e) and the latency (median). Two spreads: the standard deviation, and a robust
+   one (1.4826 x the median absolute deviation: a Gaussian's sd without the heavy tails).
 2. **Mimic**: fly the synthetic predictor with each learned predictor's latency, spreads (each
    kind) and correlation time (view=camera), on the same seeds and controller options, and
    compare its e_xy / e_theta with the learned predictor's own: where they agree, rate,
