@@ -1,10 +1,10 @@
-"""Pose predictors for the closed-loop flight: one interface, three plug-ins (docs/flight.md).
+"""Pose predictors for the closed-loop flight: one interface (``Predictor``), four plug-ins
+(docs/flight.md).
 
 ``start(out)`` (the flight's output folder), then per captured image
-``predict(image, truth, t) -> Prediction`` (the pose or None, where it came from, the trust
-state, its latency in simulated seconds), and
-``set_attack(on)`` / ``close()``. ``needs_image`` says whether the flight must render the
-camera for it (mocap needs none).
+``predict(image, truth, t, visible) -> Prediction`` (the pose or None, where it came from,
+the trust state, its latency in simulated seconds), and ``set_attack(on)`` / ``close()``.
+``needs_image`` says whether the flight must render the camera for it (mocap needs none).
 
 - ``mocap``: the true relative pose at capture time plus Gaussian noise (the paper's
   perfect predictor), 100 Hz, 10 ms latency.
@@ -27,6 +27,7 @@ import os
 import signal
 import time
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -50,6 +51,30 @@ class Prediction:
     verified: list | None = None
     error: str = ""
     host_ms: float = 0.0          # wall-clock time this host took
+
+
+class Predictor(Protocol):
+    """What the flight loop asks of a pose predictor (Mocap, Frontnet, SplitMbv2,
+    Synthetic)."""
+
+    name: str
+    needs_image: bool               # the flight renders the camera only for those that do
+
+    def start(self, out: str) -> None:
+        """Before the first frame; ``out`` is the flight's output folder."""
+
+    def describe_timing(self) -> dict:
+        """How its latency is made (for summary.json)."""
+
+    def predict(self, image, truth, t: float, visible: bool = True) -> Prediction:
+        """The pose of one captured image (``truth`` and ``visible``: for mocap, synthetic
+        and the records; a network sees only the image)."""
+
+    def set_attack(self, on: bool) -> None:
+        """The attack window opens (True) or closes (between frames)."""
+
+    def close(self) -> None:
+        """Stop its processes (the fog, an attack proxy)."""
 
 
 class Mocap:
@@ -344,7 +369,7 @@ def _edge_backend(model) -> str:
 
 def make_predictor(name: str, model_path: str, seed: int, timing: str,
                    opts: SplitOptions, synthetic: SyntheticSpec | None = None
-                   ) -> Mocap | Frontnet | SplitMbv2 | Synthetic:
+                   ) -> Predictor:
     if name == "mocap":
         return Mocap(seed)
     if name == "synthetic":

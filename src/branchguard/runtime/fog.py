@@ -51,7 +51,7 @@ from branchguard.protocol import (
     refusal,
 )
 from branchguard.runtime.metrics import FogMetrics, NoMetrics
-from branchguard.runtime.pool import LocalPool
+from branchguard.runtime.pool import ComputePool, LocalPool
 from branchguard.runtime.scheduler import CostModel, Job, Scheduler
 from branchguard.runtime.session import MAX_PENDING, ReplyHook, Session
 from branchguard.runtime.transport import CpxStreamReader, CpxStreamWriter
@@ -85,7 +85,7 @@ def _ending(ev) -> str:
 class FogServer:
     def __init__(self, model: IntegerModel, cfg: FogConfig,
                  reply_hook: ReplyHook | None = None,
-                 on_event: Callable[[dict], None] | None = None, pool=None,
+                 on_event: Callable[[dict], None] | None = None, pool: ComputePool | None = None,
                  metrics: FogMetrics | None = None):
         """``pool`` computes the branches (default: a LocalPool on this process's engine; the
         fleet package has a Ray Serve pool); ``metrics``: Prometheus metrics to update."""

@@ -1,19 +1,38 @@
-"""Where the fog's branches are computed: its own engine in a worker thread (LocalPool). The
-fleet package has a Ray Serve pool with the same interface: ``compute(x)`` (an awaitable of
-the branches of a batch), ``compute_blocking(x)``, ``concurrency``, ``replicas``,
-``close()``, optionally ``warm(x)`` (awaited once before the fog listens), and ``observe``:
-None, or ``observe(replica, seconds)`` called for each batch computed, with the replica's
-name and its own compute time (no transport), for the fog's per-replica metrics."""
+"""Where the fog's branches are computed: the ComputePool interface, and LocalPool, the
+fog's own engine in a worker thread. The fleet package's RayPool (Ray Serve replicas) is the
+other implementation."""
 
 from __future__ import annotations
 
 import asyncio
 import concurrent.futures
 import time
+from collections.abc import Awaitable, Callable
+from typing import Protocol
 
 import numpy as np
 
 from branchguard.engine import Engine
+
+
+class ComputePool(Protocol):
+    """What the fog's scheduler and server need from a pool. Optionally also ``warm(x)``
+    (awaited once before the fog listens) and ``shared`` (the pool serves other fogs too)."""
+
+    concurrency: int                # batches in flight at once
+    replicas: int
+    # None, or called per batch computed with the replica's name and its own compute time
+    # (no transport): the fog's per-replica metrics
+    observe: Callable[[str, float], None] | None
+
+    def compute(self, x: np.ndarray) -> Awaitable[np.ndarray]:
+        """The branches of a batch of trunk tensors, started at once."""
+
+    def compute_blocking(self, x: np.ndarray) -> np.ndarray:
+        """The same, in the caller's thread (the start-up cost measurement)."""
+
+    def close(self) -> None:
+        """Release threads, processes or the Serve application."""
 
 
 class LocalPool:

@@ -16,6 +16,7 @@ import numpy as np
 
 from branchguard.protocol import Code, Decline
 from branchguard.runtime.metrics import FogMetrics, NoMetrics
+from branchguard.runtime.pool import ComputePool
 
 log = logging.getLogger("branchguard.fog")
 FAIRNESS_WINDOW_S = 1.0   # time constant of the per-session service credit
@@ -86,7 +87,7 @@ class Scheduler:
     after every change: by the cost model, every queued frame is answered before its
     deadline."""
 
-    def __init__(self, pool, cost: CostModel, max_batch: int,
+    def __init__(self, pool: ComputePool, cost: CostModel, max_batch: int,
                  metrics: FogMetrics | NoMetrics | None = None):
         self.pool, self.cost, self.max_batch = pool, cost, max_batch
         self.metrics = metrics if metrics is not None else NoMetrics()
