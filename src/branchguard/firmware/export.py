@@ -48,14 +48,17 @@ STRING_DATA_PRAGMA = ('#if defined(__GNUC__)\n#pragma GCC diagnostic ignored '
 _ESCAPES = np.array([list(f"\\x{b:02x}".encode()) for b in range(256)], np.uint8)  # b -> \xhh
 
 
-def _array(ctype: str, name: str, values) -> str:
+def _array(ctype: str, name: str, values, words: bool = False) -> str:
+    """``words``: the array starts on a word boundary (the PULP kernels load weights a word at
+    a time)."""
     flat = np.asarray(values).reshape(-1)
     if ctype == "int8_t" and flat.size:
         if flat.min() < -128 or flat.max() > 127:
             raise BranchguardError(f"{name}: a value outside int8 cannot be an int8_t constant")
         hexed = _ESCAPES[flat.astype(np.int8).view(np.uint8)].tobytes().decode("ascii")
         lines = [hexed[i:i + 128] for i in range(0, len(hexed), 128)]  # 32 bytes a line
-        return (f"static const int8_t {name}[{flat.size}] =\n"
+        aligned = " __attribute__((aligned(4)))" if words else ""
+        return (f"static const int8_t {name}[{flat.size}]{aligned} =\n"
                 + "\n".join(f'  "{line}"' for line in lines) + ";\n")
     vals = [str(int(v)) for v in flat]
     lines = [", ".join(vals[i:i + 24]) for i in range(0, len(vals), 24)]
@@ -78,6 +81,7 @@ class _Stage:
     tensors: list[_Tensor] = field(default_factory=list)
     weight_bytes: int = 0
     n: int = 0
+    pack: bool = False          # weights as the PULP kernels read them (_packed_rows)
 
     def tensor(self, shape, dtype_bytes: int = 1) -> int:
         self.tensors.append(_Tensor(math.prod(shape) * dtype_bytes, len(self.steps)))
@@ -86,13 +90,28 @@ class _Stage:
     def use(self, t: int) -> None:
         self.tensors[t].death = max(self.tensors[t].death, len(self.steps))
 
-    def const(self, ctype: str, values) -> str:
+    def const(self, ctype: str, values, words: bool = False) -> str:
         self.n += 1
         name = f"bg_{self.name}_c{self.n}"
         arr = np.asarray(values)
-        self.code.append(_array(ctype, name, arr))
+        self.code.append(_array(ctype, name, arr, words))
         self.weight_bytes += arr.size * {"int8_t": 1, "int32_t": 4}[ctype]
         return name
+
+
+def _packed_rows(weight: np.ndarray) -> np.ndarray:
+    """Each output's weights (one row of K bytes) padded with zeros to a multiple of 4: the
+    layout of pulp/bg_pulp.c, whose dot products read whole words."""
+    rows = np.asarray(weight).reshape(weight.shape[0], -1)
+    k = rows.shape[1]
+    out = np.zeros((rows.shape[0], -(-k // 4) * 4), np.int8)
+    out[:, :k] = rows
+    return out
+
+
+def _weights(st: _Stage, weight: np.ndarray) -> str:
+    return st.const("int8_t", _packed_rows(weight), words=True) if st.pack else \
+        st.const("int8_t", weight)
 
 
 def _mult(values) -> np.ndarray:
@@ -132,7 +151,7 @@ class _Steps:
         st.code.append(
             f"static const bg_conv {name} = {{{cin}, {h}, {w}, {cout}, {kh}, {kw}, "
             f"{op.stride}, {op.padding}, {op.groups}, {ho}, {wo}, "
-            f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, "
+            f"{_weights(st, op.weight)}, {st.const('int32_t', op.bias)}, "
             f"{st.const('int32_t', _mult(op.mult))}, {st.const('int8_t', op.shift)}, "
             f"{op.lo}, {op.hi}}};\n")
         return _Steps._step(st, "BG_CONV", cur, p, f"&{name}")
@@ -178,7 +197,7 @@ class _Steps:
         name = f"bg_{st.name}_op{len(st.steps)}"
         st.code.append(
             f"static const bg_linear {name} = {{{n_in}, {n_out}, {int(op.requant)}, "
-            f"{st.const('int8_t', op.weight)}, {st.const('int32_t', op.bias)}, {mult}, "
+            f"{_weights(st, op.weight)}, {st.const('int32_t', op.bias)}, {mult}, "
             f"{shift}, {op.lo}, {op.hi}}};\n")
         return _Steps._step(st, "BG_LINEAR", cur, p, f"&{name}",
                             dtype_bytes=1 if op.requant else 4)
@@ -220,31 +239,57 @@ def _stage_c(st: _Stage, inp: int, out: int) -> str:
             f"{ti.offset}, {to.offset}, {ti.size}, {to.size}}};\n")
 
 
-def export_stage_c(plan, out_dir: str) -> None:
+PULP_DIR = os.path.join(C_DIR, "pulp")
+PULP_FILES = ("bg_simd.h", "bg_pulp.h", "bg_pulp.c", "bg_cluster.c")
+
+
+def export_stage_c(plan, out_dir: str, kernels: str = "c") -> None:
     """One prepared stage (engine/prepare.py) as C in ``out_dir``: bg_stage_data.c with
     ``int bg_stage_run(const int8_t *x, void *y)`` (0, or why the stage did not run) over its
     own arena, beside the kernels and the interpreter. The per-op tests run the golden
-    vectors (tests/engine/golden) through it as through every backend."""
-    st = _Stage("one")
+    vectors (tests/engine/golden) through it as through every backend. ``kernels="pulp"``:
+    the PULP-NN-style kernels of c/pulp/ with their packed weights, and
+    ``bg_stage_run_cores(x, y, ncores)``, the stage's steps divided over ``ncores`` cores
+    (run one slice after another here: the cluster's bytes)."""
+    if kernels not in ("c", "pulp"):
+        raise BranchguardError(f"kernels must be c or pulp, got {kernels!r}")
+    st = _Stage("one", pack=kernels == "pulp")
     out = _emit(st, plan.ops, st.tensor(plan.in_shape))
     arena = _plan_memory(st, out)
     os.makedirs(out_dir, exist_ok=True)
     for f in ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c"):
         shutil.copyfile(os.path.join(C_DIR, f), os.path.join(out_dir, f))
-    with open(os.path.join(out_dir, "bg_stage_data.c"), "w") as f:
-        f.write('#include "bg_model.h"\n\n#include <string.h>\n\n' + STRING_DATA_PRAGMA
-                + "".join(st.code)
-                + _stage_c(st, 0, out) + f"""
+    if st.pack:
+        for f in PULP_FILES:
+            shutil.copyfile(os.path.join(PULP_DIR, f), os.path.join(out_dir, f))
+    run = f"""
 static int8_t bg_arena[{max(arena, ALIGN)}] __attribute__((aligned({ALIGN})));
+""" + ("""
+int bg_stage_run_cores(const int8_t *x, void *y, int ncores) {
+    if (bgp_check_stage(&bg_one)) return -1;
+    memcpy(bg_arena + bg_one.in, x, bg_one.in_bytes);
+    int r = bgp_run_stage_seq(&bg_one, bg_arena, ncores);
+    memcpy(y, bg_arena + bg_one.out, bg_one.out_bytes);
+    return r;
+}
 
-int bg_stage_run(const int8_t *x, void *y) {{
+int bg_stage_run(const int8_t *x, void *y) { return bg_stage_run_cores(x, y, 1); }
+
+const bg_stage *bg_stage_table(void) { return &bg_one; }
+int8_t *bg_stage_arena(void) { return bg_arena; }
+""" if st.pack else """
+int bg_stage_run(const int8_t *x, void *y) {
     if (bg_check_stage(&bg_one)) return -1;
     memcpy(bg_arena + bg_one.in, x, bg_one.in_bytes);
     int r = bg_run_stage(&bg_one, bg_arena);
     memcpy(y, bg_arena + bg_one.out, bg_one.out_bytes);
     return r;
-}}
+}
 """)
+    header = '#include "bg_pulp.h"\n' if st.pack else '#include "bg_model.h"\n'
+    with open(os.path.join(out_dir, "bg_stage_data.c"), "w") as f:
+        f.write(header + '\n#include <string.h>\n\n' + STRING_DATA_PRAGMA
+                + "".join(st.code) + _stage_c(st, 0, out) + run)
 
 
 def _where(nbytes: int) -> str:

@@ -1,0 +1,35 @@
+/* PULP-NN-style kernels for a cluster of cores (bg_pulp.c) and the stage runner that divides
+ * every op over them (bg_cluster.c). The op tables are bg_kernels.h's, with the weights packed
+ * as `export c --kernels pulp` writes them (rows padded with zeros to whole words). */
+#ifndef BG_PULP_H
+#define BG_PULP_H
+
+#include "bg_kernels.h"
+#include "bg_model.h"
+
+#ifndef BG_MAX_CORES
+#define BG_MAX_CORES 8
+#endif
+#ifndef BG_KMAX
+#define BG_KMAX 4096            /* the longest padded K of a convolution: im2col of 2 pixels */
+#endif
+
+void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int ncores,
+                int8_t *scratch);                  /* scratch: 2 * BG_KMAX bytes, per core */
+void bgp_residual_add(const bg_residual *op, const int8_t *x, const int8_t *f, int8_t *y,
+                      int core, int ncores);
+void bgp_maxpool(int c, int h, int w, int k, int stride, const int8_t *x, int8_t *y, int core,
+                 int ncores);
+void bgp_gap(int c, int hw, const int32_t *mult, const int8_t *shift, const int8_t *x,
+             int8_t *y, int core, int ncores);
+void bgp_linear(const bg_linear *op, const int8_t *x, int8_t *y, int core, int ncores);
+
+/* 0, or 1 + the index of a step that is not runnable (an op too long for BG_KMAX) */
+int bgp_check_stage(const bg_stage *s);
+/* step i of s, core's slice of it */
+int bgp_run_step(const bg_stage *s, int i, int8_t *arena, int core, int ncores);
+/* the whole stage on one host thread, each step's slices one after another (the bytes of a
+ * cluster run) */
+int bgp_run_stage_seq(const bg_stage *s, int8_t *arena, int ncores);
+
+#endif
