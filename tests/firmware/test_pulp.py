@@ -61,3 +61,25 @@ def test_a_wrong_dot_product_is_caught(tmp_path):
     got = np.empty_like(expected[0])
     run(xi.ctypes.data_as(ctypes.c_void_p), got.ctypes.data_as(ctypes.c_void_p), 8)
     assert not np.array_equal(got, expected[0])
+
+
+def test_the_32_bit_requantization_is_the_specs_on_every_shift(tmp_path):
+    """rq() works on 32-bit words (mul, mulh, a carry, two shifts); against the exact
+    floor((acc M + 2^(S-1)) / 2^S) clamped, for every shift 1..62, extreme accumulators and
+    multipliers, values far outside int32 before the clamp."""
+    stage, _, _ = load(GOLDEN, "pointwise_relu6")
+    _build(stage, tmp_path)
+    f = ctypes.CDLL(str(tmp_path / "libpulp.so")).bgp_requant
+    f.restype = ctypes.c_int32
+    f.argtypes = [ctypes.c_int32, ctypes.c_int32, ctypes.c_int, ctypes.c_int, ctypes.c_int]
+    rng = np.random.default_rng(7)
+    accs = [0, 1, -1, 2**31 - 1, -2**31, 2**20, -2**20, *rng.integers(-2**31, 2**31, 60)]
+    mults = [0, 1, 2**30, 2**31 - 1, *rng.integers(0, 2**31, 20)]
+    for s in range(1, 63):
+        for acc in accs:
+            for m in mults:
+                if abs(int(acc) * int(m)) >= 2**62:
+                    continue                  # outside section 4's bound
+                for lo, hi in ((-128, 127), (0, 127)):
+                    want = min(max((int(acc) * int(m) + (1 << (s - 1))) >> s, lo), hi)
+                    assert f(int(acc), int(m), s, lo, hi) == want, (acc, m, s, lo, hi)

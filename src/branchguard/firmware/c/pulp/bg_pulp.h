@@ -23,6 +23,7 @@ void bgp_maxpool(int c, int h, int w, int k, int stride, const int8_t *x, int8_t
 void bgp_gap(int c, int hw, const int32_t *mult, const int8_t *shift, const int8_t *x,
              int8_t *y, int core, int ncores);
 void bgp_linear(const bg_linear *op, const int8_t *x, int8_t *y, int core, int ncores);
+int32_t bgp_requant(int32_t acc, int32_t m, int s, int lo, int hi);   /* section 3 */
 
 /* 0, or 1 + the index of a step that is not runnable (an op too long for BG_KMAX) */
 int bgp_check_stage(const bg_stage *s);

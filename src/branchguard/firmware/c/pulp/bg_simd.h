@@ -21,32 +21,38 @@
 #ifdef BG_COREV
 #define BG_CV(ext, insn) ".option push\n.option arch, +" ext "\n" insn "\n.option pop"
 
+/* pure operations: no volatile, so the compiler schedules them like its own; the loads name
+ * the bytes they read as a memory operand (instead of clobbering all memory), so values the
+ * compiler holds in registers stay there */
+typedef struct { int8_t b[4]; } bg_word;
+
 static inline int32_t bg_sdot4(int32_t acc, uint32_t a, uint32_t b) {
-    __asm__ volatile(BG_CV("xcvsimd", "cv.sdotsp.b %0, %1, %2") : "+r"(acc) : "r"(a), "r"(b));
+    __asm__(BG_CV("xcvsimd", "cv.sdotsp.b %0, %1, %2") : "+r"(acc) : "r"(a), "r"(b));
     return acc;
 }
 static inline uint32_t bg_lw_inc(const int8_t **p) {      /* p word aligned */
     uint32_t v;
-    __asm__ volatile(BG_CV("xcvmem", "cv.lw %0, (%1), 4") : "=r"(v), "+r"(*p) : : "memory");
+    __asm__(BG_CV("xcvmem", "cv.lw %0, (%1), 4")
+            : "=r"(v), "+r"(*p) : "m"(*(const bg_word *)*p));
     return v;
 }
 static inline int32_t bg_lb_inc(const int8_t **p) {
     int32_t v;
-    __asm__ volatile(BG_CV("xcvmem", "cv.lb %0, (%1), 1") : "=r"(v), "+r"(*p) : : "memory");
+    __asm__(BG_CV("xcvmem", "cv.lb %0, (%1), 1") : "=r"(v), "+r"(*p) : "m"(**p));
     return v;
 }
 static inline int32_t bg_mac(int32_t acc, int32_t a, int32_t b) {
-    __asm__ volatile(BG_CV("xcvmac", "cv.mac %0, %1, %2") : "+r"(acc) : "r"(a), "r"(b));
+    __asm__(BG_CV("xcvmac", "cv.mac %0, %1, %2") : "+r"(acc) : "r"(a), "r"(b));
     return acc;
 }
 static inline int32_t bg_max(int32_t a, int32_t b) {
     int32_t v;
-    __asm__ volatile(BG_CV("xcvalu", "cv.max %0, %1, %2") : "=r"(v) : "r"(a), "r"(b));
+    __asm__(BG_CV("xcvalu", "cv.max %0, %1, %2") : "=r"(v) : "r"(a), "r"(b));
     return v;
 }
 static inline int32_t bg_min(int32_t a, int32_t b) {
     int32_t v;
-    __asm__ volatile(BG_CV("xcvalu", "cv.min %0, %1, %2") : "=r"(v) : "r"(a), "r"(b));
+    __asm__(BG_CV("xcvalu", "cv.min %0, %1, %2") : "=r"(v) : "r"(a), "r"(b));
     return v;
 }
 #else
