@@ -15,7 +15,8 @@ from branchguard.firmware.export import export_stage_c
 
 from .test_golden_c import GOLDEN
 
-FLAGS = ["-std=gnu11", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC"]
+FLAGS = ["-std=gnu11", "-O1", "-fno-strict-aliasing", "-Wall", "-Wextra", "-Werror", "-shared",
+         "-fPIC"]
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 SOURCES = ("bg_pulp.c", "bg_cluster.c", "bg_model.c", "bg_kernels.c", "bg_stage_data.c")
 

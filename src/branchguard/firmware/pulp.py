@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from branchguard.errors import BranchguardError
-from branchguard.firmware.export import C_DIR, export_stage_c
+from branchguard.firmware.export import _ESCAPES, C_DIR, STRING_DATA_PRAGMA, export_stage_c
 
 PULP_DIR = os.path.join(C_DIR, "pulp")
 MARCH = "rv32imc_zicsr"           # the compiler's own code: base ISA only (bg_simd.h)
@@ -65,15 +65,17 @@ def build_extension(out_dir: str, tools: dict, wrong: bool = False) -> str:
 
 
 def _case_header(x: np.ndarray, y: np.ndarray) -> str:
-    """bg_case.h: the samples' inputs (int8) and expected outputs (their bytes)."""
+    """bg_case.h: the samples' inputs (int8) and expected outputs (their bytes), as string
+    literals (export.py says why: a compiler reads them in a fraction of the time)."""
     x = np.ascontiguousarray(x, np.int8).reshape(len(x), -1)
     yb = np.ascontiguousarray(y).reshape(len(y), -1).view(np.uint8)
 
     def arr(ctype, name, a):
-        vals = ",".join(str(int(v)) for v in a.reshape(-1))
-        return f"static const {ctype} {name}[{a.size}] = {{{vals}}};\n"
-    return (f"#define BG_CASE_SAMPLES {len(x)}\n#define BG_CASE_IN_BYTES {x.shape[1]}\n"
-            f"#define BG_CASE_OUT_BYTES {yb.shape[1]}\n"
+        hexed = _ESCAPES[np.ascontiguousarray(a).reshape(-1).view(np.uint8)].tobytes().decode()
+        lines = "\n".join(f'  "{hexed[i:i + 128]}"' for i in range(0, len(hexed), 128))
+        return f"static const {ctype} {name}[{a.size}] __attribute__((aligned(4))) =\n{lines};\n"
+    return (STRING_DATA_PRAGMA + f"#define BG_CASE_SAMPLES {len(x)}\n"
+            f"#define BG_CASE_IN_BYTES {x.shape[1]}\n#define BG_CASE_OUT_BYTES {yb.shape[1]}\n"
             + arr("int8_t", "bg_case_x", x) + arr("uint8_t", "bg_case_y", yb))
 
 
@@ -93,6 +95,7 @@ def build_stage(plan, x: np.ndarray, y: np.ndarray, out_dir: str, tools: dict,
             "bg_kernels.c", "bg_stage_data.c"]
     cmd = [tools["clang"], "--target=riscv32", f"-march={MARCH}", "-mabi=ilp32", "-O2",
            "-DBG_COREV", f"-DBG_CORES={cores}", "-ffreestanding", "-nostdlib", "-fno-builtin",
+           "-fno-strict-aliasing",
            f"-I{os.path.join(PULP_DIR, 'baremetal')}", "-fuse-ld=lld",
            f"--ld-path={tools['lld']}", "-T", "link.ld", "-o", elf, *srcs]
     _run(cmd, "compiling the bare-metal stage", cwd=out_dir)

@@ -6,6 +6,8 @@
  * docs/integer-spec.md and bg_kernels.c on every build: integer sums are exact in any order
  * (section 4 bounds them), and the requantization is the spec's, to the bit.
  *
+ * Built with -fno-strict-aliasing (buffers of int8 are filled a word at a time).
+ *
  * Layout: tensors are int8, one sample, C order (C, H, W), as the stage interpreter passes
  * them; a convolution's and a linear layer's weights come packed by the exporter
  * (`export c --kernels pulp`): each output's row of K = cin/groups * kh * kw (or `in`) bytes
@@ -28,16 +30,9 @@ static inline int32_t asr32(int32_t v, int s) { return v >= 0 ? v >> s : ~((~v) 
  * word h >> S: when that high word is not the low word's sign, the value is outside int32 and
  * clamps to lo or hi by its sign. S >= 32 shifts h alone. (|P| < 2^62 by section 4, so h + 1
  * cannot overflow.) The common case, |acc| < 2^(S-1), takes a shorter exact path. */
-static inline int32_t rq(int32_t acc, int32_t m, int s, int lo, int hi) {
-    if (s < 32 && (uint32_t)acc + (1u << (s - 1)) < (1u << s)) {
-        /* |acc| < 2^(S-1): acc 2^(32-S) fits, and (acc M + 2^(S-1)) / 2^S is
-         * (acc 2^(32-S) M + 2^31) / 2^32: mulh plus the carry out of the low word */
-        const int32_t a = (int32_t)((uint32_t)acc << (32 - s));
-        const int32_t q = (int32_t)(((int64_t)a * m) >> 32) + (int32_t)(((uint32_t)a * (uint32_t)m) >> 31);
-        return bg_min(bg_max(q, lo), hi);
-    }
-    const uint32_t l = (uint32_t)acc * (uint32_t)m;
-    int32_t h = (int32_t)(((int64_t)acc * m) >> 32);
+/* floor((h 2^32 + l + 2^(S-1)) / 2^S) clamped to [lo, hi], for 1 <= S <= 62 and
+ * |h 2^32 + l| < 2^62 */
+static inline int32_t round_shift(int32_t h, uint32_t l, int s, int lo, int hi) {
     int32_t q;
     if (s < 32) {
         const uint32_t r = 1u << (s - 1), l2 = l + r;
@@ -50,6 +45,19 @@ static inline int32_t rq(int32_t acc, int32_t m, int s, int lo, int hi) {
         q = asr32(h, s - 32);
     }
     return bg_min(bg_max(q, lo), hi);
+}
+
+static inline int32_t rq(int32_t acc, int32_t m, int s, int lo, int hi) {
+    if (s < 32 && (uint32_t)acc + (1u << (s - 1)) < (1u << s)) {
+        /* |acc| < 2^(S-1): acc 2^(32-S) fits, and (acc M + 2^(S-1)) / 2^S is
+         * (acc 2^(32-S) M + 2^31) / 2^32: mulh plus the carry out of the low word */
+        const int32_t a = (int32_t)((uint32_t)acc << (32 - s));
+        const int32_t q = (int32_t)(((int64_t)a * m) >> 32)
+                          + (int32_t)(((uint32_t)a * (uint32_t)m) >> 31);
+        return bg_min(bg_max(q, lo), hi);
+    }
+    return round_shift((int32_t)(((int64_t)acc * m) >> 32), (uint32_t)acc * (uint32_t)m, s, lo,
+                       hi);
 }
 
 static inline void part(int n, int core, int ncores, int *lo, int *hi) {
@@ -213,8 +221,10 @@ static void depthwise(const bg_conv *op, const int8_t *x, int8_t *y, int core, i
     const int words = w % 4 == 0 && ((uintptr_t)x & 3) == 0 && hw % 4 == 0;
     int c0, c1;
     part(op->cout, core, ncores, &c0, &c1);
-    if (flat)                                  /* the border stays zero for every channel */
-        for (int i = 0; i < ph * pw; i++) scratch[i] = 0;
+    if (flat) {                                /* the border stays zero for every channel */
+        uint32_t *z = (uint32_t *)(void *)scratch;   /* word aligned, pw a multiple of 4 */
+        for (int i = 0; i < ph * pw / 4; i++) z[i] = 0;
+    }
     for (int c = c0; c < c1; c++) {
         const int8_t *xc = x + (size_t)c * hw, *wc = op->weight + (size_t)c * kp;
         const int32_t m = op->mult[c], b = op->bias[c];
@@ -306,16 +316,23 @@ void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int nco
         }
 }
 
+/* section 5: y = clamp((x Mx + f Mf + 2^(S-1)) >> S) on 32-bit words: each product's low word
+ * (mul) and high word (mulh), the low words' carry, then round_shift; y may alias f */
 void bgp_residual_add(const bg_residual *op, const int8_t *x, const int8_t *f, int8_t *y,
                       int core, int ncores) {
     int c0, c1;
     part(op->c, core, ncores, &c0, &c1);
     for (int c = c0; c < c1; c++) {
         const int s = op->shift[c];
-        const int64_t mx = op->mult_x[c], mb = op->mult_body[c], r = (int64_t)1 << (s - 1);
+        const int32_t mx = op->mult_x[c], mb = op->mult_body[c];
+        const size_t base = (size_t)c * op->hw;
         for (int i = 0; i < op->hw; i++) {
-            const size_t k = (size_t)c * op->hw + i;
-            y[k] = bg_clamp8(bg_asr(x[k] * mx + f[k] * mb + r, s), -128, 127);
+            const int32_t a = x[base + i], b = f[base + i];
+            const uint32_t l1 = (uint32_t)a * (uint32_t)mx, l2 = (uint32_t)b * (uint32_t)mb;
+            const uint32_t l = l1 + l2;
+            const int32_t h = (int32_t)(((int64_t)a * mx) >> 32) + (int32_t)(((int64_t)b * mb) >> 32)
+                              + (l < l1);
+            y[base + i] = (int8_t)round_shift(h, l, s, -128, 127);
         }
     }
 }
