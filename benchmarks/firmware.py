@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import tempfile
 
 import numpy as np
@@ -177,6 +178,11 @@ def exactness_and_speed(model, n: int) -> tuple[dict, dict]:
         e = engines["int8"]
         bad = count_mismatches(c, e, images)
         print(f"C library vs the int8 engine: {n} frames, every stage, {bad} mismatches")
+        pulp = CModel(model, os.path.join(d, "pulp"), kernels="pulp", cores=8)
+        bad_pulp = count_mismatches(pulp, e, images)
+        print(f"PULP kernels (8 cores' slices in turn) vs the int8 engine: {n} frames, every "
+              f"stage, {bad_pulp} mismatches")
+        bad += bad_pulp
         im = images[2]
         t = e.trunk(im[None])
         b = e.branches(t)

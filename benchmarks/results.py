@@ -152,7 +152,33 @@ def sections(doc: dict) -> str:
     return "\n".join(out)
 
 
-PAGES = {"camera": camera, "models": models, "exactness": exactness}
+def pulp(doc: dict) -> str:
+    """The table of benchmarks/pulp_spike.py --json."""
+    out = ["# The edge's kernels on the target instruction set: 8 harts of spike", "",
+           *_meta_lines(doc["meta"]),
+           f"Model `{doc['model']}`, {doc['frames']} rendered frames, {doc['harts']} harts. "
+           "Busiest core: the sum over the stage's steps of the busiest hart's retired "
+           "instructions in that step (the harts meet at a barrier after each step), per "
+           "frame; at one instruction per cycle it compares with the planner's GAP8 cycle "
+           "model. Imbalance: busiest / mean hart. Control: output bytes that differ on the "
+           "first frame with the extension library whose cv.sdotsp.b is wrong (docs/firmware.md).",
+           "", "| stage | MMAC | busiest core | per MAC (all harts) | planner GAP8 cycles | "
+           "ratio | imbalance | mismatches | control |", "|" + "---|" * 9]
+    for r in doc["rows"]:
+        out.append(f"| {r['stage']} | {r['macs'] / 1e6:.2f} | {r['busiest_core_insns']:,} | "
+                   f"{r['insns_per_mac']:.2f} | {r['gap8_model_cycles']:,} | "
+                   f"{r['ratio_to_model']:.3f} | {r['imbalance']:.3f} | {r['mismatches']} | "
+                   f"{r['negative_control_mismatches']} |")
+    kinds = sorted({k for r in doc["rows"] for k in r["per_kind"]})
+    out += ["", "Busiest-core instructions per frame by op kind:", "",
+            "| stage | " + " | ".join(kinds) + " |", "|" + "---|" * (len(kinds) + 1)]
+    for r in doc["rows"]:
+        out.append(f"| {r['stage']} | " + " | ".join(
+            f"{r['per_kind'].get(k, 0):,}" for k in kinds) + " |")
+    return "\n".join(out + [""])
+
+
+PAGES = {"camera": camera, "models": models, "exactness": exactness, "pulp": pulp}
 
 
 def render(name: str, doc: dict) -> str:

@@ -88,6 +88,25 @@ def test_c_library_through_ctypes_matches_the_engine_on_80_frames(tmp_path):
         assert count_mismatches(c, e, images) == 0
 
 
+@pytest.mark.slow
+def test_the_pulp_kernels_match_the_engine_on_whole_frames(tmp_path):
+    """The shipped model on the PULP kernels (export c with kernels="pulp", each step's 8
+    slices one after another): every stage, 24 frames, the engine's bytes."""
+    from threadpoolctl import threadpool_limits
+
+    from branchguard.engine import fastest_cpu_backend
+    from branchguard.firmware.ctypes_lib import CModel, count_mismatches
+    from branchguard.sim.sources import synth_sequence
+
+    model = load_model("models/mbv2-8.bgm")
+    c = CModel(model, str(tmp_path), kernels="pulp", cores=8)
+    images = np.random.default_rng(8).integers(0, 256, (24, 96, 160), dtype=np.uint8)
+    images[0], images[1] = 0, 255
+    images[2:14] = np.stack([im for im, _ in synth_sequence(12, seed=5)])
+    with threadpool_limits(1):
+        assert count_mismatches(c, Engine(model, fastest_cpu_backend()), images) == 0
+
+
 @pytest.mark.skipif(shutil.which("clang") is None, reason="clang not installed")
 def test_every_c_file_is_clean_with_clang(int_model, tmp_path):
     export_c(int_model, str(tmp_path))

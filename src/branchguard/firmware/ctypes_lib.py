@@ -17,13 +17,21 @@ FLAGS = ("-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror")
 class CModel:
     """``trunk(image)``, ``branch(k, t)``, ``head(b_all)``, ``fallback(image)`` in C."""
 
-    def __init__(self, model, workdir: str, cc: str = "cc", opt: str = "-O3"):
+    def __init__(self, model, workdir: str, cc: str = "cc", opt: str = "-O3",
+                 kernels: str = "c", cores: int = 8):
+        """``kernels="pulp"``: the PULP kernels, each step divided over ``cores`` cores (run
+        one slice after another: the cluster's bytes)."""
         self.model = model
-        export_c(model, workdir)
+        export_c(model, workdir, kernels=kernels)
         lib = os.path.join(workdir, "libbgmodel.so")
-        srcs = [os.path.join(workdir, f) for f in ("bg_kernels.c", "bg_model.c",
-                                                   "bg_model_data.c")]
-        subprocess.run([cc, *FLAGS, opt, "-shared", "-fPIC", "-o", lib, *srcs], check=True)
+        names = ["bg_kernels.c", "bg_model.c", "bg_model_data.c"]
+        flags = list(FLAGS)
+        if kernels == "pulp":
+            names += ["bg_pulp.c", "bg_cluster.c"]
+            flags = ["-std=gnu11", "-fno-strict-aliasing", "-Wall", "-Wextra", "-Werror",
+                     f"-DBG_PULP_CORES={cores}"]
+        srcs = [os.path.join(workdir, f) for f in names]
+        subprocess.run([cc, *flags, opt, "-shared", "-fPIC", "-o", lib, *srcs], check=True)
         self.lib = ctypes.CDLL(lib)
         for name in ("bg_trunk_run", "bg_branch_run", "bg_head_run", "bg_fallback_run"):
             getattr(self.lib, name).restype = None
