@@ -312,3 +312,30 @@ def test_c_edge_bad_key_file_is_one_line_and_exit_2(built, tmp_path):
                             str(tmp_path / "frames.u8"), "--key-file", str(path)],
                            capture_output=True, text=True, timeout=60)
         assert r.returncode == 2 and why in r.stderr and r.stderr.count("\n") == 1, r.stderr
+
+
+@pytest.fixture(scope="session")
+def built_pulp(tmp_path_factory):
+    """The same edge on the PULP kernels (export c --kernels pulp: 8 cores' slices in turn)."""
+    out = tmp_path_factory.mktemp("c-edge-pulp")
+    export_c(load_model(SHIPPED), str(out), kernels="pulp")
+    subprocess.run(["make", "-s", "-j2", "-C", str(out), "bg_edge",
+                    "CFLAGS=-std=c99 -O3 -Wall -Wextra -pedantic -Werror"], check=True)
+    return out
+
+
+@pytest.mark.parametrize("transport", ["tcp", "cpx"])
+def test_the_pulp_c_edge_against_the_python_fog(built_pulp, tmp_path, transport):
+    """bg_edge built on the PULP kernels: every frame verified (K = N) with no mismatch, and
+    the head accumulators the engine's, over TCP and over CPX."""
+    model = load_model(SHIPPED)
+    images = _mixed_frames(tmp_path / "frames.u8", 20)
+    with fog_process(SHIPPED, str(tmp_path), "--backend", "native", "--transport",
+                     transport) as fog:
+        r, rep = _run_edge(built_pulp, fog.port, tmp_path / "frames.u8", "--transport",
+                           transport, "--verify", "8", "--deadline-ms", "10000")
+    assert r.returncode == 0, r.stderr
+    assert rep["fog_frames"] == 20 and rep["mismatches"] == 0 and rep["verified_frames"] == 20
+    e = Engine(model, "fast")
+    for im, rec in zip(images, rep["records"], strict=True):
+        assert rec["acc"] == [int(v) for v in e.head(e.branches(e.trunk(im[None])))[0]]

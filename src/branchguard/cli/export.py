@@ -13,6 +13,9 @@ app = typer.Typer(no_args_is_help=True)
 def export_c_command(
     model: str = typer.Argument(..., help="Integer model file (.bgm)."),
     out: str = typer.Option(..., help="Folder for the C sources (created if missing)."),
+    kernels: str = typer.Option("c", help="c (portable scalar C99) or pulp (PULP-NN-style "
+                                          "kernels for GAP8's 8-core cluster: packed SIMD, "
+                                          "each op divided over the cores; docs/firmware.md)."),
 ) -> None:
     """Weights, stage tables, a static arena and the edge API as C99, with a memory report."""
     import os
@@ -25,7 +28,9 @@ def export_c_command(
 
     if os.path.exists(out) and not os.path.isdir(out):
         raise BranchguardError(f"--out {out}: exists and is not a folder")
-    report = export_c(load_model(model), out)
+    if kernels not in ("c", "pulp"):
+        raise BranchguardError(f"--kernels must be c or pulp, got {kernels!r}")
+    report = export_c(load_model(model), out, kernels=kernels)
     table = Table(title=f"memory plan (arena {report['arena_bytes']:,} B, shared by the "
                         f"stages; GAP8: L1 64 kB, L2 512 kB, HyperRAM 8 MB)")
     for col in ("stage", "weights B", "weights in", "peak activations B", "activations in"):
@@ -35,4 +40,5 @@ def export_c_command(
                       f"{r['peak_activation_bytes']:,}", r["activations_in"])
     Console().print(table)
     typer.echo(f"wrote {out}/bg_model_data.[ch], bg_model.[ch], bg_kernels.[ch], "
-               f"bg_run_frames.c (model {report['fingerprint'][:16]}...)")
+               + ("bg_pulp.[ch], bg_cluster.c, bg_simd.h, " if kernels == "pulp" else "")
+               + f"bg_run_frames.c (model {report['fingerprint'][:16]}...)")

@@ -330,6 +330,7 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
     if kernels == "pulp":
         for f in PULP_FILES:
             shutil.copyfile(os.path.join(PULP_DIR, f), os.path.join(out_dir, f))
+        _pulp_makefile(os.path.join(out_dir, "Makefile"))
         api = re.sub(r"bg_run_stage\(([^;]*), bg_arena\);",
                      r"bgp_run_stage_seq(\1, bg_arena, BG_PULP_CORES);", api)
         api = api.replace("bg_check_stage(", "bgp_check_stage(")
@@ -342,6 +343,28 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
                 '#include "bg_model_data.h"\n' + pulp_include + '\n#include <string.h>\n\n'
                 + STRING_DATA_PRAGMA + "\n".join(parts) + api)
     return {"fingerprint": model.fingerprint, "arena_bytes": arena, "stages": report}
+
+
+def _pulp_makefile(path: str) -> None:
+    """The exported Makefile with the PULP kernels among the objects every program links
+    (their own flags: GNU C for the asm of a CORE-V build, and buffers of int8 filled a word
+    at a time)."""
+    with open(path) as f:
+        text = f.read()
+    old = "KERNELS = bg_kernels.o bg_model.o bg_model_data.o\n"
+    if old not in text:
+        raise BranchguardError("the exported Makefile has no KERNELS line to extend")
+    goal = "all: bg_edge bg_run_frames bg_vectors\n"
+    if goal not in text:
+        raise BranchguardError("the exported Makefile has no 'all' goal line")
+    text = text.replace(old, old.rstrip("\n") + " bg_pulp.o bg_cluster.o\n"
+                        "PULP_CFLAGS ?= -std=gnu11 -O3 -fno-strict-aliasing -Wall -Wextra\n")
+    text = text.replace(goal, goal + "\nbg_pulp.o bg_cluster.o: %.o: %.c\n"
+                        "\t$(CC) $(PULP_CFLAGS) -c -o $@ $<\n")
+    text = text.replace("$(KERNELS): %.o: %.c",
+                        "$(filter-out bg_pulp.o bg_cluster.o,$(KERNELS)): %.o: %.c")
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def _data_header(model, arena: int) -> str:
