@@ -50,6 +50,9 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=100)
     ap.add_argument("--harts", type=int, default=8)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--profile", default=None, metavar="TOML",
+                    help="also write a planner device profile from the counts "
+                         "(src/branchguard/planner/profiles/gap8-spike.toml)")
     args = ap.parse_args()
     from branchguard.cli.camera import run_meta
     from branchguard.engine import load_model
@@ -95,7 +98,7 @@ def main() -> int:
                    "insns_per_mac": round(float(per_frame.sum()) / macs, 3),
                    "gap8_model_cycles": round(cycles),
                    "ratio_to_model": round(critical / cycles, 3),
-                   "per_kind": _per_kind(run.kinds, per_frame),
+                   "per_kind": _per_kind(plan, per_frame),
                    "seconds": round(time.time() - t0, 1)}
             rows.append(row)
             failed |= run.mismatches > 0 or (uses_sdot and control.mismatches == 0)
@@ -103,20 +106,74 @@ def main() -> int:
                   f"(model {row['gap8_model_cycles']:,} cycles, {row['ratio_to_model']}x), "
                   f"{row['insns_per_mac']} per MAC, imbalance {row['imbalance']}, "
                   f"{run.mismatches} mismatches, control {control.mismatches}", flush=True)
+    meta = run_meta() | {"command": "python benchmarks/pulp_spike.py " + " ".join(sys.argv[1:])}
+    if args.profile:
+        with open(args.profile, "w") as f:
+            f.write(profile(rows, meta["commit"]))
     if args.json:
-        meta = run_meta() | {"command": "python benchmarks/pulp_spike.py "
-                             + " ".join(sys.argv[1:])}
         with open(args.json, "w") as f:
             json.dump({"meta": meta, "model": args.model, "harts": args.harts,
                        "frames": args.frames, "rows": rows}, f, indent=1)
     return 1 if failed else 0
 
 
-def _per_kind(kinds: list[str], per_frame: np.ndarray) -> dict:
-    out: dict[str, int] = {}
-    for k, row in zip(kinds, per_frame, strict=True):
-        out[k] = out.get(k, 0) + round(float(row.max()))
+def _step_work(plans) -> list[tuple[str, int] | None]:
+    """(planner layer kind, work) of each exported step, in the steps' order (a residual's
+    body, then its add; a flatten is no step: C-order memory is already flat)."""
+    from branchguard.engine.prepare import FlattenPlan, ResidualPlan
+    from branchguard.planner.work import plan_work
+
+    out: list = []
+    for p in plans:
+        if isinstance(p, FlattenPlan):
+            continue
+        if isinstance(p, ResidualPlan):
+            out += _step_work(p.body)
+        out.append(plan_work(p))
     return out
+
+
+def _per_kind(plan, per_frame: np.ndarray) -> dict:
+    """Per planner layer kind: the busiest-core instructions (each step's busiest hart) and
+    the work (MACs, or elements for pool and add) of the stage's steps of that kind."""
+    steps = _step_work(plan.ops)
+    if len(steps) != len(per_frame):
+        raise RuntimeError(f"{len(steps)} plan steps, {len(per_frame)} counted")
+    out: dict[str, dict] = {}
+    for w, row in zip(steps, per_frame, strict=True):
+        if w is None:
+            continue
+        d = out.setdefault(w[0], {"insns": 0, "work": 0})
+        d["insns"] += round(float(row.max()))
+        d["work"] += int(w[1])
+    return out
+
+
+def profile(rows: list[dict], commit: str) -> str:
+    """A planner device profile from the counts: per layer kind, work per busiest-core
+    instruction over every stage, at one instruction per cycle (labelled as such)."""
+    from branchguard.kinds import LAYER_KINDS
+
+    tot: dict[str, list[int]] = {}
+    for r in rows:
+        for k, d in r["per_kind"].items():
+            t = tot.setdefault(k, [0, 0])
+            t[0] += d["insns"]
+            t[1] += d["work"]
+    rates = {k: round(tot[k][1] / tot[k][0], 4) for k in LAYER_KINDS if k in tot and tot[k][0]}
+    lines = ["# GAP8-class cluster from instruction counts, not cycles: the PULP kernels",
+             "# (firmware/c/pulp) under spike on 8 harts of RV32IMC + CORE-V, per layer kind the",
+             "# work (MACs; elements for pool and add) per instruction of the busiest core, every",
+             "# stage of the shipped model; at 1 instruction per cycle, no stalls, no DMA",
+             f"# (benchmarks/pulp_spike.py at {commit}; docs/firmware.md says what it leaves out).",
+             'name = "gap8-spike"',
+             'description = "GAP8 cluster as counted under spike (instructions at 1 per cycle)"',
+             "frequency_hz = 170e6",
+             "layer_overhead_cycles = 0      # inside the counts", "", "[rate]"]
+    for k in LAYER_KINDS:
+        lines.append(f"{k} = {rates.get(k, 1.0)}" + ("" if k in rates else
+                                                      "   # no layer of this kind counted"))
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

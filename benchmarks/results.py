@@ -169,12 +169,18 @@ def pulp(doc: dict) -> str:
                    f"{r['insns_per_mac']:.2f} | {r['gap8_model_cycles']:,} | "
                    f"{r['ratio_to_model']:.3f} | {r['imbalance']:.3f} | {r['mismatches']} | "
                    f"{r['negative_control_mismatches']} |")
-    kinds = sorted({k for r in doc["rows"] for k in r["per_kind"]})
-    out += ["", "Busiest-core instructions per frame by op kind:", "",
+    kinds = [k for k in ("conv", "pointwise", "depthwise", "linear", "pool", "add")
+             if any(k in r["per_kind"] for r in doc["rows"])]
+    out += ["", "Busiest-core instructions per frame by the planner's layer kind (work per "
+            "instruction in brackets: MACs, elements for pool and add):", "",
             "| stage | " + " | ".join(kinds) + " |", "|" + "---|" * (len(kinds) + 1)]
     for r in doc["rows"]:
-        out.append(f"| {r['stage']} | " + " | ".join(
-            f"{r['per_kind'].get(k, 0):,}" for k in kinds) + " |")
+        cells = []
+        for k in kinds:
+            d = r["per_kind"].get(k)
+            cells.append("-" if d is None else
+                         f"{d['insns']:,} ({d['work'] / max(d['insns'], 1):.2f})")
+        out.append(f"| {r['stage']} | " + " | ".join(cells) + " |")
     return "\n".join(out + [""])
 
 

@@ -14,7 +14,7 @@ except ImportError:  # Python 3.10
     import tomli as tomllib
 
 _DIR = os.path.join(os.path.dirname(__file__), "profiles")
-DEVICES = ("gap8", "host")
+DEVICES = ("gap8", "gap8-spike", "host")
 LINKS = ("aideck-wifi", "loopback")
 
 
