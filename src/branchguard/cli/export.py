@@ -30,7 +30,13 @@ def export_c_command(
         raise BranchguardError(f"--out {out}: exists and is not a folder")
     if kernels not in ("c", "pulp"):
         raise BranchguardError(f"--kernels must be c or pulp, got {kernels!r}")
-    report = export_c(load_model(model), out, kernels=kernels)
+    qm = load_model(model)
+    tiling = None
+    if kernels == "pulp":             # every layer must tile into L1, checked before writing
+        from branchguard.firmware.tiling import L1_BYTES, plan_model
+
+        tiling = plan_model(qm)
+    report = export_c(qm, out, kernels=kernels)
     table = Table(title=f"memory plan (arena {report['arena_bytes']:,} B, shared by the "
                         f"stages; GAP8: L1 64 kB, L2 512 kB, HyperRAM 8 MB)")
     for col in ("stage", "weights B", "weights in", "peak activations B", "activations in"):
@@ -39,6 +45,16 @@ def export_c_command(
         table.add_row(r["stage"], f"{r['weight_bytes']:,}", r["weights_in"],
                       f"{r['peak_activation_bytes']:,}", r["activations_in"])
     Console().print(table)
+    if tiling is not None:
+        t2 = Table(title=f"L1 tiling planned as DORY does (GAP8 L1 {L1_BYTES:,} B; tiles of "
+                         "output rows x channels, double-buffered; docs/firmware.md)")
+        for col in ("stage", "layers", "tiles", "largest L1 B", "DMA in B", "DMA out B"):
+            t2.add_column(col, justify="left" if col == "stage" else "right")
+        for name, tiles in tiling.items():
+            t2.add_row(name, str(len(tiles)), str(sum(t.tiles for t in tiles)),
+                       f"{max(t.l1_bytes for t in tiles):,}",
+                       f"{sum(t.dma_in for t in tiles):,}", f"{sum(t.dma_out for t in tiles):,}")
+        Console().print(t2)
     typer.echo(f"wrote {out}/bg_model_data.[ch], bg_model.[ch], bg_kernels.[ch], "
                + ("bg_pulp.[ch], bg_cluster.c, bg_simd.h, " if kernels == "pulp" else "")
                + f"bg_run_frames.c (model {report['fingerprint'][:16]}...)")
