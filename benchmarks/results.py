@@ -90,7 +90,7 @@ def models(doc: dict) -> str:
             ("seen" if v["seen"] else "**not seen**") + f" (x {v['pose'][0]:.2f} m)"
             for v in frames.values()) + " |")
     if "previous" in doc:
-        out += ["", f"The files these replaced ({doc['previous']['about']}), on the same test "
+        out += ["", f"Earlier files ({doc['previous']['about']}), on the same test "
                 "set:", "", "| network | MAE x | MAE y | MAE z | MAE phi | R2 mean | seen |",
                 "|---|---|---|---|---|---|---|"]
         for name, r in doc["previous"]["rows"].items():
