@@ -1,5 +1,5 @@
 """The docs are references, not lab notebooks: each docs/*.md at most 450 lines, no section
-heading carrying a date (history is git's)."""
+heading carrying a date (history is git's), and every docs/results page a link resolves to."""
 
 import pathlib
 import re
@@ -19,3 +19,11 @@ def test_no_section_heading_carries_a_date():
         for line in page.read_text().splitlines():
             if line.startswith("#"):
                 assert not DATE.search(line), f"{page.name}: dated heading {line!r}"
+
+
+def test_every_results_page_named_in_the_docs_exists():
+    named = set()
+    for page in [*DOCS.glob("*.md"), DOCS.parent / "README.md"]:
+        named |= set(re.findall(r"results/([a-z0-9_-]+)\.md", page.read_text()))
+    missing = sorted(n for n in named if not (DOCS / "results" / f"{n}.md").exists())
+    assert not missing, f"docs name results pages that do not exist: {missing}"
