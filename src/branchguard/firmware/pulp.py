@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from branchguard.errors import BranchguardError
-from branchguard.firmware.export import _ESCAPES, C_DIR, STRING_DATA_PRAGMA, export_stage_c
+from branchguard.firmware.c_arrays import ESCAPES, STRING_DATA_PRAGMA
+from branchguard.firmware.export import C_DIR, export_stage_c
 
 PULP_DIR = os.path.join(C_DIR, "pulp")
 MARCH = "rv32imc_zicsr"           # the compiler's own code: base ISA only (bg_simd.h)
@@ -71,7 +72,7 @@ def _case_header(x: np.ndarray, y: np.ndarray) -> str:
     yb = np.ascontiguousarray(y).reshape(len(y), -1).view(np.uint8)
 
     def arr(ctype, name, a):
-        hexed = _ESCAPES[np.ascontiguousarray(a).reshape(-1).view(np.uint8)].tobytes().decode()
+        hexed = ESCAPES[np.ascontiguousarray(a).reshape(-1).view(np.uint8)].tobytes().decode()
         lines = "\n".join(f'  "{hexed[i:i + 128]}"' for i in range(0, len(hexed), 128))
         return f"static const {ctype} {name}[{a.size}] __attribute__((aligned(4))) =\n{lines};\n"
     return (STRING_DATA_PRAGMA + f"#define BG_CASE_SAMPLES {len(x)}\n"
