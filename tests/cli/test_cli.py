@@ -129,6 +129,11 @@ def test_experiment_control_makes_its_output_folder_and_checks_options_first(tmp
         bad = run(*cmd, "--world", "sunny")
         assert bad.returncode == 2 and "--world must be one of plain, textured" in bad.stderr
         assert "Traceback" not in bad.stderr and not out.exists()
+    for cmd in (["experiment", "control", "--json", str(out / "control.json")],
+                ["experiment", "flight-attack", "--out", str(out / "fa")]):
+        bad = run(*cmd, "--jobs", "0")
+        assert bad.returncode == 2 and "--jobs must be between 1 and" in bad.stderr
+        assert "Traceback" not in bad.stderr and not out.exists()
     for spec, why in (("sd=1,2", "--synthetic sd must be four spreads"),
                       ("rate=50", "is not one of latency_ms=")):
         bad = run("fly", "--predictor", "synthetic", "--synthetic", spec, "--out",

@@ -171,6 +171,8 @@ def control_command(
     seeds: str | None = typer.Option(None, help="Flight seeds, e.g. 3-7 or 0,4,9 (default: "
                                                 "0..F-1)."),
     world: str = flying.WORLD,
+    jobs: int = flying.JOBS,
+    resume: bool = flying.RESUME,
 ) -> None:
     """The paper's control table: F flights per predictor on the same path."""
     from dataclasses import replace
@@ -179,6 +181,7 @@ def control_command(
     from branchguard.flightsim.predictors import SplitOptions
 
     names = _predictors(predictors)
+    flying.check_jobs(jobs)
     if flights < 1:
         raise BranchguardError(f"--flights must be at least 1, got {flights}")
     base = flying.flight_config(model=model, duration=duration, timing=timing, path=path,
@@ -192,7 +195,8 @@ def control_command(
     plot = plot or os.path.splitext(json_out)[0] + ".png"
     check_folder(plot, "--plot", create=True)
     work = out or os.path.splitext(json_out)[0] + "-flights"
-    result = control_experiment(base, names, chosen, work, json_out, plot)
+    result = control_experiment(base, names, chosen, work, json_out, plot, jobs, resume,
+                                _reused)
     for r in result["results"]:
         typer.echo(f"{r['predictor']:9s} e_xy {r['e_xy_mean']:.3f} +- {r['e_xy_std']:.3f} m, "
                    f"e_theta {r['e_theta_mean']:.3f} +- {r['e_theta_std']:.3f} rad "
@@ -200,6 +204,11 @@ def control_command(
         for f in r["flights"]:
             warn_fog_share(f.get("fog_share"), f"{r['predictor']} seed {f['seed']}")
     typer.echo(f"wrote {json_out}, {os.path.splitext(json_out)[0]}.md and {plot}")
+
+
+def _reused(cfg, summary: dict, reused: bool) -> None:
+    if reused:
+        typer.echo(f"{cfg.predictor} seed {cfg.seed}: finished before, reused ({cfg.out})")
 
 
 def _recovery(value: str) -> int | str:
@@ -289,6 +298,8 @@ def flight_attack_command(
                                                    "--target-detect probability."),
     world: str = flying.WORLD,
     feedforward: str = flying.FEEDFORWARD,
+    jobs: int = flying.JOBS,
+    resume: bool = flying.RESUME,
 ) -> None:
     """The targeted attack in flight on every seed, verification off (K = 0) and on (hover,
     or with --on-alarm fallback Frontnet, on alarm), with detection delays against the
@@ -296,6 +307,7 @@ def flight_attack_command(
     from branchguard.experiments.flight import flight_attack_experiment
     from branchguard.flightsim.predictors import SplitOptions
 
+    flying.check_jobs(jobs)
     if not 0 <= attack_from < attack_to <= duration:
         raise BranchguardError("need 0 <= --attack-from < --attack-to <= --duration")
     chosen = parse_seeds(seeds, allow_low=True)
@@ -313,7 +325,7 @@ def flight_attack_command(
     ks, planner = _arms(verify, model, target_detect, within)
     out = out or time.strftime("runs/flight-attack-%Y%m%d-%H%M%S")
     result = flight_attack_experiment(base, chosen, ks, out, planner, _attack_progress,
-                                      recovery, target_detect)
+                                      recovery, target_detect, jobs, resume)
     for arm in result["arms"]:
         _print_arm(arm)
     typer.echo(f"wrote {out}/flight-attack.json and {out}/flight-attack.png")

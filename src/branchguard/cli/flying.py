@@ -24,6 +24,23 @@ LOST = typer.Option("hover", help=LOST_HELP)
 POSE_TIME = typer.Option("arrival", help=POSE_TIME_HELP)
 GEOFENCE = typer.Option(0.0, help=GEOFENCE_HELP)
 WORLD = typer.Option("plain", help=WORLD_HELP)
+JOBS = typer.Option(1, help="Flights flown at once, one process each (no more than the free "
+                            "cores; 1: one after another with each flight's progress bar).")
+RESUME = typer.Option(False, "--resume", help="Reuse every flight of --out that a previous run "
+                                              "finished with the same options and model file "
+                                              "(its done.json); fly the rest.")
+
+
+def check_jobs(jobs: int) -> None:
+    """--jobs: one line naming a bad value, before any flight."""
+    import os
+
+    from branchguard.errors import BranchguardError
+
+    cores = os.cpu_count() or 1
+    if not 1 <= jobs <= cores:
+        raise BranchguardError(f"--jobs must be between 1 and this machine's {cores} cores, "
+                               f"got {jobs}")
 
 
 def flight_config(*, model: str, duration: float | None, timing: str, path: str,

@@ -8,8 +8,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from branchguard.experiments.flights import fly_all
 from branchguard.flightsim import path
-from branchguard.flightsim.flight import FlightConfig, run_flight
+from branchguard.flightsim.flight import FlightConfig
 from branchguard.flightsim.predictors import SplitOptions
 
 OUTPUTS = ("x", "y", "z", "phi")
@@ -17,17 +18,21 @@ PAPER = {"mocap": (0.18, 0.21), "frontnet": (0.99, 0.75), "mbv2": (0.68, 0.49)}
 
 
 def control_experiment(base: FlightConfig, predictors: list[str], seeds: list[int],
-                       work: str, json_out: str, plot: str) -> dict:
+                       work: str, json_out: str, plot: str, jobs: int = 1,
+                       resume: bool = False, on_done=None) -> dict:
     """Each predictor flown on each seed: ``base`` varied in its predictor, seed and output
-    folder only (every other option is the same for every flight of the table)."""
+    folder only (every other option is the same for every flight of the table). ``jobs``,
+    ``resume``, ``on_done``: experiments/flights.py."""
     os.makedirs(work, exist_ok=True)
+    cfgs = [replace(base, predictor=name, seed=seed, video=False,
+                    out=os.path.join(work, f"{name}-seed{seed}"))
+            for name in predictors for seed in seeds]
+    summaries = iter(fly_all(cfgs, jobs, resume, on_done))
     results = []
     for name in predictors:
         runs = []
         for seed in seeds:
-            cfg = replace(base, predictor=name, seed=seed, video=False,
-                          out=os.path.join(work, f"{name}-seed{seed}"))
-            s = run_flight(cfg)
+            s = next(summaries)
             runs.append({"seed": seed, "e_xy": s["e_xy"], "e_theta": s["e_theta"],
                          "crashed": s["crashed"], "fps": s["timing"]["fps"],
                          "fog_share": s.get("fog_share"),
@@ -222,31 +227,35 @@ def _arm(k: int, flights: list[dict], rows: list[list[dict]], attack_to: float,
 
 def flight_attack_experiment(base: FlightConfig, seeds: list[int], verifies: list[int],
                              out: str, planner: dict | None = None, progress=None,
-                             recovery: int | str = 30, confidence: float = 0.95) -> dict:
+                             recovery: int | str = 30, confidence: float = 0.95,
+                             jobs: int = 1, resume: bool = False) -> dict:
     """``base`` (the split predictor with its attack, window and reaction) flown for each K
     in ``verifies`` (0: trusting the fog) on each seed. ``recovery``: the verified frames
     before trust returns, or "plan" (detection.recovery_frames of each K at
-    ``confidence``)."""
+    ``confidence``). ``jobs``, ``resume``: experiments/flights.py."""
     from branchguard.detection import recovery_frames
     from branchguard.engine import load_model
 
     os.makedirs(out, exist_ok=True)
     n = load_model(base.model).num_branches
+    recs = {k: recovery if recovery != "plan" else
+            (recovery_frames(k, n, confidence) if k else SplitOptions().recovery_frames)
+            for k in verifies}
+    cfgs = [replace(base, predictor="mbv2", seed=seed, video=(seed == seeds[0]),
+                    split=replace(base.split, verify=k, recovery_frames=recs[k]),
+                    out=os.path.join(out, f"k{k}-seed{seed}"))
+            for k in verifies for seed in seeds]
+    done = None if progress is None else \
+        (lambda cfg, s, reused: progress(cfg.split.verify, cfg.seed, s))
+    summaries = iter(fly_all(cfgs, jobs, resume, done))
     arms, flights, rows_of = [], [], {}
     for k in verifies:
         fl, rw = [], []
-        rec = recovery if recovery != "plan" else \
-            (recovery_frames(k, n, confidence) if k else SplitOptions().recovery_frames)
+        rec = recs[k]
         for seed in seeds:
-            cfg = replace(base, predictor="mbv2", seed=seed, video=(seed == seeds[0]),
-                          split=replace(base.split, verify=k, recovery_frames=rec),
-                          out=os.path.join(out, f"k{k}-seed{seed}"))
-            s = run_flight(cfg)
-            fl.append(s)
-            with open(os.path.join(cfg.out, "flight.json")) as f:
+            fl.append(next(summaries))
+            with open(os.path.join(out, f"k{k}-seed{seed}", "flight.json")) as f:
                 rw.append(json.load(f)["rows"])
-            if progress is not None:
-                progress(k, seed, s)
         flights += fl
         rows_of[k] = rw[0]
         arms.append({**_arm(k, fl, rw, base.attack_to_s, n), "recovery_frames": rec})

@@ -303,7 +303,7 @@ class Flight:
         if cfg.expert_takeover_m:
             summary["expert_frames"] = self.takeovers
         with open(os.path.join(cfg.out, "flight.json"), "w") as f:
-            json.dump({"config": _config_dict(cfg), "timing": summary["timing"], "rows": rows,
+            json.dump({"config": config_dict(cfg), "timing": summary["timing"], "rows": rows,
                        "frames": frames}, f, separators=(",", ":"))
         with open(os.path.join(cfg.out, "summary.json"), "w") as f:
             json.dump(summary, f, indent=2)
@@ -325,7 +325,7 @@ class Flight:
         return summary
 
 
-def _config_dict(cfg: FlightConfig) -> dict:
+def config_dict(cfg: FlightConfig) -> dict:
     d = asdict(cfg)
     d.pop("progress")
     d.pop("out")
