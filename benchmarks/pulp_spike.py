@@ -84,6 +84,9 @@ def main() -> int:
             one = pulp.build_stage(plan, x[:1], y[:1], os.path.join(d, name + "-1"), tools,
                                    args.harts)
             control = pulp.run_spike(one, wrong, tools, args.harts)
+            tiled = pulp.run_spike(pulp.build_stage(plan, x, y, os.path.join(d, name + "-t"),
+                                                    tools, args.harts, tiled=True),
+                                   good, tools, args.harts, timeout_s=3600)
             per_frame = run.counts / args.frames
             critical = float(per_frame.max(axis=1).sum())
             mean = float(per_frame.sum() / args.harts)
@@ -99,13 +102,19 @@ def main() -> int:
                    "gap8_model_cycles": round(cycles),
                    "ratio_to_model": round(critical / cycles, 3),
                    "per_kind": _per_kind(plan, per_frame),
+                   "tiled": _tiled_row(tiled, args.frames, cycles),
                    "seconds": round(time.time() - t0, 1)}
             rows.append(row)
-            failed |= run.mismatches > 0 or (uses_sdot and control.mismatches == 0)
+            failed |= run.mismatches > 0 or tiled.mismatches > 0 or \
+                (uses_sdot and control.mismatches == 0)
             print(f"{name}: {row['busiest_core_insns']:,} busiest-core instructions a frame "
                   f"(model {row['gap8_model_cycles']:,} cycles, {row['ratio_to_model']}x), "
                   f"{row['insns_per_mac']} per MAC, imbalance {row['imbalance']}, "
-                  f"{run.mismatches} mismatches, control {control.mismatches}", flush=True)
+                  f"{run.mismatches} mismatches, control {control.mismatches}; from L1 "
+                  f"tiles {row['tiled']['busiest_core_insns']:,} "
+                  f"({tiled.mismatches} mismatches), DMA "
+                  f"{row['tiled']['dma_in_bytes'] + row['tiled']['dma_out_bytes']:,} bytes",
+                  flush=True)
     meta = run_meta() | {"command": "python benchmarks/pulp_spike.py " + " ".join(sys.argv[1:])}
     if args.profile:
         with open(args.profile, "w") as f:
@@ -115,6 +124,18 @@ def main() -> int:
             json.dump({"meta": meta, "model": args.model, "harts": args.harts,
                        "frames": args.frames, "rows": rows}, f, indent=1)
     return 1 if failed else 0
+
+
+def _tiled_row(run, frames: int, cycles: float) -> dict:
+    """The tiled build's numbers per frame: compute (each tile's busiest hart, summed), the
+    DMA's bytes and 2-D transfers, hart 0's copying instructions (what the DMA does instead
+    of a core), the most L1 a tile used."""
+    dma = run.dma.sum(axis=0) / frames
+    return {"mismatches": run.mismatches, "busiest_core_insns": round(float(dma[4])),
+            "ratio_to_model": round(float(dma[4]) / cycles, 3),
+            "dma_in_bytes": round(float(dma[0])), "dma_out_bytes": round(float(dma[1])),
+            "transfers": round(float(dma[2])), "copy_insns": round(float(dma[3])),
+            "l1_peak_bytes": run.l1_peak}
 
 
 def _step_work(plans) -> list[tuple[str, int] | None]:

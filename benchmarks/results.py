@@ -169,6 +169,23 @@ def pulp(doc: dict) -> str:
                    f"{r['insns_per_mac']:.2f} | {r['gap8_model_cycles']:,} | "
                    f"{r['ratio_to_model']:.3f} | {r['imbalance']:.3f} | {r['mismatches']} | "
                    f"{r['negative_control_mismatches']} |")
+    if all("tiled" in r for r in doc["rows"]):
+        out += ["", "The same stages computed from GAP8's 64 kB L1 in the tiles `export c "
+                "--kernels pulp` plans (c/pulp/bg_tiled.c): hart 0 does the DMA's copies "
+                "between barriers, counted apart; busiest core: the sum over tiles of each "
+                "tile's busiest hart (a barrier follows every tile). DMA bytes and 2-D "
+                "transfers per frame; copying: hart 0's instructions for the copies (the DMA "
+                "does them on GAP8, overlapped with the compute when double-buffered); L1: "
+                "the most one tile used (single-buffered).", "",
+                "| stage | busiest core, tiled | ratio to planner | L2 -> L1 bytes | "
+                "L1 -> L2 bytes | transfers | copying | L1 peak | mismatches |",
+                "|" + "---|" * 9]
+        for r in doc["rows"]:
+            t = r["tiled"]
+            out.append(f"| {r['stage']} | {t['busiest_core_insns']:,} | "
+                       f"{t['ratio_to_model']:.3f} | {t['dma_in_bytes']:,} | "
+                       f"{t['dma_out_bytes']:,} | {t['transfers']:,} | {t['copy_insns']:,} | "
+                       f"{t['l1_peak_bytes']:,} | {t['mismatches']} |")
     kinds = [k for k in ("conv", "pointwise", "depthwise", "linear", "pool", "add")
              if any(k in r["per_kind"] for r in doc["rows"])]
     out += ["", "Busiest-core instructions per frame by the planner's layer kind (work per "

@@ -48,3 +48,20 @@ def test_one_hart_gives_the_same_bytes_as_eight(tmp_path, extensions):
     elf = pulp.build_stage(prepare(stage), x, expected, str(tmp_path), TOOLS, cores=1)
     run = pulp.run_spike(elf, extensions[0], TOOLS, harts=1)
     assert run.mismatches == 0 and run.counts.shape[1] == 1
+
+
+@pytest.mark.parametrize("name", ["residual_block", "depthwise_wide_relu", "conv3x3_s1",
+                                  "maxpool_flatten_linear"])
+def test_tiled_from_4_kb_of_l1_on_8_harts(name, tmp_path, extensions):
+    """Every step from L1 tiles planned for 4 kB (several tiles a layer), hart 0 doing the
+    DMA's copies: the same bytes; the copies counted apart, the compute's critical path
+    (each tile's busiest hart) at least the busiest hart's own sum."""
+    stage, x, expected = load(GOLDEN, name)
+    elf = pulp.build_stage(prepare(stage), x, expected, str(tmp_path), TOOLS, cores=8,
+                           tiled=True, l1_bytes=4096)
+    run = pulp.run_spike(elf, extensions[0], TOOLS, harts=8)
+    assert run.mismatches == 0 and run.returncode == 0, name
+    assert run.dma is not None and len(run.dma) == len(run.kinds)
+    assert (run.dma[:, 0] > 0).all() and (run.dma[:, 2] > len(x)).any()
+    assert 0 < run.l1_peak <= 4096
+    assert (run.dma[:, 4] >= run.counts.max(axis=1)).all()

@@ -56,5 +56,6 @@ def export_c_command(
                        f"{sum(t.dma_in for t in tiles):,}", f"{sum(t.dma_out for t in tiles):,}")
         Console().print(t2)
     typer.echo(f"wrote {out}/bg_model_data.[ch], bg_model.[ch], bg_kernels.[ch], "
-               + ("bg_pulp.[ch], bg_cluster.c, bg_simd.h, " if kernels == "pulp" else "")
+               + ("bg_pulp.[ch], bg_cluster.c, bg_tiled.c, bg_simd.h, " if kernels == "pulp"
+                  else "")
                + f"bg_run_frames.c (model {report['fingerprint'][:16]}...)")

@@ -27,7 +27,7 @@ class CModel:
         names = ["bg_kernels.c", "bg_model.c", "bg_model_data.c"]
         flags = list(FLAGS)
         if kernels == "pulp":
-            names += ["bg_pulp.c", "bg_cluster.c"]
+            names += ["bg_pulp.c", "bg_cluster.c", "bg_tiled.c"]
             flags = ["-std=gnu11", "-fno-strict-aliasing", "-Wall", "-Wextra", "-Werror",
                      f"-DBG_PULP_CORES={cores}"]
         srcs = [os.path.join(workdir, f) for f in names]

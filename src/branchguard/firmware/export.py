@@ -28,6 +28,7 @@ import numpy as np
 from branchguard.engine.prepare import visit
 from branchguard.errors import BranchguardError
 from branchguard.firmware.c_arrays import STRING_DATA_PRAGMA, c_array, packed_rows
+from branchguard.firmware.tiling import L1_BYTES
 
 C_DIR = os.path.join(os.path.dirname(__file__), "c")
 HAND_WRITTEN = ("bg_kernels.h", "bg_kernels.c", "bg_model.h", "bg_model.c", "bg_protocol.h",
@@ -204,17 +205,33 @@ def _stage_c(st: _Stage, inp: int, out: int) -> str:
 
 
 PULP_DIR = os.path.join(C_DIR, "pulp")
-PULP_FILES = ("bg_simd.h", "bg_pulp.h", "bg_pulp.c", "bg_cluster.c")
+PULP_FILES = ("bg_simd.h", "bg_pulp.h", "bg_pulp.c", "bg_cluster.c", "bg_tiled.c")
 
 
-def export_stage_c(plan, out_dir: str, kernels: str = "c") -> None:
+def _tiles_c(st: _Stage, plans, l1_bytes: int) -> str:
+    """The stage's L1 tile per step (firmware/tiling.py; one per step, in step order), and a
+    check that the kernels are built for the L1 the tiles are planned for."""
+    from branchguard.firmware.tiling import plan_stage
+
+    tiles = plan_stage(plans, l1_bytes)
+    if len(tiles) != len(st.steps):
+        raise BranchguardError(f"the tiling plan has {len(tiles)} layers for "
+                               f"{len(st.steps)} steps")
+    rows = ", ".join(f"{{{t.rows}, {t.channels}}}" for t in tiles)
+    return (f"#if BGP_L1_BYTES != {l1_bytes}\n#error the tiles are planned for {l1_bytes} "
+            f"bytes of L1: build with -DBGP_L1_BYTES={l1_bytes}\n#endif\n"
+            f"static const bgp_tile bg_{st.name}_tiles[{len(tiles)}] = {{{rows}}};\n")
+
+
+def export_stage_c(plan, out_dir: str, kernels: str = "c", l1_bytes: int = L1_BYTES) -> None:
     """One prepared stage (engine/prepare.py) as C in ``out_dir``: bg_stage_data.c with
     ``int bg_stage_run(const int8_t *x, void *y)`` (0, or why the stage did not run) over its
     own arena, beside the kernels and the interpreter. The per-op tests run the golden
     vectors (tests/engine/golden) through it as through every backend. ``kernels="pulp"``:
     the PULP-NN-style kernels of c/pulp/ with their packed weights, and
     ``bg_stage_run_cores(x, y, ncores)``, the stage's steps divided over ``ncores`` cores
-    (run one slice after another here: the cluster's bytes)."""
+    (run one slice after another here: the cluster's bytes), and ``bg_stage_run_tiled``, the
+    same from ``l1_bytes`` of L1 in the tiles firmware/tiling.py plans (bg_tiled.c)."""
     if kernels not in ("c", "pulp"):
         raise BranchguardError(f"kernels must be c or pulp, got {kernels!r}")
     st = _Stage("one", pack=kernels == "pulp")
@@ -239,7 +256,17 @@ int bg_stage_run_cores(const int8_t *x, void *y, int ncores) {
 
 int bg_stage_run(const int8_t *x, void *y) { return bg_stage_run_cores(x, y, 1); }
 
+/* the same from L1 tiles (bg_tiled.c), the DMA's bytes added to *d */
+int bg_stage_run_tiled(const int8_t *x, void *y, int ncores, bgp_dma *d) {
+    if (bgp_check_stage(&bg_one)) return -1;
+    memcpy(bg_arena + bg_one.in, x, bg_one.in_bytes);
+    int r = bgp_run_stage_tiled_seq(&bg_one, bg_one_tiles, bg_arena, ncores, d);
+    memcpy(y, bg_arena + bg_one.out, bg_one.out_bytes);
+    return r;
+}
+
 const bg_stage *bg_stage_table(void) { return &bg_one; }
+const bgp_tile *bg_stage_tiles(void) { return bg_one_tiles; }
 int8_t *bg_stage_arena(void) { return bg_arena; }
 """ if st.pack else """
 int bg_stage_run(const int8_t *x, void *y) {
@@ -253,7 +280,8 @@ int bg_stage_run(const int8_t *x, void *y) {
     header = '#include "bg_pulp.h"\n' if st.pack else '#include "bg_model.h"\n'
     with open(os.path.join(out_dir, "bg_stage_data.c"), "w") as f:
         f.write(header + '\n#include <string.h>\n\n' + STRING_DATA_PRAGMA
-                + "".join(st.code) + _stage_c(st, 0, out) + run)
+                + "".join(st.code) + _stage_c(st, 0, out)
+                + (_tiles_c(st, plan.ops, l1_bytes) if st.pack else "") + run)
 
 
 def _where(nbytes: int) -> str:
@@ -265,7 +293,8 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
     """Write the C files; return the memory report (per stage: weight bytes, peak activation
     bytes, the GAP8 memory each would have to live in). ``kernels="pulp"``: the stages run
     on the PULP kernels of c/pulp (packed weights, each step's slices for BG_PULP_CORES
-    cores one after another: the cluster's bytes, on one host thread)."""
+    cores one after another: the cluster's bytes, on one host thread), every layer from a
+    64 kB L1 in the tiles firmware/tiling.py plans (c/pulp/bg_tiled.c)."""
     if kernels not in ("c", "pulp"):
         raise BranchguardError(f"kernels must be c or pulp, got {kernels!r}")
     model.check_split()
@@ -280,7 +309,8 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
         out = _emit(st, plan.ops, inp)
         need = _plan_memory(st, out)
         arena = max(arena, need)
-        parts.append("".join(st.code) + _stage_c(st, inp, out))
+        parts.append("".join(st.code) + _stage_c(st, inp, out)
+                     + (_tiles_c(st, plan.ops, L1_BYTES) if st.pack else ""))
         report.append({"stage": name, "weight_bytes": st.weight_bytes,
                        "peak_activation_bytes": need, "weights_in": _where(st.weight_bytes),
                        "activations_in": _where(need), "steps": len(st.steps)})
@@ -294,9 +324,19 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
         for f in PULP_FILES:
             shutil.copyfile(os.path.join(PULP_DIR, f), os.path.join(out_dir, f))
         _pulp_makefile(os.path.join(out_dir, "Makefile"))
-        api = re.sub(r"bg_run_stage\(([^;]*), bg_arena\);",
-                     r"bgp_run_stage_seq(\1, bg_arena, BG_PULP_CORES);", api)
+        # every stage from L1 in its planned tiles (c/pulp/bg_tiled.c), the DMA's bytes
+        # counted in bg_dma (bg_dma_stats)
+        api = re.sub(r"bg_run_stage\(&(bg_\w+), bg_arena\);",
+                     r"bgp_run_stage_tiled_seq(&\1, \1_tiles, bg_arena, BG_PULP_CORES, "
+                     r"&bg_dma);", api)
+        api = api.replace("bg_run_stage(s, bg_arena);",
+                          "bgp_run_stage_tiled_seq(s, bg_branch_tiles[k], bg_arena, "
+                          "BG_PULP_CORES, &bg_dma);")
         api = api.replace("bg_check_stage(", "bgp_check_stage(")
+        api = ("static bgp_dma bg_dma;\nconst bgp_dma *bg_dma_stats(void) { return &bg_dma; }"
+               "\nstatic const bgp_tile *const bg_branch_tiles[BG_N_BRANCHES] = {"
+               + ", ".join(f"bg_branch{i}_tiles" for i in range(model.num_branches))
+               + "};\n" + api)
         pulp_include = ('#include "bg_pulp.h"\n#ifndef BG_PULP_CORES\n#define BG_PULP_CORES 8'
                         "\n#endif\n")
     with open(os.path.join(out_dir, "bg_model_data.h"), "w") as f:
@@ -306,6 +346,28 @@ def export_c(model, out_dir: str, kernels: str = "c") -> dict:
                 '#include "bg_model_data.h"\n' + pulp_include + '\n#include <string.h>\n\n'
                 + STRING_DATA_PRAGMA + "\n".join(parts) + api)
     return {"fingerprint": model.fingerprint, "arena_bytes": arena, "stages": report}
+
+
+# `make gap8`: the kernels and the model's stages for GAP8's cluster with the GAP SDK's PULP
+# GCC (its -march and core-count flags as the SDK's own Makefiles pass them), as a library an
+# application links beside the SDK's runtime (docs/firmware.md, "A GAP8 build")
+GAP8_TARGET = """
+GAP8_CC ?= riscv32-unknown-elf-gcc
+GAP8_AR ?= riscv32-unknown-elf-ar
+GAP8_CFLAGS ?= -march=rv32imcxgap8 -mPE=8 -mFC=1 -D__riscv__ -std=gnu11 -O3 \\
+	-fno-strict-aliasing -Wall -Wextra -DBG_GAP8 -DBG_PULP_CORES=8
+GAP8_SRCS = bg_kernels.c bg_model.c bg_model_data.c bg_pulp.c bg_cluster.c bg_tiled.c
+
+gap8: libbg_gap8.a
+libbg_gap8.a: $(GAP8_SRCS)
+\t@command -v $(GAP8_CC) >/dev/null 2>&1 || { echo "make gap8: needs the GAP SDK's PULP \\
+GCC ($(GAP8_CC) on PATH: source the SDK's configs/ai_deck.sh), or GAP8_CC=..."; exit 2; }
+\tmkdir -p gap8
+\tfor f in $(GAP8_SRCS); do $(GAP8_CC) $(GAP8_CFLAGS) -c -o gap8/$${f%.c}.o $$f || exit 1; done
+\t$(GAP8_AR) rcs $@ $(GAP8_SRCS:%.c=gap8/%.o)
+
+.PHONY: gap8
+"""
 
 
 def _pulp_makefile(path: str) -> None:
@@ -320,12 +382,13 @@ def _pulp_makefile(path: str) -> None:
     goal = "all: bg_edge bg_run_frames bg_vectors\n"
     if goal not in text:
         raise BranchguardError("the exported Makefile has no 'all' goal line")
-    text = text.replace(old, old.rstrip("\n") + " bg_pulp.o bg_cluster.o\n"
+    text = text.replace(old, old.rstrip("\n") + " bg_pulp.o bg_cluster.o bg_tiled.o\n"
                         "PULP_CFLAGS ?= -std=gnu11 -O3 -fno-strict-aliasing -Wall -Wextra\n")
-    text = text.replace(goal, goal + "\nbg_pulp.o bg_cluster.o: %.o: %.c\n"
+    text = text.replace(goal, goal + "\nbg_pulp.o bg_cluster.o bg_tiled.o: %.o: %.c\n"
                         "\t$(CC) $(PULP_CFLAGS) -c -o $@ $<\n")
     text = text.replace("$(KERNELS): %.o: %.c",
-                        "$(filter-out bg_pulp.o bg_cluster.o,$(KERNELS)): %.o: %.c")
+                        "$(filter-out bg_pulp.o bg_cluster.o bg_tiled.o,$(KERNELS)): %.o: %.c")
+    text += GAP8_TARGET
     with open(path, "w") as f:
         f.write(text)
 

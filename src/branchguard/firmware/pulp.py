@@ -81,21 +81,24 @@ def _case_header(x: np.ndarray, y: np.ndarray) -> str:
 
 
 def build_stage(plan, x: np.ndarray, y: np.ndarray, out_dir: str, tools: dict,
-                cores: int = 8) -> str:
+                cores: int = 8, tiled: bool = False, l1_bytes: int = 65536) -> str:
     """The bare-metal ELF that runs ``plan`` on ``cores`` harts over samples x and checks them
-    against y (the engine's outputs)."""
+    against y (the engine's outputs); ``tiled``: every step from L1 in the planned tiles, the
+    DMA's copies counted apart (c/pulp/bg_tiled.c), in tiles planned for ``l1_bytes``."""
     if not 1 <= cores <= 8:
         raise BranchguardError(f"cores must be 1..8, got {cores}")
-    export_stage_c(plan, out_dir, kernels="pulp")
+    export_stage_c(plan, out_dir, kernels="pulp", l1_bytes=l1_bytes)
     with open(os.path.join(out_dir, "bg_case.h"), "w") as f:
         f.write(_case_header(x, y))
     for f in ("bg_spike_main.c", "crt0.S", "link.ld"):
         shutil.copyfile(os.path.join(PULP_DIR, f), os.path.join(out_dir, f))
     elf = os.path.join(out_dir, "stage.elf")
-    srcs = ["crt0.S", "bg_spike_main.c", "bg_pulp.c", "bg_cluster.c", "bg_model.c",
-            "bg_kernels.c", "bg_stage_data.c"]
+    srcs = ["crt0.S", "bg_spike_main.c", "bg_pulp.c", "bg_cluster.c", "bg_tiled.c",
+            "bg_model.c", "bg_kernels.c", "bg_stage_data.c"]
     cmd = [tools["clang"], "--target=riscv32", f"-march={MARCH}", "-mabi=ilp32", "-O2",
-           "-DBG_COREV", f"-DBG_CORES={cores}", "-ffreestanding", "-nostdlib", "-fno-builtin",
+           "-DBG_COREV", f"-DBG_CORES={cores}", f"-DBGP_L1_BYTES={l1_bytes}",
+           *(["-DBG_TILED"] if tiled else []),
+           "-ffreestanding", "-nostdlib", "-fno-builtin",
            "-fno-strict-aliasing",
            f"-I{os.path.join(PULP_DIR, 'baremetal')}", "-fuse-ld=lld",
            f"--ld-path={tools['lld']}", "-T", "link.ld", "-o", elf, *srcs]
@@ -109,6 +112,11 @@ class SpikeRun:
     kinds: list[str]            # per step
     counts: np.ndarray          # (steps, harts): retired instructions, all samples
     returncode: int
+    # tiled builds: per step (bytes L2 -> L1, bytes L1 -> L2, 2-D transfers, hart 0's copying
+    # instructions, the sum over tiles of each tile's busiest hart), all samples; the most L1
+    # one tile used
+    dma: np.ndarray | None = None
+    l1_peak: int | None = None
 
 
 def run_spike(elf: str, extension: str, tools: dict, harts: int = 8,
@@ -118,18 +126,23 @@ def run_spike(elf: str, extension: str, tools: dict, harts: int = 8,
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
     except subprocess.TimeoutExpired:
         raise BranchguardError(f"spike did not finish within {timeout_s:g} s") from None
-    kinds, rows, mism = [], [], None
+    kinds, rows, mism, dma, peak = [], [], None, [], None
     for line in r.stdout.splitlines():
         parts = line.split()
         if parts[:1] == ["step"]:
             kinds.append(KINDS.get(int(parts[2]), parts[2]))
             rows.append([int(v) for v in parts[3:]])
+        elif parts[:1] == ["dma"]:
+            dma.append([int(v) for v in parts[2:7]])
+        elif parts[:1] == ["l1"]:
+            peak = int(parts[1])
         elif parts[:1] == ["mismatches"]:
             mism = int(parts[1])
     if mism is None:
         raise BranchguardError(f"spike printed no result (exit {r.returncode}): "
                                f"{(r.stderr or r.stdout).strip()[-300:]}")
-    return SpikeRun(mism, kinds, np.array(rows, np.int64).reshape(len(rows), -1), r.returncode)
+    return SpikeRun(mism, kinds, np.array(rows, np.int64).reshape(len(rows), -1), r.returncode,
+                    np.array(dma, np.int64).reshape(-1, 5) if dma else None, peak)
 
 
 def _run(cmd: list[str], what: str, cwd: str | None = None) -> None:

@@ -67,10 +67,12 @@ static inline void part(int n, int core, int ncores, int *lo, int *hi) {
 }
 
 /* the K taps of output pixel p (of group g) into col, zeros past K up to kp and outside the
- * image (padding is 0) */
-static void im2col(const bg_conv *op, const int8_t *x, int g, int p, int kp, int8_t *col) {
+ * image (padding is 0). `top`: the zero rows above x's first row (op->pad for a whole map; an
+ * L1 tile of output rows holds the input rows it needs, bg_tiled.c, and 0 or op->pad above) */
+static void im2col(const bg_conv *op, int top, const int8_t *x, int g, int p, int kp,
+                   int8_t *col) {
     const int cg = op->cin / op->groups, oy = p / op->wo, ox = p % op->wo;
-    const int y0 = oy * op->stride - op->pad, x0 = ox * op->stride - op->pad;
+    const int y0 = oy * op->stride - top, x0 = ox * op->stride - op->pad;
     const int hw = op->h * op->w;
     int k = 0;
     if (op->kh == 1 && op->kw == 1) {          /* pointwise: one byte per channel */
@@ -191,9 +193,9 @@ static inline int32_t taps9(int32_t acc, const int8_t *r, int w, const int32_t *
 }
 
 /* the taps of output (oy, ox) of channel xc that lie inside the image (padding is 0) */
-static int32_t taps_border(const bg_conv *op, const int8_t *xc, const int8_t *wc, int oy,
-                           int ox, int32_t acc) {
-    const int y0 = oy * op->stride - op->pad, x0 = ox * op->stride - op->pad;
+static int32_t taps_border(const bg_conv *op, int top, const int8_t *xc, const int8_t *wc,
+                           int oy, int ox, int32_t acc) {
+    const int y0 = oy * op->stride - top, x0 = ox * op->stride - op->pad;
     for (int i = 0; i < op->kh; i++) {
         const int yy = y0 + i;
         if (yy < 0 || yy >= op->h) continue;
@@ -209,14 +211,14 @@ static int32_t taps_border(const bg_conv *op, const int8_t *xc, const int8_t *wc
  * split); per output pixel the taps in a register sum, a multiply-accumulate each. A 3 x 3
  * layer first copies the channel into a zero-bordered buffer (the padding made explicit, as
  * PULP-NN's im2col does), so that every window is inside and needs no bounds checks. */
-static void depthwise(const bg_conv *op, const int8_t *x, int8_t *y, int core, int ncores,
-                      int8_t *scratch, int scratch_bytes) {
+static void depthwise(const bg_conv *op, int top, const int8_t *x, int8_t *y, int core,
+                      int ncores, int8_t *scratch, int scratch_bytes) {
     const int kk = op->kh * op->kw, kp = (kk + 3) & ~3, hw = op->h * op->w;
     const int st = op->stride, pad = op->pad, w = op->w, h = op->h, ho = op->ho, wo = op->wo;
     const int lo = op->lo, hi = op->hi;
     /* the bordered buffer: rows of pw bytes, the channel's row at column 4 (word aligned, so
      * that whole rows copy a word at a time), its window starting at column 4 - pad */
-    const int pw = (4 + w + pad + 3) & ~3, ph = h + 2 * pad;
+    const int pw = (4 + w + pad + 3) & ~3, ph = top + h + pad;
     const int flat = op->kh == 3 && op->kw == 3 && pad <= 4 && ph * pw <= scratch_bytes;
     const int words = w % 4 == 0 && ((uintptr_t)x & 3) == 0 && hw % 4 == 0;
     int c0, c1;
@@ -234,11 +236,11 @@ static void depthwise(const bg_conv *op, const int8_t *x, int8_t *y, int core, i
             for (int oy = 0; oy < ho; oy++)
                 for (int ox = 0; ox < wo; ox++)
                     yc[oy * wo + ox] =
-                        (int8_t)rq(taps_border(op, xc, wc, oy, ox, b), m, s, lo, hi);
+                        (int8_t)rq(taps_border(op, top, xc, wc, oy, ox, b), m, s, lo, hi);
             continue;
         }
         for (int i = 0; i < h; i++) {          /* the channel inside its zero border */
-            int8_t *d = scratch + (i + pad) * pw + 4;
+            int8_t *d = scratch + (i + top) * pw + 4;
             const int8_t *src = xc + i * w;
             if (words) {
                 const int8_t *sp = src;
@@ -274,16 +276,16 @@ static void depthwise(const bg_conv *op, const int8_t *x, int8_t *y, int core, i
     }
 }
 
-/* The cores divide a convolution's output rows, as PULP-NN does, while there are enough of
- * them; a map of few rows (the late 6 x 10 and 3 x 5 layers) leaves cores idle that way, so
- * then they divide its output channels in blocks of 4 (each core im2cols every pixel: K
- * bytes per pixel, little beside its share of the dot products) -- whichever split gives the
- * busiest core fewer outputs. */
-void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int ncores,
-                int8_t *scratch) {
+/* The cores divide a convolution's output pixels, in pairs (PULP-NN divides output rows, and
+ * has row x column variants: pixels are the finest of these, and keep every core busy on a
+ * map or an L1 tile of few rows), or, when that leaves a core more work, its output channels
+ * in blocks of 4 (each core im2cols every pixel: K bytes per pixel, little beside its share
+ * of the dot products) -- whichever split gives the busiest core fewer instructions. */
+void bgp_conv2d_rows(const bg_conv *op, int top, const int8_t *x, int8_t *y, int core,
+                     int ncores, int8_t *scratch, int scratch_bytes) {
     const int cg = op->cin / op->groups, og = op->cout / op->groups;
     if (cg == 1 && og == 1) {
-        depthwise(op, x, y, core, ncores, scratch, 2 * BG_KMAX);
+        depthwise(op, top, x, y, core, ncores, scratch, scratch_bytes);
         return;
     }
     const int kp = (cg * op->kh * op->kw + 3) & ~3, nb = (og + 3) / 4;
@@ -292,19 +294,20 @@ void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int nco
      * im2col of K bytes per pixel (~5 a byte), a block of 4 outputs per pixel pair (~16 per
      * 4 bytes of K and ~100 around it) */
     const long col = 5L * kp, blk = 4L * kp + 100;
-    const long rows_core = (op->ho + ncores - 1) / ncores, blocks_core = (nb + ncores - 1) / ncores;
-    const long by_rows = rows_core * op->wo * (col + nb * blk / 2);
-    const long by_blocks = (long)op->ho * op->wo * (col + blocks_core * blk / 2);
-    int r0 = 0, r1 = op->ho, b0 = 0, b1 = nb;
-    if (by_rows <= by_blocks) part(op->ho, core, ncores, &r0, &r1);
+    const int pix = op->ho * op->wo, pairs = (pix + 1) / 2;
+    const long pairs_core = (pairs + ncores - 1) / ncores, blocks_core = (nb + ncores - 1) / ncores;
+    const long by_pixels = 2 * pairs_core * (col + nb * blk / 2);
+    const long by_blocks = (long)pix * (col + blocks_core * blk / 2);
+    int q0 = 0, q1 = pairs, b0 = 0, b1 = nb;
+    if (by_pixels <= by_blocks) part(pairs, core, ncores, &q0, &q1);
     else part(nb, core, ncores, &b0, &b1);
-    if (b0 >= b1) return;
-    const int p1 = r1 * op->wo;
+    if (b0 >= b1 || q0 >= q1) return;
+    const int p1 = 2 * q1 < pix ? 2 * q1 : pix;
     for (int g = 0; g < op->groups; g++)
-        for (int p = r0 * op->wo; p < p1; p += 2) {
+        for (int p = 2 * q0; p < p1; p += 2) {
             const int two = p + 1 < p1;
-            im2col(op, x, g, p, kp, c0);
-            if (two) im2col(op, x, g, p + 1, kp, c1);
+            im2col(op, top, x, g, p, kp, c0);
+            if (two) im2col(op, top, x, g, p + 1, kp, c1);
             for (int b = b0; b < b1; b++) {
                 const int o = 4 * b;
                 if (two && og - o >= 4)
@@ -314,6 +317,11 @@ void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int nco
                           two ? c1 : c0, y);
             }
         }
+}
+
+void bgp_conv2d(const bg_conv *op, const int8_t *x, int8_t *y, int core, int ncores,
+                int8_t *scratch) {
+    bgp_conv2d_rows(op, op->pad, x, y, core, ncores, scratch, 2 * BG_KMAX);
 }
 
 /* section 5: y = clamp((x Mx + f Mf + 2^(S-1)) >> S) on 32-bit words: each product's low word

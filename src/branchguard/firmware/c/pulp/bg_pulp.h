@@ -33,4 +33,29 @@ int bgp_run_step(const bg_stage *s, int i, int8_t *arena, int core, int ncores);
  * cluster run) */
 int bgp_run_stage_seq(const bg_stage *s, int8_t *arena, int ncores);
 
+/* L1 tiling (bg_tiled.c): per step, the output rows (convolutions) and output channels or
+ * neurons of a tile, as firmware/tiling.py plans them; the DMA's bytes and transfers */
+#ifndef BGP_L1_BYTES
+#define BGP_L1_BYTES 65536      /* GAP8's cluster L1 (TCDM) */
+#endif
+typedef struct { uint16_t rows, channels; } bgp_tile;
+typedef struct { uint32_t in_bytes, out_bytes, transfers, l1_peak; } bgp_dma;
+
+void bgp_conv2d_rows(const bg_conv *op, int top, const int8_t *x, int8_t *y, int core,
+                     int ncores, int8_t *scratch, int scratch_bytes);
+int8_t *bgp_l1(void);
+/* tiles of step i (-1: the plan has none for it) */
+int bgp_tile_count(const bg_stage *s, const bgp_tile *plan, int i);
+/* the DMA's work before tile j of step i (one core): its inputs from the arena l2 into L1;
+ * 0, or 1 + i when the tile does not fit L1 */
+int bgp_tile_load(const bg_stage *s, const bgp_tile *plan, int i, int j, int8_t *l2,
+                  int ncores, bgp_dma *d);
+/* every core, after the load: its slice of the tile loaded */
+void bgp_tile_compute(int core, int ncores);
+/* the DMA's work after the compute (one core): the output tile back to l2 */
+void bgp_tile_store(int8_t *l2, bgp_dma *d);
+/* the whole stage tiled, each tile's core slices one after another */
+int bgp_run_stage_tiled_seq(const bg_stage *s, const bgp_tile *plan, int8_t *l2, int ncores,
+                            bgp_dma *d);
+
 #endif

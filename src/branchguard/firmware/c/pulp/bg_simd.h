@@ -11,7 +11,8 @@
  *   cv.mac rD, rs1, rs2        rD += rs1 * rs2 (low 32 bits)
  *   cv.max / cv.min rD, rs1, rs2   signed maximum / minimum
  * GAP8's Xpulpv2 has the same operations under other opcodes (pv.sdotsp.b, p.lw, p.mac,
- * p.max, p.min): instruction counts carry over, binaries do not. */
+ * p.max, p.min): instruction counts carry over, binaries do not. With BG_GAP8 (the GAP SDK's
+ * PULP GCC, `make gap8` in an exported folder) the dot product is that compiler's builtin. */
 #ifndef BG_SIMD_H
 #define BG_SIMD_H
 
@@ -56,12 +57,26 @@ static inline int32_t bg_min(int32_t a, int32_t b) {
     return v;
 }
 #else
+#ifdef BG_GAP8
+/* GAP8 with the GAP SDK's PULP GCC (-march=rv32imcxgap8): the dot product is the compiler's
+ * builtin, as PULP-NN writes it (its SumDotp is __builtin_pulp_sdotsp4); from the plain C
+ * below that compiler itself emits the post-increment loads, p.mac, p.min, p.max and the
+ * hardware loops. */
+typedef signed char bg_v4s __attribute__((vector_size(4)));
+static inline int32_t bg_sdot4(int32_t acc, uint32_t a, uint32_t b) {
+    bg_v4s va, vb;
+    memcpy(&va, &a, 4);
+    memcpy(&vb, &b, 4);
+    return __builtin_pulp_sdotsp4(va, vb, acc);
+}
+#else
 static inline int32_t bg_sdot4(int32_t acc, uint32_t a, uint32_t b) {
     uint32_t s = (uint32_t)acc;           /* int32 sums wrap (never here: spec section 4) */
     for (int i = 0; i < 4; i++)
         s += (uint32_t)((int32_t)(int8_t)(a >> (8 * i)) * (int32_t)(int8_t)(b >> (8 * i)));
     return (int32_t)s;
 }
+#endif
 static inline uint32_t bg_lw_inc(const int8_t **p) {
     uint32_t v;
     memcpy(&v, *p, 4);                    /* little-endian, as RISC-V */
