@@ -19,12 +19,19 @@ def demo_command(
     recovery_frames: int = options.RECOVERY_FRAMES,
     seed: int = typer.Option(0, help="Seed of the rendered sequence."),
     out: str | None = typer.Option(None, help="Output folder (default runs/demo-<timestamp>)."),
+    source: str = typer.Option("synth", help="synth: a follow-me sequence rendered in the "
+                                             "first world (fast); lab: held-out people in the "
+                                             "held-out lab through the AI-deck camera model, "
+                                             "the world the shipped models were trained for "
+                                             "(each frame rendered: ~0.1-0.3 s)."),
 ) -> None:
     """Fog and edge processes on loopback; the fog tampers mid-run; the edge detects it."""
     from branchguard.sim.demo import DemoConfig, run_demo
 
     if frames < 1 or not 1 <= attack_from < attack_to:
         raise BranchguardError("need frames >= 1 and 1 <= --attack-from < --attack-to")
+    if source not in ("synth", "lab"):
+        raise BranchguardError(f"--source must be synth or lab, got {source!r}")
     out = out or time.strftime("runs/demo-%Y%m%d-%H%M%S")
     run_demo(DemoConfig(model, frames, attack_from, attack_to, verify,
-                        recovery_frames=recovery_frames, seed=seed, out=out))
+                        recovery_frames=recovery_frames, seed=seed, out=out, source=source))

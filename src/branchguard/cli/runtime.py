@@ -271,8 +271,10 @@ def _first_connect(edge, report, fog: str, on_alarm: str) -> None:
 def edge_run(
     model: str = typer.Option(..., help="Integer model file (.bgm), the same as the fog's."),
     fog: str = typer.Option("127.0.0.1:5005", help="Fog address HOST:PORT."),
-    source: str = typer.Option("synth", help="synth (rendered follow-me sequence) or a "
-                                             "dataset file."),
+    source: str = typer.Option("synth", help="synth (rendered follow-me sequence in the first "
+                                             "world), lab (held-out people in the held-out "
+                                             "lab through the AI-deck camera model, as the "
+                                             "models' test set) or a dataset file."),
     frames: int = typer.Option(300, help="Frames to process."),
     loop: bool = typer.Option(False, help="Replay the dataset from its start when it ends "
                                           "(long runs)."),
@@ -303,14 +305,14 @@ def edge_run(
     from branchguard.protocol.crypto import load_key
     from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
     from branchguard.runtime.report import RunReport
-    from branchguard.sim.sources import dataset_frames, open_dataset, synth_sequence
+    from branchguard.sim.sources import dataset_frames, lab_frames, open_dataset, synth_sequence
 
     _check_edge_numbers(frames, seed, fps, max_payload, threads)
     host, port = parse_hostport(fog)
     resolve_host(host, port, f"--fog {fog}")
-    dataset = None if source == "synth" else open_dataset(source)
+    dataset = None if source in ("synth", "lab") else open_dataset(source)
     if loop and dataset is None:
-        raise BranchguardError("--loop replays a dataset file; --source synth is endless")
+        raise BranchguardError(f"--loop replays a dataset file; --source {source} is endless")
     if backend is not None:
         backends.get(backend)                     # one line naming the choices
     qm = load_model(model)
@@ -333,8 +335,8 @@ def edge_run(
                         format="branchguard edge: %(message)s")
     edge = EdgeRuntime(qm, cfg)
     _first_connect(edge, report, fog, on_alarm)
-    src = synth_sequence(frames, seed) if dataset is None else dataset_frames(dataset, frames,
-                                                                               loop)
+    src = dataset_frames(dataset, frames, loop) if dataset is not None else \
+        (lab_frames if source == "lab" else synth_sequence)(frames, seed)
     summary = _edge_frames(edge, src, report, recorder, fps, jsonl)
     if not jsonl:
         print(f"{summary['frames']} frames: {summary['fog_frames']} from the fog, "

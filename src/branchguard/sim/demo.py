@@ -34,6 +34,7 @@ class DemoConfig:
     recovery_frames: int = _EDGE.recovery_frames
     seed: int = 0
     out: str = ""
+    source: str = "synth"           # edge run --source: synth or lab
 
 
 def summarize(records: list[dict], cfg: DemoConfig, wall_s: float) -> dict:
@@ -110,7 +111,7 @@ def _run_processes(cfg: DemoConfig, console) -> tuple[list[dict], float]:
     try:
         edge = subprocess.Popen(
             [sys.executable, "-m", "branchguard", "edge", "run", "--model", cfg.model, "--fog",
-             f"127.0.0.1:{fog.port}", "--source", "synth", "--frames", str(cfg.frames),
+             f"127.0.0.1:{fog.port}", "--source", cfg.source, "--frames", str(cfg.frames),
              "--verify", str(cfg.verify), "--deadline-ms", str(cfg.deadline_ms),
              "--recovery-frames", str(cfg.recovery_frames), "--seed", str(cfg.seed), "--jsonl"],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -138,9 +139,11 @@ def _print_summary(report: dict, console) -> None:
                   f"alarms {report['false_alarms']}; fog output {report['fog_frames']}, "
                   f"fallback {report['fallback_frames']}, hover {report['hover_frames']}")
     if a["detected_frame"]:
+        back = a["trust_restored_frame"]
         console.print(f"tampering from frame {a['start_frame']} detected at frame "
-                      f"{a['detected_frame']} ({a['detection_delay_s']:.2f} s); trust restored at "
-                      f"frame {a['trust_restored_frame']}")
+                      f"{a['detected_frame']} ({a['detection_delay_s']:.2f} s); "
+                      + (f"trust restored at frame {back}" if back is not None else
+                         "trust not restored by the last frame"))
     else:
         console.print("[red]tampering was not detected[/]")
     mae = {k: "-" if v is None else f"{v:.3f}" for k, v in report["pose_mae"].items()}

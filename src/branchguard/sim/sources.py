@@ -54,6 +54,22 @@ def synth_sequence(frames: int, seed: int = 0, fps: float = 15.0) -> Iterator[tu
         world.close()
 
 
+def lab_frames(frames: int, seed: int = 0) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Held-out synth-5 frames: subjects 14-16 in the held-out lab lab-c through the AI-deck
+    camera model, as the shipped models' test set draws them (docs/data.md), sample after
+    sample from ``seed`` (independent frames, not a flight). Yields (uint8 image (96, 160),
+    ground-truth pose (4,)). Each frame is rendered (~0.1-0.3 s on a PC core)."""
+    from branchguard.data.synth5 import LabRanges, LabRenderer
+
+    renderer = LabRenderer(seed, LabRanges(split="test"))
+    try:
+        for k in range(frames):
+            image, label, _ = renderer.render(k)
+            yield image, label
+    finally:
+        renderer.world.close()
+
+
 def open_dataset(path: str):
     """Load a dataset file for ``dataset_frames`` (errors name the problem before any work)."""
     from branchguard.data.loaders import load_dataset
