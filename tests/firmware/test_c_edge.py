@@ -205,7 +205,8 @@ def test_c_edge_over_cpx_against_a_tamper_one_fog(built, tmp_path):
     assert all(x["state"] == "TRUSTED" and x["match"] for x in recs[:14])
     alarms = [x["seq"] for x in recs if x["state"] == "ALARM"]
     assert alarms == list(range(15, 35))                       # every frame caught, no other
-    assert all(x["source"] == "fallback" for x in recs if x["state"] != "TRUSTED")
+    # the default reaction (runtime/options.py): Frontnet's poses, labelled watch
+    assert all(x["source"] == "watch" for x in recs if x["state"] != "TRUSTED")
     assert recs[-1]["state"] == "TRUSTED" and recs[-1]["source"] == "fog"
 
 

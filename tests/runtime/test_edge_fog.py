@@ -10,6 +10,7 @@ import pytest
 from branchguard.engine import IntegerModel, save_model
 from branchguard.protocol.crypto import load_key
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime, FogRefused
+from branchguard.runtime.options import OnAlarm
 from branchguard.runtime.trust import TrustMonitor, TrustState
 from tests.runtime.conftest import Proxy
 
@@ -19,6 +20,7 @@ def images(n, seed=0):
 
 
 def edge_for(model, port, **kw) -> EdgeRuntime:
+    kw.setdefault("on_alarm", OnAlarm.FALLBACK)    # these tests read the fallback's poses
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", port, **kw))
     edge.connect()
     return edge
@@ -219,7 +221,8 @@ def test_the_reconnect_backoff_counts_on_the_given_clock(int_model):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     now = [0.0]
-    edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", port, backoff_s=(0.1, 2.0)),
+    edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", port, backoff_s=(0.1, 2.0),
+                                             on_alarm=OnAlarm.FALLBACK),
                        clock=lambda: now[0])
     tries = []
     real = edge.connect

@@ -26,6 +26,7 @@ from branchguard.protocol import (
     Trunk,
 )
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime
+from branchguard.runtime.options import OnAlarm
 
 
 def wait_for_frames(report, n: int, timeout: float = 60.0) -> None:
@@ -140,7 +141,7 @@ def test_max_sessions_refuses_busy_and_the_edge_flies_on(int_model, model_file, 
     fog = start_fog(model_file, "--backend", "native", "--max-sessions", "1")
     first = RawEdge(fog.port, int_model)
     edge = EdgeRuntime(int_model, EdgeConfig("127.0.0.1", fog.port, deadline_ms=500,
-                                             backoff_s=(0.05, 0.1)))
+                                             backoff_s=(0.05, 0.1), on_alarm=OnAlarm.FALLBACK))
     rec = edge.step(np.zeros((96, 160), np.uint8))  # connects on the way: refused, busy
     assert rec.source == "fallback" and rec.pose is not None
     assert any("server busy" in r for r in edge.stats.refusals)
@@ -370,7 +371,7 @@ def test_edge_waits_as_a_declining_fog_asks(tiny_model_file):
                         return
     threading.Thread(target=fog, daemon=True).start()
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", listener.getsockname()[1], verify=0,
-                                         deadline_ms=500))
+                                         deadline_ms=500, on_alarm=OnAlarm.FALLBACK))
     edge.connect()
     recs = []
     for _ in range(60):

@@ -286,11 +286,12 @@ def flight_attack_command(
     lost: str = flying.LOST,
     pose_time: str = flying.POSE_TIME,
     geofence: float = flying.GEOFENCE,
-    on_alarm: str = typer.Option(options.ATTACK_REACTION,
-                                 help="What a verifying edge does on an alarm: hover (the "
-                                      "paper's demonstration), fallback (Frontnet onboard "
-                                      "goes on following) or watch (hover, turning to keep "
-                                      "Frontnet's subject in view; docs/flight.md)."),
+    on_alarm: str = typer.Option(options.EDGE_DEFAULTS.on_alarm,
+                                 help="What a verifying edge does on an alarm: watch (the "
+                                      "edge's default: hover, turning to keep Frontnet's "
+                                      "subject in view), hover (the paper's demonstration) "
+                                      "or fallback (Frontnet onboard goes on following; "
+                                      "docs/flight.md)."),
     recovery_frames: str = typer.Option("30", help="Verified frames before trust returns: a "
                                                    "number, or 'plan': per K, the fewest after "
                                                    "which a one-branch attacker still at work "

@@ -2,16 +2,16 @@
 
 import typer
 
-from branchguard.runtime.options import EdgeOptions, OnAlarm
+from branchguard.runtime.options import EdgeOptions
 
-_EDGE = EdgeOptions()
+EDGE_DEFAULTS = _EDGE = EdgeOptions()
 # the edge's verification options (runtime/options.py), for every command that runs an edge
 VERIFY = typer.Option(_EDGE.verify, help="Branches recomputed and compared per frame (K; "
                       "0: no verification).")
-ON_ALARM = typer.Option(_EDGE.on_alarm, help="On an alarm or a lost link: fallback (the "
-                        "onboard Frontnet's pose), hover (no pose: hold position) or watch "
-                        "(Frontnet's pose, source 'watch': for a drone that holds position "
-                        "and turns to it).")
+ON_ALARM = typer.Option(_EDGE.on_alarm, help="On an alarm or a lost link: watch (the "
+                        "onboard Frontnet's pose, source 'watch': for a drone that holds "
+                        "position and turns to it), fallback (Frontnet's pose, to go on "
+                        "following) or hover (no pose: hold position).")
 DEADLINE_MS = typer.Option(_EDGE.deadline_ms, help="A reply later than this many ms after "
                            "sending T counts as a lost link.")
 RECOVERY_FRAMES = typer.Option(_EDGE.recovery_frames, help="Verified frames after the last "
@@ -21,7 +21,6 @@ ENGINE_THREADS = typer.Option(1, help="Engine threads (BLAS, OpenMP, torch, Numb
 MAX_PAYLOAD = typer.Option(1 << 20, help="Largest message payload in bytes.")
 TRANSPORT = typer.Option("tcp", help="tcp, or cpx: messages in CPX packets as the AI-deck's "
                                      "Wi-Fi carries them (docs/protocol.md s. 11).")
-ATTACK_REACTION = OnAlarm.HOVER.value   # the paper's demonstration: detect, hover, resume
 
 ARCH = typer.Option("mbv2", help="mbv2 (multi-branch MobileNetV2) or frontnet.")
 BRANCHES = typer.Option(8, help="mbv2: number of branches N.")

@@ -27,7 +27,10 @@ class EdgeOptions:
 
     verify: int = 1                 # K branches recomputed per frame (0: no verification,
                                     # trusting the fog blindly: for experiments only)
-    on_alarm: str = OnAlarm.FALLBACK.value
+    # watch: in the held-out lab's attack flights (docs/results/flight.md) it was the only
+    # reaction with no crash and the lowest error after the attack, as often back on the
+    # subject within 10 s as fallback (4 of 10) and more often than hover (3 of 10)
+    on_alarm: str = OnAlarm.WATCH.value
     deadline_ms: float = 250.0      # reply later than this after sending T = link loss
     recovery_frames: int = 30       # verified frames since the last alarm before trust returns
 

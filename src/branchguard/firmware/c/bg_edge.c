@@ -241,7 +241,7 @@ static double ms_arg(const char *opt, const char *v) {
 int main(int argc, char **argv) {
     const char *fog = "127.0.0.1:5005", *frames_path = NULL, *json_path = NULL;
     long count = -1;
-    int verify = 1, recovery = 30, hover = 0, watch = 0;
+    int verify = 1, recovery = 30, hover = 0, watch = 1;   /* runtime/options.py's defaults */
     double deadline_s = 0.25;
     if (argc % 2 == 0) { fprintf(stderr, "error: option %s has no value\n", argv[argc - 1]); return 2; }
     for (int i = 1; i + 1 < argc; i += 2) {
