@@ -43,8 +43,7 @@ def _scene_pair(renderer, index: int):
         s = dict(still, subject=replace(subj, yaw=yaw),
                  exposure=replace(sc["exposure"],
                                   noise_seed=sc["exposure"].noise_seed + 7919 * noise))
-        renderer.scene = lambda _i, s=s: s
-        image, _, seen = renderer.render(index)
+        image, _, seen = renderer.render(index, s)
         if not seen:
             return None
         images.append(image.astype(np.float64))
@@ -97,11 +96,9 @@ def main() -> int:
     from branchguard.data.synth5 import LabRanges, LabRenderer
 
     renderer = LabRenderer(args.seed, LabRanges(split=args.split))
-    scene = renderer.scene
     pairs = []
     with threadpool_limits(1):
         for i in tqdm(range(args.scenes), desc="rendering pairs", unit="scene"):
-            renderer.scene = scene
             got = _scene_pair(renderer, i)
             if got is not None:
                 pairs.append(got)

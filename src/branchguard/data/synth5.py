@@ -285,9 +285,11 @@ class LabRenderer:
     def scene(self, index: int) -> dict:
         return sample_lab_scene(self.seed, index, self.ranges, self.camera.profile)
 
-    def render(self, index: int) -> tuple[np.ndarray, np.ndarray, bool]:
-        """(image, pose label, head in view) of sample ``index``."""
-        sc = self.scene(index)
+    def render(self, index: int, scene: dict | None = None
+               ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(image, pose label, head in view) of sample ``index`` (or of ``scene``, one of
+        ``self.scene``'s changed, e.g. a subject turned: benchmarks/phi_visibility.py)."""
+        sc = self.scene(index) if scene is None else scene
         w, cam = self.world, self.camera
         w.set_room(sc["room"])
         subj, drone = sc["subject"], sc["drone"]
