@@ -12,6 +12,7 @@ TEST_JOBS ?= 2
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[all,dev]"
+	$(BIN)/python -m branchguard.data.meshpeople   # anny's one-time model build (~2-4 min)
 	touch $(STAMP)
 
 venv: $(STAMP)

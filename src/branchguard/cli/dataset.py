@@ -24,27 +24,39 @@ def synth(
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
     generator: str = typer.Option("synth-5", help="synth-5: procedural people in lab-like "
                                   "rooms through the AI-deck camera model (docs/data.md); "
+                                  "synth-6: synth-5's scenes with anny's mesh people (needs "
+                                  "the 'people' extra); "
                                   "synth-2: the states a follow-me flight visits in the first "
                                   "world; synth-3: synth-2 with a fifth of the subjects 3.5-8 m "
                                   "away; synth-4: synth-3 with patterned floors, walls, clutter "
                                   "and clothes; synth-1: the first, uniform generator."),
-    split: str = typer.Option("train", help="synth-5 only: train (subjects 0-13, rooms lab-a "
-                              "and lab-b) or test (held-out subjects 14-16 in room lab-c)."),
+    split: str = typer.Option("train", help="synth-5 and synth-6: train (subjects 0-13, rooms "
+                              "lab-a and lab-b) or test (held-out subjects 14-16 in room lab-c)."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""
     from tqdm import tqdm
 
     from branchguard.data.loaders import save_dataset
-    from branchguard.data.synth import GENERATOR_VERSIONS, default_ranges, generate, metadata
+    from branchguard.data.synth import (
+        GENERATOR_VERSIONS,
+        LAB_PEOPLE,
+        default_ranges,
+        generate,
+        metadata,
+    )
     from branchguard.data.synth5 import SPLITS
 
     if generator not in GENERATOR_VERSIONS:
         raise BranchguardError(f"--generator {generator}: one of {', '.join(GENERATOR_VERSIONS)}")
     if split not in SPLITS:
         raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
-    if split != "train" and generator != "synth-5":
-        raise BranchguardError(f"--split {split}: only synth-5 has splits")
+    if split != "train" and generator not in LAB_PEOPLE:
+        raise BranchguardError(f"--split {split}: only synth-5 and synth-6 have splits")
     ranges = default_ranges(generator, split)
+    if generator == "synth-6":
+        from branchguard.data.meshpeople import require_anny
+
+        require_anny()                       # before any work: one line, exit 2
 
     if n < 1:
         raise BranchguardError(f"--n must be at least 1, got {n}")
@@ -66,7 +78,7 @@ def synth(
             bar.update(k)
     save_dataset(out, images, poses, metadata(n, seed, ranges, version=generator), visible)
     console.print(f"wrote {out}: {n} frames, seed {seed}, generator {generator}"
-                  f"{f' ({split} split)' if generator == 'synth-5' else ''}, subject in view "
+                  f"{f' ({split} split)' if generator in LAB_PEOPLE else ''}, subject in view "
                   f"in {visible.mean():.0%}")
 
 

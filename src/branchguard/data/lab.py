@@ -121,11 +121,21 @@ def _box(p, c, half, pos=(0, 0, 0)):
     return dict(shapeType=p.GEOM_BOX, halfExtents=half, visualFramePosition=pos)
 
 
+PEOPLE_KINDS = ("capsule", "mesh")
+
+
 class LabWorld:
     """One pybullet DIRECT client holding the three rooms, their furniture pools and the
-    17 people; a scene moves what it uses into place and the rest far away."""
+    17 people; a scene moves what it uses into place and the rest far away.
 
-    def __init__(self) -> None:
+    ``people``: "capsule" (synth-5: capsules and spheres on pybullet's humanoid, driven by its
+    walking clip) or "mesh" (synth-6: anny bodies, data/meshpeople.py, built for each pose).
+    """
+
+    def __init__(self, people: str = "capsule") -> None:
+        if people not in PEOPLE_KINDS:
+            raise ValueError(f"unknown people {people!r}; one of {', '.join(PEOPLE_KINDS)}")
+        self.people_kind = people
         with quiet_native_output():
             self._build()
 
@@ -140,6 +150,26 @@ class LabWorld:
         self.rooms = {name: self._room_bodies(lay) for name, lay in LAYOUTS.items()}
         self.pool = {kind: [self._furniture(kind, i) for i in range(n)]
                      for kind, n in POOL.items()}
+        self._mesh: dict[int, tuple] = {}        # mesh people: person -> (key, bodies, head)
+        if self.people_kind == "mesh":
+            from branchguard.data.meshpeople import MeshPeople
+
+            self.mesh = MeshPeople()
+            self.people, self.bodies = self.mesh.people, []
+        else:
+            self._load_capsule_people(p, c)
+        self._textures: dict[str, list[int]] = {}
+        self.emissive: dict[int, float] = {}
+        self.light = {"lightDirection": (0.2, 0.1, 1.0), "lightAmbientCoeff": 0.45,
+                      "lightDiffuseCoeff": 0.55, "lightSpecularCoeff": 0.02}
+        self.room = None
+        self.subject: PersonState | None = None
+        self.placed: list[int] = []
+        self._dressed: set[int] = set()
+
+    def _load_capsule_people(self, p, c) -> None:
+        import pybullet_data
+
         template = os.path.join(pybullet_data.getDataPath(), "humanoid/humanoid.urdf")
         folder, paths = ppl.write_person_urdfs(template)
         try:
@@ -150,14 +180,6 @@ class LabWorld:
                            for path, pr in zip(paths, self.people, strict=False)]
         finally:
             shutil.rmtree(folder, ignore_errors=True)
-        self._textures: dict[str, list[int]] = {}
-        self.emissive: dict[int, float] = {}
-        self.light = {"lightDirection": (0.2, 0.1, 1.0), "lightAmbientCoeff": 0.45,
-                      "lightDiffuseCoeff": 0.55, "lightSpecularCoeff": 0.02}
-        self.room = None
-        self.subject: PersonState | None = None
-        self.placed: list[int] = []
-        self._dressed: set[int] = set()
 
     def close(self) -> None:
         self.p.disconnect(self.client)
@@ -288,7 +310,46 @@ class LabWorld:
         self.light = scene["light"]
         self.room = scene
 
+    def _pose_mesh_person(self, st: PersonState) -> None:
+        """A mesh person at ``st``: its body for this pose (rebuilt only when the pose
+        changes: the gait's phase to 1/64 of a cycle, the arms to 0.05 rad), moved rigidly."""
+        p, c = self.p, self.client
+        moving = st.motion in ("walk", "turn")
+        key = (st.motion, round(st.phase * 64) % 64 if moving else 0,
+               tuple(round(a / 0.05) for a in st.arms) if st.motion == "gesture" else ())
+        held = self._mesh.get(st.person)
+        if held is None or held[0] != key:
+            self._drop_mesh(st.person)
+            v, faces, head, uv = self.mesh.pose(st.person, st.motion, (key[1] / 64) if moving
+                                                else 0.0, st.arms)
+            bank = "flight" if st.person in ppl.TEST_SUBJECTS else "train"
+            bodies = []
+            for part, f in faces.items():
+                used = np.unique(f)
+                remap = np.zeros(len(v), np.int64)
+                remap[used] = np.arange(len(used))
+                vis = p.createVisualShape(p.GEOM_MESH, vertices=v[used].tolist(),
+                                          indices=remap[f].reshape(-1).tolist(),
+                                          uvs=uv[used].tolist(), physicsClientId=c)
+                body = p.createMultiBody(0, -1, vis, FAR_AWAY, physicsClientId=c)
+                tex = self.mesh.texture(st.person, part)
+                self._paint(body, self.mesh.gray(st.person, part),
+                            None if tex < 0 else self._texture(bank, tex))
+                bodies.append(body)
+            held = (key, bodies, head)
+            self._mesh[st.person] = held
+        for body in held[1]:
+            self._move(body, (st.x, st.y, 0.0), st.yaw)
+
+    def _drop_mesh(self, person: int) -> None:
+        held = self._mesh.pop(person, None)
+        for body in held[1] if held else ():
+            self.p.removeBody(body, physicsClientId=self.client)
+
     def _pose_person(self, st: PersonState) -> None:
+        if self.people_kind == "mesh":
+            self._pose_mesh_person(st)
+            return
         p, c = self.p, self.client
         body, pr = self.bodies[st.person], self.people[st.person]
         scale = pr.height_m / _BASE_HEIGHT_M
@@ -325,8 +386,11 @@ class LabWorld:
         if len(shown) != 1 + len(bystanders):
             raise ValueError("a person can stand in one place only")
         for i in set(self.placed) - shown:
-            self.p.resetBasePositionAndOrientation(self.bodies[i], FAR_AWAY, (0, 0, 0, 1),
-                                                   physicsClientId=self.client)
+            if self.people_kind == "mesh":
+                self._drop_mesh(i)
+            else:
+                self.p.resetBasePositionAndOrientation(self.bodies[i], FAR_AWAY, (0, 0, 0, 1),
+                                                       physicsClientId=self.client)
         for st in (subject, *bystanders):
             self._pose_person(st)
         self.placed = sorted(shown)
@@ -335,6 +399,10 @@ class LabWorld:
     def head_position(self) -> np.ndarray:
         """World position of the subject's head centre (the labelled point)."""
         st = self.subject
+        if self.people_kind == "mesh":
+            h = self._mesh[st.person][2]
+            cy, sy = math.cos(st.yaw), math.sin(st.yaw)
+            return np.array([st.x + cy * h[0] - sy * h[1], st.y + sy * h[0] + cy * h[1], h[2]])
         return humanoid_head(self.p, self.client, self.bodies[st.person],
                              self.people[st.person].height_m)
 

@@ -31,7 +31,9 @@ from branchguard.data.world import (
 # the default: people in lab-like rooms through the AI-deck camera model (data/synth5.py);
 # the older generators still render their old bytes
 GENERATOR_VERSION = "synth-5"
-GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5")
+GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "synth-6")
+# the lab generators: synth-5 (capsule people) and synth-6 (the same scenes, anny's bodies)
+LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh"}
 
 
 @dataclass(frozen=True)
@@ -282,7 +284,7 @@ def default_ranges(version: str, split: str = "train"):
     """The sampling distributions of a generator (synth-5's of one of its splits)."""
     if version not in GENERATOR_VERSIONS:
         raise ValueError(f"unknown generator {version!r}; one of {', '.join(GENERATOR_VERSIONS)}")
-    if version == "synth-5":
+    if version in LAB_PEOPLE:
         return synth5.LabRanges(split=split)
     if version == "synth-1":
         return SynthRanges()
@@ -322,8 +324,8 @@ _worker = None
 
 def _init_worker(seed: int, ranges, version: str) -> None:
     global _worker
-    if version == "synth-5":
-        _worker = synth5.LabRenderer(seed, ranges)
+    if version in LAB_PEOPLE:
+        _worker = synth5.LabRenderer(seed, ranges, LAB_PEOPLE[version])
     else:
         _worker = SynthRenderer(seed, ranges, version)
 
@@ -339,9 +341,10 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
              chunk: int = 32, version: str = GENERATOR_VERSION
              ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Yield (images, poses, visible) chunks in index order; ``workers`` > 1 renders in
-    processes. ``version`` picks the generator (docs/data.md): synth-5 (people in lab-like
-    rooms through the camera model), synth-2 to synth-4 (the flight distribution in the
-    first world) or synth-1 (the first, uniform one)."""
+    processes. ``version`` picks the generator (docs/data.md): synth-6 (synth-5's scenes with
+    anny's mesh people), synth-5 (people in lab-like rooms through the camera model),
+    synth-2 to synth-4 (the flight distribution in the first world) or synth-1 (the first,
+    uniform one)."""
     ranges = ranges or default_ranges(version)
     chunks = [range(s, min(s + chunk, n)) for s in range(0, n, chunk)]
     if workers <= 1:
@@ -356,7 +359,7 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
 
 def metadata(n: int, seed: int, ranges=None, version: str = GENERATOR_VERSION) -> dict:
     ranges = ranges or default_ranges(version)
-    if version == "synth-5":
+    if version in LAB_PEOPLE:
         from branchguard.data.camera import load_profile
 
         prof = load_profile()

@@ -275,11 +275,13 @@ def head_in_image(camera: AIDeckCamera, exposure: Exposure, d: DroneState,
 
 
 class LabRenderer:
-    """Renders synth-5 samples by index in one process (one pybullet client)."""
+    """Renders synth-5 samples by index in one process (one pybullet client); with
+    ``people="mesh"`` the same scenes with anny's bodies in place of the capsule people
+    (synth-6, data/meshpeople.py)."""
 
-    def __init__(self, seed: int, ranges: LabRanges | None = None):
+    def __init__(self, seed: int, ranges: LabRanges | None = None, people: str = "capsule"):
         self.seed, self.ranges = seed, ranges or LabRanges()
-        self.world = LabWorld()
+        self.world = LabWorld(people)
         self.camera = AIDeckCamera()
 
     def scene(self, index: int) -> dict:
