@@ -417,3 +417,23 @@ def test_the_lab_world_flies_a_held_out_person_through_the_camera_model(tmp_path
     spun = f.world.capture(d, 0, (0, 0, 0), (0, 0, 3.0), lambda dt: f.world.subject)
     assert high_frequency_share(spun) < 0.8 * high_frequency_share(still)
     f.close()
+
+
+def test_the_lab_mesh_world_flies_the_same_room_and_person_with_a_mesh_body(tmp_path):
+    """--world lab-mesh: lab's room, subject and camera for the same seed, synth-6's body."""
+    pytest.importorskip("anny", reason="the people extra (anny) is not installed")
+    from branchguard.flightsim.flight import Flight, FlightConfig, appearance
+
+    for seed in range(3):
+        a, b = appearance(seed, "lab"), appearance(seed, "lab-mesh")
+        assert a["person"] == b["person"] and a["room"] == b["room"]
+    f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path),
+                            progress=False, world="lab-mesh"))
+    f.reset()
+    for _ in range(50):
+        if f.last_image is not None:
+            break
+        f.step()
+    assert f.world.world.people_kind == "mesh"
+    assert f.last_image.shape == (96, 160) and f.last_image.std() > 5
+    f.close()

@@ -121,7 +121,8 @@ def flights(
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
     world: str = typer.Option("lab:train", help="Where to fly: lab:train (training people "
                               "in a training-materials hall, through the camera model, as "
-                              "synth-5), plain or textured (the first world)."),
+                              "synth-5), lab-mesh:train (the same with synth-6's mesh "
+                              "people), plain or textured (the first world)."),
 ) -> None:
     """Frames rendered along flown trajectories, labelled with the true pose and whether the
     head is in view (docs/data.md: on-policy data)."""
@@ -130,9 +131,9 @@ def flights(
     from branchguard.data.loaders import save_dataset
     from branchguard.flightsim.flight import PREDICTORS, FlightConfig, run_flight
 
-    if world == "lab":
-        raise BranchguardError("--world lab is the held-out room and people: training data "
-                               "flies in lab:train")
+    if world in ("lab", "lab-mesh"):
+        raise BranchguardError(f"--world {world} is the held-out room and people: training "
+                               f"data flies in {world}:train")
 
     seed_list = parse_seeds(seeds)
     if predictor not in PREDICTORS:

@@ -4,6 +4,8 @@ and rolling shutter from its own body rates and velocity and the subject's walk.
 
 `--world lab:train` flies the same way in "lab-d", a hall of the training rooms'
 materials with the training subjects, for on-policy training data (`dataset flights`).
+`--world lab-mesh` and `lab-mesh:train` fly the same rooms and people (the same seed: the
+same room, subject and camera) with synth-6's mesh people (data/meshpeople.py).
 """
 
 from __future__ import annotations
@@ -18,14 +20,18 @@ from branchguard.data.lab import LabWorld, PersonState
 from branchguard.data.synth5 import head_in_image, sample_room
 from branchguard.data.world import DroneState, SubjectState
 
-LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS), "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS)}
+# world -> (room layout, subjects, people); flight seeds take turns through the subjects
+LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS, "capsule"),
+              "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS, "capsule"),
+              "lab-mesh": ("lab-c", ppl.TEST_SUBJECTS, "mesh"),
+              "lab-mesh:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh")}
 LAB_TAG = 0x1AB
 
 
 def lab_look(seed: int, world: str) -> dict:
     """The room, the subject and the camera unit of flight ``seed`` (its own stream,
     [LAB_TAG, seed]); subjects take turns by seed so eight seeds show all three."""
-    layout, pool = LAB_WORLDS[world]
+    layout, pool, _ = LAB_WORLDS[world]
     prof = load_profile()
     rng = np.random.default_rng([LAB_TAG, seed])
     room = sample_room(rng, layout, prof)
@@ -39,7 +45,7 @@ class FlightLab:
     LabWorld and the camera model."""
 
     def __init__(self, look: dict):
-        self.world = LabWorld()
+        self.world = LabWorld(LAB_WORLDS[look["world"]][2])
         self.world.set_room(look["room"])
         self.person, self.exposure = look["person"], look["exposure"]
         self.camera = AIDeckCamera()
