@@ -377,14 +377,20 @@ def test_a_textured_world_keeps_the_plain_scene_and_shows_the_held_out_bank(tmp_
     for world in ("plain", "textured"):   # the first onboard frame of each
         f = Flight(FlightConfig("mocap", seed=0, duration_s=0.3, out=str(tmp_path / world),
                                 video=True, progress=False, world=world))
-        f.reset()
-        for _ in range(50):
-            if f.last_image is not None:
-                break
-            f.step()
+        _first_image(f)
         images[world] = f.last_image
         f.close()
     assert (images["plain"] != images["textured"]).mean() > 0.05
+
+
+def _first_image(f):
+    """Reset a flight and step it until the camera has delivered a frame (at most 50 steps)."""
+    f.reset()
+    for _ in range(50):
+        if f.last_image is not None:
+            return f.last_image
+        f.step()
+    return f.last_image
 
 
 def test_the_lab_world_flies_a_held_out_person_through_the_camera_model(tmp_path):
@@ -402,11 +408,7 @@ def test_the_lab_world_flies_a_held_out_person_through_the_camera_model(tmp_path
     assert {t["room"]["layout"] for t in train} == {"lab-d"}
     f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path), video=True,
                             progress=False, world="lab"))
-    f.reset()
-    for _ in range(50):
-        if f.last_image is not None:
-            break
-        f.step()
+    _first_image(f)
     image = f.last_image
     assert image.shape == (96, 160) and image.dtype == np.uint8 and image.std() > 5
     from branchguard.data.world import DroneState, SubjectState
@@ -429,11 +431,7 @@ def test_the_lab_mesh_world_flies_the_same_room_and_person_with_a_mesh_body(tmp_
         assert a["person"] == b["person"] and a["room"] == b["room"]
     f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path),
                             progress=False, world="lab-mesh"))
-    f.reset()
-    for _ in range(50):
-        if f.last_image is not None:
-            break
-        f.step()
+    _first_image(f)
     assert f.world.world.people_kind == "mesh"
     assert f.last_image.shape == (96, 160) and f.last_image.std() > 5
     f.close()
