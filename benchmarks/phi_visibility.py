@@ -3,7 +3,8 @@ equal (room, light, drone, pose of the body, the sensor's noise) but the subject
 the drone (phi = 0) or away from it (phi = pi); measured on a crop around the head and
 shoulders:
 
-    python benchmarks/phi_visibility.py --scenes 120 [--split test] [--json out.json]
+    python benchmarks/phi_visibility.py --scenes 120 [--split test] [--people mesh] \
+        [--json out.json]
 
 - the pair's difference: mean |facing - away| in the crop (grey levels), beside the floor of
   the same scene rendered twice with another noise seed;
@@ -84,6 +85,8 @@ def main() -> int:
                                                             "head well in view are kept)")
     ap.add_argument("--split", default="test", choices=("train", "test"))
     ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--people", default="capsule", choices=("capsule", "mesh"),
+                    help="capsule: synth-5's people; mesh: synth-6's (the people extra)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     if args.scenes < 10:
@@ -95,7 +98,16 @@ def main() -> int:
     from branchguard.cli.camera import run_meta
     from branchguard.data.synth5 import LabRanges, LabRenderer
 
-    renderer = LabRenderer(args.seed, LabRanges(split=args.split))
+    if args.people == "mesh":
+        from branchguard.data.meshpeople import require_anny
+        from branchguard.errors import BranchguardError
+
+        try:
+            require_anny()
+        except BranchguardError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    renderer = LabRenderer(args.seed, LabRanges(split=args.split), people=args.people)
     pairs = []
     with threadpool_limits(1):
         for i in tqdm(range(args.scenes), desc="rendering pairs", unit="scene"):
@@ -134,7 +146,8 @@ def main() -> int:
         meta = run_meta() | {"command": "python benchmarks/phi_visibility.py "
                              + " ".join(sys.argv[1:])}
         with open(args.json, "w") as f:
-            json.dump({"meta": meta, "split": args.split, "seed": args.seed, "crop": CROP,
+            json.dump({"meta": meta, "split": args.split, "seed": args.seed,
+                       "people": args.people, "crop": CROP,
                        "rows": rows}, f, indent=1)
     return 0
 
