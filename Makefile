@@ -12,7 +12,8 @@ TEST_JOBS ?= 2
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[all,dev]"
-	$(BIN)/python -m branchguard.data.meshpeople   # anny's one-time model build (~2-4 min)
+	$(BIN)/python -m branchguard.data.meshpeople \
+		|| echo "anny's model did not build: synth-6 and its tests will say why"
 	touch $(STAMP)
 
 venv: $(STAMP)
