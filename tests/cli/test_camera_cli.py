@@ -6,6 +6,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 REAL = os.path.join(os.path.dirname(__file__), "..", "..", "src", "branchguard", "data",
                     "realframes")
 FRONTNET = os.path.join(os.path.dirname(__file__), "..", "..", "models",
@@ -29,6 +31,17 @@ def test_calibrate_prints_the_real_frames_beside_simulated_ones(tmp_path):
     bad = run("camera", "calibrate", "--real", str(tmp_path / "nowhere"))
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
     assert "no such folder" in bad.stderr
+    bad = run("camera", "calibrate", "--generator", "synth-9")
+    assert bad.returncode == 2 and "synth-5 or synth-6" in bad.stderr
+
+
+def test_calibrate_synth6_names_its_generator(tmp_path):
+    pytest.importorskip("anny", reason="the people extra (anny) is not installed")
+    r = run("camera", "calibrate", "--generator", "synth-6", "--n", "2", "--json",
+            str(tmp_path / "cal.json"))
+    assert r.returncode in (0, 1), r.stderr
+    assert "2 synth-6 train frames" in r.stdout
+    assert json.loads((tmp_path / "cal.json").read_text())["generator"] == "synth-6"
 
 
 def test_evaluate_on_real_frames_reports_mae_bias_and_seen_share(tmp_path):

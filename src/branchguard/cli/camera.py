@@ -73,9 +73,11 @@ def calibrate(
     real: str = typer.Option(DEFAULT_REAL, show_default=False,
                              help="Folder of real 160x96 frames (.u8/.raw/.pgm/.png); "
                                   "default: the two shipped with branchguard."),
-    n: int = typer.Option(60, "--n", help="Simulated frames (synth-5) to compare."),
-    seed: int = typer.Option(0, help="synth-5 seed of the simulated frames."),
-    split: str = typer.Option("train", help="synth-5 split: train or test."),
+    n: int = typer.Option(60, "--n", help="Simulated frames to compare."),
+    seed: int = typer.Option(0, help="Seed of the simulated frames."),
+    split: str = typer.Option("train", help="Split of the simulated frames: train or test."),
+    generator: str = typer.Option("synth-5", help="synth-5 (capsule people) or synth-6 (mesh "
+                                  "people: the people extra); the same camera."),
     widen: float = typer.Option(0.3, help="Widen the real frames' span by this share of its "
                                 "width (half each side) for the check."),
     json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),
@@ -95,10 +97,17 @@ def calibrate(
         raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
     if widen < 0:
         raise BranchguardError(f"--widen must be >= 0, got {widen}")
+    people = {"synth-5": "capsule", "synth-6": "mesh"}.get(generator)
+    if people is None:
+        raise BranchguardError(f"--generator {generator}: synth-5 or synth-6")
+    if people == "mesh":
+        from branchguard.data.meshpeople import require_anny
+
+        require_anny()
     frames = read_frames(real)
     real_stats = {k: st.frame_stats(v) for k, v in frames.items()}
     sigma = {k: st.fit_vignette_sigma(v) for k, v in frames.items()}
-    rend = LabRenderer(seed, LabRanges(split=split))
+    rend = LabRenderer(seed, LabRanges(split=split), people=people)
     images = [rend.render(i)[0] for i in tqdm(range(n), desc="rendering", unit="img",
                                               leave=False)]
     sims = [st.frame_stats(im) for im in images]
@@ -125,11 +134,12 @@ def calibrate(
     console.print("vignette sigma fitted to the real frames (px): "
                   + ", ".join(f"{k} {v:.1f}" for k, v in sigma.items()), highlight=False)
     console.print(f"{'all checked statistics inside' if ok_all else 'NOT all inside'} "
-                  f"({', '.join(st.CHECKED)}; {n} synth-5 {split} frames, seed {seed})")
+                  f"({', '.join(st.CHECKED)}; {n} {generator} {split} frames, seed {seed})")
     if json_out:
         with open(json_out, "w") as f:
             json.dump({"rows": rows, "vignette_sigma_px": sigma, "n": n, "seed": seed,
-                       "split": split, "widen": widen, "all_inside": ok_all,
+                       "split": split, "generator": generator, "widen": widen,
+                       "all_inside": ok_all,
                        "meta": run_meta()}, f, indent=1)
     if figure:
         calibration_figure(frames, images, figure)
