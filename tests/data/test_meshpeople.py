@@ -111,6 +111,40 @@ def test_synth6_renders_synth5s_scenes_with_mesh_people_reproducibly():
     np.testing.assert_allclose(a[1][:, :2], c[1][:, :2], atol=0.3)  # the head where a head is
 
 
+def test_a_scene_renders_alike_after_other_scenes_and_after_the_client_is_replaced(monkeypatch):
+    """Poses' shapes are reused and a client past its shape budget is replaced: neither may
+    change a scene's bytes, whatever was rendered before it."""
+    from branchguard.data import lab
+    from branchguard.data.synth5 import LabRanges, LabRenderer
+
+    fresh = LabRenderer(5, LabRanges(), people="mesh")
+    want = [fresh.render(i)[0] for i in (6, 7)]
+    fresh.world.close()
+    monkeypatch.setattr(lab, "MESH_SHAPE_BUDGET", 10)
+    connects = []
+    real_connect = lab.LabWorld._connect
+    monkeypatch.setattr(lab.LabWorld, "_connect",
+                        lambda self: (connects.append(1), real_connect(self))[1])
+    r = LabRenderer(5, LabRanges(), people="mesh")
+    try:
+        for i in range(6):
+            r.render(i)
+        assert len(connects) > 1                     # the client was replaced on the way
+        assert all(np.array_equal(r.render(i)[0], w) for i, w in zip((6, 7), want, strict=True))
+    finally:
+        r.world.close()
+
+
+def test_a_pose_is_its_key():
+    from branchguard.data.meshpeople import pose_key
+
+    assert pose_key("walk", 0.5, (0, 0)) == pose_key("walk", 0.501, (1.0, 2.0))
+    assert pose_key("walk", 0.5, (0, 0)) != pose_key("walk", 0.52, (0, 0))
+    assert pose_key("stand", 0.1, (0, 0)) == pose_key("stand", 0.9, (0, 0))
+    assert pose_key("gesture", 0.0, (1.0, 0.5)) == pose_key("gesture", 0.3, (1.01, 0.49))
+    assert pose_key("gesture", 0.0, (1.0, 0.5)) != pose_key("gesture", 0.0, (1.1, 0.5))
+
+
 def test_without_anny_the_error_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "anny", None)
     with pytest.raises(BranchguardError, match="branchguard\\[people\\]"):

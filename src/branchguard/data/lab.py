@@ -122,6 +122,7 @@ def _box(p, c, half, pos=(0, 0, 0)):
 
 
 PEOPLE_KINDS = ("capsule", "mesh")
+MESH_SHAPE_BUDGET = 600
 
 
 class LabWorld:
@@ -140,24 +141,34 @@ class LabWorld:
             self._build()
 
     def _build(self) -> None:
+        self.clip = WalkClip()
+        if self.people_kind == "mesh":
+            from branchguard.data.meshpeople import MeshPeople
+
+            self.mesh = MeshPeople()
+        self._connect()
+
+    def _connect(self) -> None:
+        """A fresh pybullet client with the rooms, the furniture pools and the people."""
         import pybullet as p
         import pybullet_data
 
         self.p, self.client = p, p.connect(p.DIRECT)
         c = self.client
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=c)
-        self.clip = WalkClip()
         self.rooms = {name: self._room_bodies(lay) for name, lay in LAYOUTS.items()}
         self.pool = {kind: [self._furniture(kind, i) for i in range(n)]
                      for kind, n in POOL.items()}
         self._mesh: dict[int, tuple] = {}        # mesh people: person -> (key, bodies, head)
+        # poses' visual shapes, reused: pybullet frees one (~1.8 MB) only with its client, so a
+        # client past MESH_SHAPE_BUDGET of them is replaced at the next scene (set_room)
+        self._shapes: dict[tuple, tuple] = {}
+        self._shapes_made = 0
         if self.people_kind == "mesh":
-            from branchguard.data.meshpeople import MeshPeople
-
-            self.mesh = MeshPeople()
             self.people, self.bodies = self.mesh.people, []
         else:
-            self._load_capsule_people(p, c)
+            self.people = ppl.people()
+            self.bodies = ppl.load_capsule_people(p, c, FAR_AWAY, _BASE_SCALE, _BASE_HEIGHT_M)
         self._textures: dict[str, list[int]] = {}
         self.emissive: dict[int, float] = {}
         self.light = {"lightDirection": (0.2, 0.1, 1.0), "lightAmbientCoeff": 0.45,
@@ -166,20 +177,6 @@ class LabWorld:
         self.subject: PersonState | None = None
         self.placed: list[int] = []
         self._dressed: set[int] = set()
-
-    def _load_capsule_people(self, p, c) -> None:
-        import pybullet_data
-
-        template = os.path.join(pybullet_data.getDataPath(), "humanoid/humanoid.urdf")
-        folder, paths = ppl.write_person_urdfs(template)
-        try:
-            self.people = ppl.people()
-            self.bodies = [p.loadURDF(path, FAR_AWAY, useFixedBase=True,
-                                      globalScaling=_BASE_SCALE * pr.height_m / _BASE_HEIGHT_M,
-                                      physicsClientId=c)
-                           for path, pr in zip(paths, self.people, strict=False)]
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
 
     def close(self) -> None:
         self.p.disconnect(self.client)
@@ -282,6 +279,10 @@ class LabWorld:
     def set_room(self, scene: dict) -> None:
         """A room scene from data/synth.py sample_room: layout, materials, furniture
         {kind: [(x, y, z, yaw, gray, texture index or -1), ...]}, emissive levels, light."""
+        if self._shapes_made > MESH_SHAPE_BUDGET:      # mesh people: a client's shapes add up
+            self.p.disconnect(self.client)
+            with quiet_native_output():
+                self._connect()
         bank = LAYOUTS[scene["layout"]].bank
         for name, bodies in self.rooms.items():
             on = name == scene["layout"]
@@ -313,24 +314,17 @@ class LabWorld:
     def _pose_mesh_person(self, st: PersonState) -> None:
         """A mesh person at ``st``: its body for this pose (rebuilt only when the pose
         changes: the gait's phase to 1/64 of a cycle, the arms to 0.05 rad), moved rigidly."""
+        from branchguard.data.meshpeople import pose_key
+
         p, c = self.p, self.client
-        moving = st.motion in ("walk", "turn")
-        key = (st.motion, round(st.phase * 64) % 64 if moving else 0,
-               tuple(round(a / 0.05) for a in st.arms) if st.motion == "gesture" else ())
+        key = pose_key(st.motion, st.phase, st.arms)
         held = self._mesh.get(st.person)
         if held is None or held[0] != key:
             self._drop_mesh(st.person)
-            v, faces, head, uv = self.mesh.pose(st.person, st.motion, (key[1] / 64) if moving
-                                                else 0.0, st.arms)
+            shapes, head = self._pose_shapes(st, key)
             bank = "flight" if st.person in ppl.TEST_SUBJECTS else "train"
             bodies = []
-            for part, f in faces.items():
-                used = np.unique(f)
-                remap = np.zeros(len(v), np.int64)
-                remap[used] = np.arange(len(used))
-                vis = p.createVisualShape(p.GEOM_MESH, vertices=v[used].tolist(),
-                                          indices=remap[f].reshape(-1).tolist(),
-                                          uvs=uv[used].tolist(), physicsClientId=c)
+            for part, vis in shapes:
                 body = p.createMultiBody(0, -1, vis, FAR_AWAY, physicsClientId=c)
                 tex = self.mesh.texture(st.person, part)
                 self._paint(body, self.mesh.gray(st.person, part),
@@ -340,6 +334,16 @@ class LabWorld:
             self._mesh[st.person] = held
         for body in held[1]:
             self._move(body, (st.x, st.y, 0.0), st.yaw)
+
+    def _pose_shapes(self, st: PersonState, key: tuple) -> tuple[list, np.ndarray]:
+        """([(part, visual shape)], head centre) of a person's pose key, made once per client."""
+        from branchguard.data.meshpeople import pose_shapes
+
+        if (st.person, key) not in self._shapes:
+            self._shapes[(st.person, key)] = pose_shapes(self.p, self.client, self.mesh,
+                                                         st.person, key)
+            self._shapes_made += len(self._shapes[(st.person, key)][0])
+        return self._shapes[(st.person, key)]
 
     def _drop_mesh(self, person: int) -> None:
         held = self._mesh.pop(person, None)

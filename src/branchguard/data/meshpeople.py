@@ -256,6 +256,32 @@ class MeshPeople:
                 "shirt": p.shirt_gray, "pants": p.pants_gray, "shoes": p.shoes_gray}[part]
 
 
+def pose_key(motion: str, phase: float, arms) -> tuple:
+    """The pose a mesh person is drawn in: the gait's phase to 1/64 of a cycle (walking and
+    turning), the gesture's arm angles to 0.05 rad; the body is a function of this key."""
+    moving = motion in ("walk", "turn")
+    return (motion, round(phase * 64) % 64 if moving else 0,
+            tuple(round(a / 0.05) for a in arms) if motion == "gesture" else ())
+
+
+def pose_shapes(p, client: int, mesh: MeshPeople, person: int, key: tuple
+                ) -> tuple[list[tuple[str, int]], np.ndarray]:
+    """pybullet visual shapes of ``person`` in pose ``key``, one per part, and its head
+    centre, in the person's frame."""
+    motion, step, arms = key
+    v, faces, head, uv = mesh.pose(person, motion, step / 64,
+                                   tuple(0.05 * a for a in arms) or (0.0, 0.0))
+    shapes = []
+    for part, f in faces.items():
+        used = np.unique(f)
+        remap = np.zeros(len(v), np.int64)
+        remap[used] = np.arange(len(used))
+        shapes.append((part, p.createVisualShape(
+            p.GEOM_MESH, vertices=v[used].tolist(), indices=remap[f].reshape(-1).tolist(),
+            uvs=uv[used].tolist(), physicsClientId=client)))
+    return shapes, head
+
+
 def cache_dir() -> str:
     """Where anny keeps its built model (ANNY_CACHE_DIR, else ~/.cache/anny)."""
     return os.environ.get("ANNY_CACHE_DIR", os.path.expanduser("~/.cache/anny"))

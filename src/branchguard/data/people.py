@@ -152,3 +152,23 @@ def write_person_urdfs(template_path: str) -> tuple[str, list[str]]:
             f.write(person_urdf(person, template_path))
         paths.append(path)
     return folder, paths
+
+
+def load_capsule_people(p, client: int, at, base_scale: float, base_height_m: float
+                        ) -> list[int]:
+    """Every subject's capsule body (person_urdf on pybullet_data's humanoid) loaded into a
+    pybullet client at ``at``, scaled to its height (the humanoid is ``base_height_m`` tall at
+    ``base_scale``); the body ids, subject by subject."""
+    import shutil
+
+    import pybullet_data
+
+    template = os.path.join(pybullet_data.getDataPath(), "humanoid/humanoid.urdf")
+    folder, paths = write_person_urdfs(template)
+    try:
+        return [p.loadURDF(path, at, useFixedBase=True,
+                           globalScaling=base_scale * pr.height_m / base_height_m,
+                           physicsClientId=client)
+                for path, pr in zip(paths, people(), strict=True)]
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
