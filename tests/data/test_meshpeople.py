@@ -135,6 +135,25 @@ def test_a_scene_renders_alike_after_other_scenes_and_after_the_client_is_replac
         r.world.close()
 
 
+def test_synth6_worker_processes_retire_and_the_frames_stay_the_same(monkeypatch):
+    """synth-6 renders in processes that retire after a number of frames (pybullet keeps
+    mesh memory): the frames are the ones one process renders."""
+    from branchguard.data import synth
+    from branchguard.data.synth5 import LabRanges, LabRenderer
+
+    monkeypatch.setattr(synth, "MESH_FRAMES_PER_PROCESS", 2)
+    got = list(synth.generate(4, seed=7, workers=1, chunk=2, version="synth-6"))
+    r = LabRenderer(7, LabRanges(), people="mesh")
+    try:
+        want = [r.render(i) for i in range(4)]
+    finally:
+        r.world.close()
+    images = np.concatenate([g[0] for g in got])
+    assert all(np.array_equal(images[i], want[i][0]) for i in range(4))
+    np.testing.assert_array_equal(np.concatenate([g[1] for g in got]),
+                                  np.stack([w[1] for w in want]))
+
+
 def test_a_pose_is_its_key():
     from branchguard.data.meshpeople import pose_key
 

@@ -34,6 +34,7 @@ GENERATOR_VERSION = "synth-5"
 GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "synth-6")
 # the lab generators: synth-5 (capsule people) and synth-6 (the same scenes, anny's bodies)
 LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh"}
+MESH_FRAMES_PER_PROCESS = 320
 
 
 @dataclass(frozen=True)
@@ -347,13 +348,18 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
     uniform one)."""
     ranges = ranges or default_ranges(version)
     chunks = [range(s, min(s + chunk, n)) for s in range(0, n, chunk)]
-    if workers <= 1:
+    # pybullet keeps a mesh shape's memory after its client is gone (~3 MB a synth-6 frame):
+    # synth-6 renders in processes that each retire after MESH_FRAMES_PER_PROCESS frames
+    mesh = version == "synth-6"
+    if workers <= 1 and not (mesh and n > MESH_FRAMES_PER_PROCESS):
         _init_worker(seed, ranges, version)
         for c in chunks:
             yield _render_chunk(c)
         return
     ctx = mp.get_context("spawn")
-    with ctx.Pool(workers, initializer=_init_worker, initargs=(seed, ranges, version)) as pool:
+    retire = max(1, MESH_FRAMES_PER_PROCESS // chunk) if mesh else None
+    with ctx.Pool(max(1, workers), initializer=_init_worker, initargs=(seed, ranges, version),
+                  maxtasksperchild=retire) as pool:
         yield from pool.imap(_render_chunk, chunks)
 
 
