@@ -40,3 +40,16 @@ def test_two_processes_fly_what_one_flies_and_resume_reuses_only_the_same_flight
     seen.clear()
     fly_all(cfgs, resume=True, on_done=lambda c, s, r: seen.append(r))
     assert seen == [True, False]
+
+
+def test_mesh_world_flights_each_fly_in_a_process_of_their_own(tmp_path):
+    """lab-mesh flights go through a pool whose processes retire after one flight (pybullet
+    keeps mesh memory), even with jobs=1; they fly what an in-process flight flies."""
+    pytest.importorskip("anny", reason="the people extra (anny) is not installed")
+    from branchguard.flightsim.flight import run_flight
+
+    cfgs = [replace(c, world="lab-mesh", duration_s=0.3) for c in _cfgs(tmp_path / "a")]
+    pooled = fly_all(cfgs, jobs=1)
+    alone = run_flight(replace(cfgs[1], out=str(tmp_path / "alone")))
+    assert [s["seed"] for s in pooled] == [0, 1]
+    assert pooled[1]["e_xy"] == alone["e_xy"] and pooled[1]["e_theta"] == alone["e_theta"]

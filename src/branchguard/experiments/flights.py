@@ -77,7 +77,10 @@ def fly_all(cfgs: list[FlightConfig], jobs: int = 1, resume: bool = False,
                 on_done(cfg, s, True)
         else:
             todo.append(i)
-    if jobs <= 1 or len(todo) <= 1:
+    # pybullet keeps a mesh person's shapes after its client closes: mesh-world flights each
+    # fly in a process of their own, which then retires
+    mesh = any(cfgs[i].world.startswith("lab-mesh") for i in todo)
+    if (jobs <= 1 or len(todo) <= 1) and not (mesh and len(todo) > 1):
         for i in todo:
             out[i] = _fly(cfgs[i])
             if on_done:
@@ -89,7 +92,7 @@ def fly_all(cfgs: list[FlightConfig], jobs: int = 1, resume: bool = False,
 
     quiet = [replace(cfgs[i], progress=False) for i in todo]
     bar = tqdm(total=len(todo), unit="flight", desc=f"flights on {jobs} cores")
-    with ProcessPoolExecutor(max_workers=jobs,
+    with ProcessPoolExecutor(max_workers=max(1, jobs), max_tasks_per_child=1 if mesh else None,
                              mp_context=multiprocessing.get_context("spawn")) as pool:
         futures = {pool.submit(_fly, c): i for c, i in zip(quiet, todo, strict=True)}
         for fut in as_completed(futures):
