@@ -97,7 +97,9 @@ def calibrate(
         raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
     if widen < 0:
         raise BranchguardError(f"--widen must be >= 0, got {widen}")
-    people = {"synth-5": "capsule", "synth-6": "mesh"}.get(generator)
+    from branchguard.data.synth import LAB_PEOPLE
+
+    people = LAB_PEOPLE.get(generator)
     if people is None:
         raise BranchguardError(f"--generator {generator}: synth-5 or synth-6")
     if people == "mesh":

@@ -13,7 +13,7 @@ Poses are procedural, as the capsule people's walking clip is replaced: a walkin
 knee and arm swing), standing, turning in place (a shortened step) and gestures (arms
 raised forwards by ``PersonState.arms``). A pose is skinned with anny's linear blend
 skinning, then reduced by vertex clustering (2 cm cells that never span two bones) to keep
-pybullet's software renderer fast: a body of ~2,500 vertices instead of 13,718.
+pybullet's software renderer fast: a body of ~4,000 vertices instead of 13,718.
 
 Frame: a person stands with the feet at z = 0, faces +x and has its left at +y (anny's
 bodies face -y with the left at +x, z up).
@@ -108,7 +108,6 @@ class _Subject:
 
     def __init__(self, person: ppl.Person, rest: np.ndarray, bones: np.ndarray,
                  faces: np.ndarray, labels: list[str]):
-        self.person = person
         v = self._frame(rest, person.height_m)
         self.scale = person.height_m / float(rest[:, 2].max() - rest[:, 2].min())
         cells = np.floor(v / CELL_M).astype(np.int64)
@@ -117,8 +116,7 @@ class _Subject:
                                             return_counts=True)
         self.cluster = self.cluster.reshape(-1)
         self.count = counts.astype(np.float64)
-        self.uv = _wrap_uv(np.stack([np.bincount(self.cluster, v[:, k], len(counts))
-                                     for k in range(3)], 1) / self.count[:, None])
+        self.uv = _wrap_uv(self._means(v))
         part = _parts(person, v, bones, labels)
         f = self.cluster[faces]
         f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
@@ -127,6 +125,12 @@ class _Subject:
         fpart = _face_parts(f, self.cluster, part)
         self.faces = {k: f[fpart == i] for i, k in enumerate(PARTS) if (fpart == i).any()}
         self.head = bones == labels.index("head")
+
+    def _means(self, v: np.ndarray) -> np.ndarray:
+        """Each cluster's mean position."""
+        n = len(self.count)
+        return np.stack([np.bincount(self.cluster, v[:, k], n) for k in range(3)], 1) \
+            / self.count[:, None]
 
     @staticmethod
     def _frame(v: np.ndarray, height_m: float) -> np.ndarray:
@@ -137,9 +141,7 @@ class _Subject:
     def reduce(self, posed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(cluster vertices, head centre) of a posed anny mesh, in the person's frame."""
         v = np.stack([-posed[:, 1], posed[:, 0], posed[:, 2]], 1) * self.scale
-        n = len(self.count)
-        out = np.stack([np.bincount(self.cluster, v[:, k], n) for k in range(3)], 1)
-        out /= self.count[:, None]
+        out = self._means(v)
         floor = out[:, 2].min()
         out[:, 2] -= floor
         head = v[self.head]                 # the skull's box centre (the face is meshed densely,
