@@ -78,7 +78,7 @@ def tiny_model_file(tmp_path_factory):
 
 @pytest.fixture
 def start_fog(tmp_path):
-    """``start(model, *args, port=0)``: a fog server process (sim.launch.ServerProcess),
+    """``start(model, *args, port=0, timeout=120)``: a fog server process (sim.launch.ServerProcess),
     stopped after the test. It runs the native backend unless ``args`` name one: the fog's
     measured default times every installed backend on each new model (int8's JIT compile
     alone is ~20 s), which tests of the protocol and the runtime need not pay;
@@ -87,10 +87,10 @@ def start_fog(tmp_path):
 
     fogs = []
 
-    def start(model, *args, port=0):
+    def start(model, *args, port=0, timeout=120.0):
         if "--backend" not in args:
             args = ("--backend", "native", *args)
-        fogs.append(fog_process(model, tmp_path, *args, port=port))
+        fogs.append(fog_process(model, tmp_path, *args, port=port, timeout=timeout))
         return fogs[-1]
     yield start
     for f in fogs:

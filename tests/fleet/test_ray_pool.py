@@ -18,6 +18,9 @@ pytest.importorskip("ray.serve")
 # the other's tests (CI, 2026-12-17)
 
 from branchguard.engine import load_model  # noqa: E402
+# a gateway's first Serve deployment: ~20 s on a quiet 2-core machine, but beside two busy
+# processes it ran past the launcher's default 120 s (CI, 2026-12-24); still bounded
+RAY_START_S = 300.0
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime  # noqa: E402
 
 
@@ -64,7 +67,8 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
                                                              start_fog):
     model = load_model(str(tiny_model_file()))
     fog = start_fog(tiny_model_file(), "--pool", "ray", "--replicas", "1", "--ray-address",
-                    cluster.address, "--backend", "native", "--metrics-port", "0")
+                    cluster.address, "--backend", "native", "--metrics-port", "0",
+                    timeout=RAY_START_S)
     assert fog.ready["pool"] == "RayPool" and fog.ready["replicas"] == 1
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=1000,
                                          backoff_s=(0.05, 0.2)))
@@ -148,8 +152,8 @@ def test_two_gateways_share_one_deployment(cluster, tiny_model_file, start_fog):
 
     _delete(APP_PREFIX + model.fingerprint[:16])  # whatever an earlier test left
     args = ("--pool", "ray", "--ray-address", cluster.address, "--backend", "native")
-    first = start_fog(tiny_model_file(), *args)
-    second = start_fog(tiny_model_file(), *args)
+    first = start_fog(tiny_model_file(), *args, timeout=RAY_START_S)
+    second = start_fog(tiny_model_file(), *args, timeout=RAY_START_S)
     # the first gateway deploys the pool, the second finds it and shares it
     assert [first.ready["pool_shared"], second.ready["pool_shared"]] == [False, True]
     for fog in (first, second):
@@ -187,7 +191,8 @@ def test_gpu_replicas_are_checked_before_anything_is_deployed(cluster, tiny_mode
 def test_a_gpu_replica_serves_edges_bit_for_bit(cluster, tiny_model_file, start_fog):
     model = load_model(str(tiny_model_file(seed=4)))
     fog = start_fog(tiny_model_file(seed=4), "--pool", "ray", "--replicas", "1",
-                    "--ray-address", cluster.address, "--device", "cuda")
+                    "--ray-address", cluster.address, "--device", "cuda",
+                    timeout=RAY_START_S)
     edge = EdgeRuntime(model, EdgeConfig("127.0.0.1", fog.port, verify=2, deadline_ms=2000))
     edge.connect()
     assert all(r.source == "fog" and r.match for r in frames(edge, 30))

@@ -112,7 +112,9 @@ class ServerProcess:
 
 
 def fog_process(model: str, workdir: str, *args: str, port: int = 0, name: str = "fog",
-                env: dict | None = None, events: bool = True) -> ServerProcess:
-    """``branchguard fog serve --model MODEL --port PORT ARGS`` as a ServerProcess."""
+                env: dict | None = None, events: bool = True,
+                timeout: float = 120.0) -> ServerProcess:
+    """``branchguard fog serve --model MODEL --port PORT ARGS`` as a ServerProcess; ``timeout``
+    bounds the wait for it to listen."""
     return ServerProcess(["fog", "serve", "--model", str(model), "--port", str(port), *args],
-                         workdir, name, env=env, events=events)
+                         workdir, name, env=env, events=events, timeout=timeout)
