@@ -31,6 +31,8 @@ import tempfile
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results" / "security.json"
 PARTS = ("attacks", "auth", "detection", "timeline")
+ORDER = ["Every attack mode", "Authenticated mode over more than 1,000 frames",
+         "Fuzzing the parsers", "Detection against the theory", "The paper's in-field demo"]
 AUTH_MODES = ["tamper-one", "tamper-all", "targeted", "replay", "stale", "garbage"]
 
 
@@ -166,6 +168,8 @@ def main(argv: list[str] | None = None) -> int:
                 doc["sections"][old[0]] = sec
             else:
                 doc["sections"].append(sec)
+            doc["sections"].sort(key=lambda s: ORDER.index(s["title"]) if s["title"] in ORDER
+                                 else len(ORDER))
             RESULTS.write_text(json.dumps(doc, indent=1) + "\n")
             print(f"{part}: recorded in {RESULTS.relative_to(ROOT)}")
     return 0
