@@ -19,7 +19,13 @@ import sys
 # ICRA'23 NAS paper, Table I: PULP-Frontnet 160x32 on its real test set (unseen subjects)
 PUBLISHED = {"name": "real PULP-Frontnet 160x32 on real test frames (ICRA'23 NAS, Table I)",
              "mae": {"x": 0.19, "y": 0.18, "z": 0.09, "phi": 0.44},
-             "r2": {"x": 0.80, "y": 0.65, "z": 0.55, "phi": 0.26}}
+             "r2": {"x": 0.80, "y": 0.65, "z": 0.55, "phi": 0.26},
+             # the same table's mean predictor: how widely the real test labels spread
+             "mean_predictor_mae": {"x": 0.46, "y": 0.61, "z": 0.17, "phi": 0.55}}
+# the synthetic test set's subjects beyond this distance (one that walked on: synth-5's
+# far_fraction) have no counterpart in the real test set; within it the labels spread as the
+# real ones do (mean-predictor MAE, benchmarks/held_out.py's "spread" rows)
+NEAR_M = 3.5
 
 
 def _meta(argv: list[str]) -> dict:
@@ -28,23 +34,39 @@ def _meta(argv: list[str]) -> dict:
     return run_meta() | {"command": "python benchmarks/held_out.py " + " ".join(argv)}
 
 
-def score(model: str, ds, part: str) -> dict:
+def _scores(ds, pred, near_m: float | None) -> dict:
     import numpy as np
 
-    from branchguard.train.evaluate import predict_any
-    from branchguard.train.metrics import pose_metrics, visible_only
+    from branchguard.train.metrics import pose_metrics
 
-    pred = predict_any(model, ds, part)
-    truth, p = visible_only(ds, pred)
+    keep = np.asarray(ds.visible, bool)
+    if near_m is not None:
+        keep &= ds.poses[:, 0] <= near_m
+    truth, p = ds.poses[keep], pred[keep]
     m = pose_metrics(truth, p)
     m["bias"] = dict(zip(("x", "y", "z", "phi"),
                          (float(v) for v in (p[:, :4] - truth).mean(axis=0)), strict=True))
     m["seen_share"] = float((p[:, 4] > 0).mean()) if p.shape[1] == 5 else 1.0
-    m["said_seen_without_subject"] = float((pred[~ds.visible.astype(bool), 4] > 0).mean()) \
-        if pred.shape[1] == 5 and (~ds.visible.astype(bool)).any() else 0.0
+    without = ~ds.visible.astype(bool)
+    m["said_seen_without_subject"] = float((pred[without, 4] > 0).mean()) \
+        if pred.shape[1] == 5 and without.any() else 0.0
     return {k: m[k] for k in ("mae", "r2", "bias", "n", "seen_share",
-                              "said_seen_without_subject")} | {"model": model, "part": part,
-                                                                 "frames": len(np.asarray(pred))}
+                              "said_seen_without_subject")}
+
+
+def spread(ds, near_m: float | None) -> dict:
+    """The MAE of the mean predictor (every frame answered with the test labels' mean; phi's
+    circular mean) on the scored frames: how widely the labels spread."""
+    import numpy as np
+
+    keep = np.asarray(ds.visible, bool)
+    if near_m is not None:
+        keep &= ds.poses[:, 0] <= near_m
+    t = ds.poses[keep].astype(np.float64)
+    mae = {k: float(np.abs(t[:, i] - t[:, i].mean()).mean()) for i, k in enumerate("xyz")}
+    phi0 = np.angle(np.exp(1j * t[:, 3]).mean())
+    mae["phi"] = float(np.abs(np.angle(np.exp(1j * (t[:, 3] - phi0)))).mean())
+    return {"mae": mae, "n": int(keep.sum())}
 
 
 def real_frames(model: str, part: str, folder: str) -> dict:
@@ -80,15 +102,30 @@ def main(argv: list[str]) -> int:
     from branchguard.data.loaders import load_dataset
 
     ds = load_dataset(args.data)
-    rows = {"MobileNetV2-8, float": score(args.split_float, ds, "split"),
-            "MobileNetV2-8, integer": score(args.model, ds, "split"),
-            "Frontnet, float": score(args.fallback_float, ds, "split"),
-            "Frontnet, integer": score(args.model, ds, "fallback")}
+    import numpy as np
+
+    from branchguard.train.evaluate import predict_any
+
+    nets = {"MobileNetV2-8, float": (args.split_float, "split"),
+            "MobileNetV2-8, integer": (args.model, "split"),
+            "Frontnet, float": (args.fallback_float, "split"),
+            "Frontnet, integer": (args.model, "fallback")}
+    rows, near = {}, {}
+    for name, (path, part) in nets.items():
+        pred = np.asarray(predict_any(path, ds, part))
+        rows[name] = _scores(ds, pred, None) | {"model": path, "part": part}
+        near[name] = _scores(ds, pred, NEAR_M) | {"model": path, "part": part}
     real = {"MobileNetV2-8, integer": real_frames(args.model, "split", args.real),
             "Frontnet, integer": real_frames(args.model, "fallback", args.real)}
     doc = {"meta": _meta(argv), "data": args.data, "generator": ds.meta.get("generator"),
            "split": ds.meta.get("ranges", {}).get("split"), "rows": rows, "real": real,
-           "published": PUBLISHED}
+           "published": PUBLISHED, "near_m": NEAR_M, "near_rows": near,
+           "spread": {"all": spread(ds, None), "near": spread(ds, NEAR_M)}}
+    if os.path.exists(args.json):  # an earlier model's rows, kept beside the new ones
+        with open(args.json) as f:
+            old = json.load(f)
+        if "previous" in old:
+            doc["previous"] = old["previous"]
     with open(args.json, "w") as f:
         json.dump(doc, f, indent=1)
     for name, r in rows.items():

@@ -82,6 +82,8 @@ def models(doc: dict) -> str:
     out.append(f"| {pub['name']} | - | " + " | ".join(f"{m[k]:.2f}" for k in POSE)
                + " | " + " | ".join(f"{q[k]:.2f}" for k in POSE)
                + f" | {sum(q.values()) / 4:.2f} | - | - | - |")
+    if "near_rows" in doc:
+        out += _models_near(doc)
     out += ["", "On the two real AI-deck frames (a person is in view in each):", "",
             "| network | " + " | ".join(next(iter(doc["real"].values()))) + " |",
             "|" + "---|" * (1 + len(next(iter(doc["real"].values()))))]
@@ -97,6 +99,34 @@ def models(doc: dict) -> str:
             out.append(f"| {name} | " + " | ".join(f"{r['mae'][k]:.3f}" for k in POSE)
                        + f" | {r['r2']['mean']:.3f} | {r['seen_share']:.1%} |")
     return "\n".join(out + [""])
+
+
+def _models_near(doc: dict) -> list[str]:
+    """The same networks within the real test set's spread (x <= near_m), beside the mean
+    predictor's MAE there, on the whole set and on the real test set."""
+    near, pub, sp = doc["near_m"], doc["published"], doc["spread"]
+    far = 1 - sp["near"]["n"] / sp["all"]["n"]
+    out = ["", f"Within the real test set's spread: the same frames with x <= {near} m (the "
+           f"synthetic test set also has subjects up to 7 m away, {far:.1%} of its frames "
+           "with the head in view, which the real one has not). The mean predictor (every "
+           "frame answered with the labels' mean) shows how widely the labels spread: its MAE "
+           "on the real test set is the published one.",
+           "", "| network | n | MAE x | MAE y | MAE z | MAE phi | R2 x | R2 y | R2 z | R2 phi | "
+           "R2 mean | bias x | seen |", "|" + "---|" * 13]
+    for name, r in doc["near_rows"].items():
+        m, q, b = r["mae"], r["r2"], r["bias"]
+        out.append(f"| {name} | {r['n']} | " + " | ".join(f"{m[k]:.3f}" for k in POSE)
+                   + " | " + " | ".join(f"{q[k]:.3f}" for k in (*POSE, "mean"))
+                   + f" | {b['x']:+.3f} | {r['seen_share']:.1%} |")
+    out += ["", "| mean predictor | n | MAE x | MAE y | MAE z | MAE phi |",
+            "|---|---|---|---|---|---|"]
+    for label, r in ((f"this test set, x <= {near} m", sp["near"]),
+                     ("this test set, all frames with the head in view", sp["all"])):
+        out.append(f"| {label} | {r['n']} | " + " | ".join(f"{r['mae'][k]:.3f}" for k in POSE)
+                   + " |")
+    out.append("| the real test set (ICRA'23 NAS, Table I) | - | " + " | ".join(
+        f"{pub['mean_predictor_mae'][k]:.2f}" for k in POSE) + " |")
+    return out
 
 
 def exactness(doc: dict) -> str:
