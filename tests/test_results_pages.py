@@ -67,3 +67,14 @@ def test_the_models_page_shows_every_row_and_the_published_one():
     page = results.models(doc)
     assert "| A, float | 7 | 0.250 |" in page and "| B, integer | 7 |" in page
     assert "| P | - | 0.20 |" in page and "**not seen** (x 1.00 m)" in page
+    assert "Within the real test set's spread" not in page  # no near rows in this JSON
+    spread = {"all": {"mae": dict.fromkeys(("x", "y", "z", "phi"), 1.0), "n": 10},
+              "near": {"mae": dict.fromkeys(("x", "y", "z", "phi"), 0.5), "n": 8}}
+    doc |= {"near_m": 3.5, "near_rows": {"A, float": row | {"n": 5}}, "spread": spread}
+    doc["published"]["mean_predictor_mae"] = dict.fromkeys(("x", "y", "z", "phi"), 0.4)
+    page = results.models(doc)
+    assert "x <= 3.5 m" in page and "20.0% of its frames" in page  # 2 of 10 farther
+    assert "| A, float | 5 | 0.250 |" in page
+    assert "| this test set, x <= 3.5 m | 8 | 0.500 |" in page
+    assert "| this test set, all frames with the head in view | 10 | 1.000 |" in page
+    assert "| the real test set (ICRA'23 NAS, Table I) | - | 0.40 |" in page
