@@ -78,11 +78,11 @@ def tiny_model_file(tmp_path_factory):
 
 @pytest.fixture
 def start_fog(tmp_path):
-    """``start(model, *args, port=0, timeout=120)``: a fog server process (sim.launch.ServerProcess),
-    stopped after the test. It runs the native backend unless ``args`` name one: the fog's
-    measured default times every installed backend on each new model (int8's JIT compile
-    alone is ~20 s), which tests of the protocol and the runtime need not pay;
-    tests/engine/test_isa.py tests the choice itself."""
+    """``start(model, *args, port=0, timeout=120)``: a fog server process
+    (sim.launch.ServerProcess), stopped after the test. It runs the native backend unless
+    ``args`` name one: the fog's measured default times every installed backend on each new
+    model (int8's JIT compile alone is ~20 s), which tests of the protocol and the runtime
+    need not pay; tests/engine/test_isa.py tests the choice itself."""
     from branchguard.sim.launch import fog_process
 
     fogs = []

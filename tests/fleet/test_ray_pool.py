@@ -18,6 +18,7 @@ pytest.importorskip("ray.serve")
 # the other's tests (CI, 2026-12-17)
 
 from branchguard.engine import load_model  # noqa: E402
+
 # a gateway's first Serve deployment: ~20 s on a quiet 2-core machine, but beside two busy
 # processes it ran past the launcher's default 120 s (CI, 2026-12-24); still bounded
 RAY_START_S = 300.0
