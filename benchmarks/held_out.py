@@ -34,14 +34,18 @@ def _meta(argv: list[str]) -> dict:
     return run_meta() | {"command": "python benchmarks/held_out.py " + " ".join(argv)}
 
 
-def _scores(ds, pred, near_m: float | None) -> dict:
+def _scored(ds, near_m: float | None):
+    """The frames scored: the head in view, and x <= ``near_m`` when given."""
     import numpy as np
 
+    keep = np.asarray(ds.visible, bool)
+    return keep & (ds.poses[:, 0] <= near_m) if near_m is not None else keep
+
+
+def _scores(ds, pred, near_m: float | None) -> dict:
     from branchguard.train.metrics import pose_metrics
 
-    keep = np.asarray(ds.visible, bool)
-    if near_m is not None:
-        keep &= ds.poses[:, 0] <= near_m
+    keep = _scored(ds, near_m)
     truth, p = ds.poses[keep], pred[keep]
     m = pose_metrics(truth, p)
     m["bias"] = dict(zip(("x", "y", "z", "phi"),
@@ -59,9 +63,7 @@ def spread(ds, near_m: float | None) -> dict:
     circular mean) on the scored frames: how widely the labels spread."""
     import numpy as np
 
-    keep = np.asarray(ds.visible, bool)
-    if near_m is not None:
-        keep &= ds.poses[:, 0] <= near_m
+    keep = _scored(ds, near_m)
     t = ds.poses[keep].astype(np.float64)
     mae = {k: float(np.abs(t[:, i] - t[:, i].mean()).mean()) for i, k in enumerate("xyz")}
     phi0 = np.angle(np.exp(1j * t[:, 3]).mean())

@@ -5,10 +5,10 @@
 
 Runs ``branchguard dataset synth --n N --seed 5 --out FILE`` (the default 2 workers) as a
 new process per generator, so the wall time includes the interpreter's start, the imports,
-the worker processes and (synth-6) anny's cached model build, as a user sees it. Skips a
-generator whose extra is not installed. Records docs/results/data.json (section "Rendering
-speed") with the machine, commit and command unless ``--no-record``; then
-``python benchmarks/results.py`` writes the page.
+the worker processes and (synth-6) anny's cached model build, as a user sees it. A generator
+that fails (synth-6 without the `people` extra) gets its error line in the table. Records
+docs/results/data.json (section "Rendering speed") with the machine, commit and command
+unless ``--no-record``; then ``python benchmarks/results.py`` writes the page.
 """
 
 from __future__ import annotations
