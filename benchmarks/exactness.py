@@ -3,11 +3,16 @@
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 1
     python benchmarks/exactness.py --model models/mbv2-8.bgm --frames 1000 --threads 2
     python benchmarks/exactness.py --backends fast,native:all --arm64 200
+    python benchmarks/exactness.py --backends int8,c,c-pulp
 
 ``native:PATH`` runs the native backend on one instruction-set path (``native:all``: every
 path this CPU has, one after another); ``--arm64 N`` also runs the first N frames through the
 ARM64 paths (NEON with and without the dot-product extension) under qemu-aarch64
-(engine/native/crossrun.py), in batches of 8.
+(engine/native/crossrun.py), in batches of 8. ``c`` and ``c-pulp`` are the C edge: the model
+exported as C (``export c``, the portable kernels or the PULP kernels with every layer from
+64 kB L1 tiles, 8 cores' slices in turn), built with the host's cc -O3 as a shared library and
+called through ctypes one frame at a time; their outputs enter the same digest as the
+engine's backends.
 
 The reference (deliberately slow, obvious int64 code) runs once per frame, sharded over
 ``--workers`` processes, and its outputs are cached under runs/exactness/ by model
@@ -79,6 +84,61 @@ def reference_outputs(path: str, images, fingerprint: str, seed: int, workers: i
     return ref
 
 
+class CEdge:
+    """The exported C (firmware/ctypes_lib.CModel) behind the engine's batch interface. C has
+    no batch: each frame runs alone, once; the batch-8 pass reads the batch-1 pass's outputs
+    (memoised by stage and input bytes), so both passes enter the digest as for the engine."""
+
+    def __init__(self, qm, kernels: str, workdir: str):
+        from branchguard.firmware.ctypes_lib import CModel
+
+        self.c, self.n, self.memo = CModel(qm, workdir, kernels=kernels, cores=8), \
+            qm.num_branches, {}
+
+    def _each(self, stage: str, xs, k: int = -1):
+        import numpy as np
+
+        fn = {"trunk": self.c.trunk, "head": self.c.head, "fallback": self.c.fallback,
+              "branch": lambda x: self.c.branch(k, x)}[stage]
+        out = []
+        for x in xs:
+            key = (stage, k, x.tobytes())
+            if key not in self.memo:
+                self.memo[key] = fn(x)
+            out.append(self.memo[key])
+        return np.stack(out)
+
+    def trunk(self, x):
+        return self._each("trunk", x)
+
+    def branch(self, t, i: int):
+        return self._each("branch", t, i)
+
+    def branches(self, t):
+        import numpy as np
+
+        return np.concatenate([self.branch(t, k) for k in range(self.n)], axis=1)
+
+    def head(self, b):
+        return self._each("head", b)
+
+    def fallback(self, x):
+        return self._each("fallback", x)
+
+
+def make_engines(qm, names: list[str], threads: int, workdir: str) -> dict:
+    from branchguard.engine import Engine
+
+    out = {}
+    for b in names:
+        if b in ("c", "c-pulp"):
+            kernels = "pulp" if b == "c-pulp" else "c"
+            out[b] = CEdge(qm, kernels, os.path.join(workdir, b))
+        else:
+            out[b] = Engine(qm, b.split(":")[0], threads=threads)
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--model", default="models/mbv2-8.bgm")
@@ -87,7 +147,8 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                     help="processes for the reference pass")
-    ap.add_argument("--backends", default="fast,torch,int8,native")
+    ap.add_argument("--backends", default="fast,torch,int8,native",
+                    help="comma-separated: fast, torch, int8, native[:ISA|:all], c, c-pulp")
     ap.add_argument("--json", default=None, metavar="FILE",
                     help="also write the rows and the machine, commit and command (for "
                          "docs/results/exactness.md: python benchmarks/results.py)")
@@ -101,10 +162,11 @@ def main() -> None:
                    MKL_NUM_THREADS=str(args.threads), NUMBA_NUM_THREADS=str(args.threads))
         os.execve(sys.executable, [sys.executable, *sys.argv], env)
 
-    import numpy as np
-    from tqdm import tqdm
+    import tempfile
 
-    from branchguard.engine import Engine, load_model
+    import numpy as np
+
+    from branchguard.engine import load_model
 
     qm = load_model(args.model)
     images = np.random.default_rng(args.seed).integers(0, 256, (args.frames, 96, 160),
@@ -118,8 +180,7 @@ def main() -> None:
             names += [f"native:{p}" for p in native.supported_isas()]
         else:
             names.append(b)
-    engines = {b: Engine(qm, b.split(":")[0], threads=args.threads) for b in names}
-    if "torch" in engines or "int8" in engines:
+    if "torch" in names or "int8" in names:
         import torch
 
         torch.set_num_threads(args.threads)
@@ -127,38 +188,47 @@ def main() -> None:
     failed, rows = False, []
     print(f"model {qm.fingerprint[:16]}, {args.frames} frames, {args.threads} thread(s), "
           f"{n_out} stage outputs per frame and batch size")
-    for name, e in engines.items():
-        if name.startswith("native:"):
-            from branchguard.engine import native
-
-            native.set_isa(name.split(":")[1])
-        digest, mismatches, compared = hashlib.sha256(), 0, 0
-        for batch in (1, 8):
-            for s in tqdm(range(0, args.frames, batch), desc=f"{name} batch {batch}",
-                          leave=False):
-                x = images[s:s + batch]
-                t = e.trunk(x)
-                per = [e.branch(t, i) for i in range(qm.num_branches)]
-                merged = e.branches(t)
-                outs = [(t, ref["trunk"][s:s + batch])]
-                outs += [(p, ref["branch"][s:s + batch, i]) for i, p in enumerate(per)]
-                outs += [(merged, ref["branches"][s:s + batch]),
-                         (e.head(merged), ref["head"][s:s + batch]),
-                         (e.fallback(x), ref["fallback"][s:s + batch])]
-                for got, want in outs:
-                    digest.update(np.ascontiguousarray(got).tobytes())
-                    mismatches += not (got.dtype == want.dtype and np.array_equal(got, want))
-                compared += len(outs)
-        failed |= mismatches > 0
-        rows.append({"backend": name, "outputs": compared, "mismatches": mismatches,
-                     "sha256": digest.hexdigest()[:32]})
-        print(f"  {name:<6} {compared} outputs (batch 1 and 8), mismatches vs reference: "
-              f"{mismatches}, sha256 {digest.hexdigest()[:32]}")
+    with tempfile.TemporaryDirectory(prefix="bg-exactness-") as workdir:
+        for name, e in make_engines(qm, names, args.threads, workdir).items():
+            rows.append(_compare(name, e, images, ref, qm.num_branches))
+            failed |= rows[-1]["mismatches"] > 0
     if args.arm64:
         failed |= _arm64(qm, images[:args.arm64], ref, args.arm64, rows)
     if args.json:
         _write_json(args, qm, rows)
     sys.exit(1 if failed else 0)
+
+
+def _compare(name: str, e, images, ref: dict, n_branches: int) -> dict:
+    """Every frame at batch 1 and at batch 8 through backend ``e``: each stage output against
+    the reference's, and one SHA-256 over all of them in order."""
+    import numpy as np
+    from tqdm import tqdm
+
+    if name.startswith("native:"):
+        from branchguard.engine import native
+
+        native.set_isa(name.split(":")[1])
+    digest, mismatches, compared = hashlib.sha256(), 0, 0
+    for batch in (1, 8):
+        for s in tqdm(range(0, len(images), batch), desc=f"{name} batch {batch}", leave=False):
+            x = images[s:s + batch]
+            t = e.trunk(x)
+            per = [e.branch(t, i) for i in range(n_branches)]
+            merged = e.branches(t)
+            outs = [(t, ref["trunk"][s:s + batch])]
+            outs += [(p, ref["branch"][s:s + batch, i]) for i, p in enumerate(per)]
+            outs += [(merged, ref["branches"][s:s + batch]),
+                     (e.head(merged), ref["head"][s:s + batch]),
+                     (e.fallback(x), ref["fallback"][s:s + batch])]
+            for got, want in outs:
+                digest.update(np.ascontiguousarray(got).tobytes())
+                mismatches += not (got.dtype == want.dtype and np.array_equal(got, want))
+            compared += len(outs)
+    print(f"  {name:<6} {compared} outputs (batch 1 and 8), mismatches vs reference: "
+          f"{mismatches}, sha256 {digest.hexdigest()[:32]}")
+    return {"backend": name, "outputs": compared, "mismatches": mismatches,
+            "sha256": digest.hexdigest()[:32]}
 
 
 def _write_json(args, qm, rows: list[dict]) -> None:

@@ -137,7 +137,11 @@ def exactness(doc: dict) -> str:
            f"random uint8 frames (seed {doc['seed']}), {doc['threads']} thread(s). Each backend "
            "runs every frame at batch 1 and again at batch 8; every stage output (trunk, each "
            "branch, all branches grouped, head, fallback) is compared with the pure-Python "
-           "reference's (docs/integer-spec.md).", "",
+           "reference's (docs/integer-spec.md)."
+           + (" `c` and `c-pulp` are the C edge (the model exported as C with the portable "
+              "or the PULP kernels, cc -O3, one frame at a time through ctypes; its batch-8 "
+              "pass stacks the batch-1 outputs)." if any(r["backend"].startswith("c")
+                                                         for r in doc["rows"]) else ""), "",
            "| backend | outputs compared | mismatches | sha256 of all outputs (first 32 hex) |",
            "|---|---|---|---|"]
     for r in doc["rows"]:
