@@ -3,6 +3,17 @@ real AI-deck frames, beside the real PULP-Frontnet's published figures.
 
     python benchmarks/held_out.py --data data/synth5-test.h5 --json docs/results/models.json
     python benchmarks/results.py          # docs/results/models.md from that JSON
+    python benchmarks/held_out.py --data data/synth6-test.h5 --json docs/results/models.json \
+        --label "synth-6 pair" --previous "synth-5 pair=runs/s5pair-on-s6test.json" \
+        --cross "synth-5 pair=runs/s5pair-on-s5test.json" \
+        --cross "synth-5 pair=runs/s5pair-on-s6test.json" \
+        --cross "synth-6 pair=runs/s6pair-on-s5test.json"
+
+``--previous LABEL=FILE``: an earlier held_out.py run of other model files on the same test
+set, whose rows are kept beside these. ``--cross LABEL=FILE`` (repeatable): other runs, on
+this or another test set, tabulated before this one (each network's x MAE on all frames and
+within NEAR_M, and its mean R2): which people a network was trained on against which it is
+tested on.
 
 Scores the frames with the head in view (MAE, R2 with phi on the circle, bias) and the share
 of them each network says show the subject; on the real frames (a person is in view in
@@ -29,9 +40,11 @@ NEAR_M = 3.5
 
 
 def _meta(argv: list[str]) -> dict:
+    import shlex
+
     from branchguard.cli.camera import run_meta
 
-    return run_meta() | {"command": "python benchmarks/held_out.py " + " ".join(argv)}
+    return run_meta() | {"command": "python benchmarks/held_out.py " + shlex.join(argv)}
 
 
 def _scored(ds, near_m: float | None):
@@ -86,6 +99,14 @@ def real_frames(model: str, part: str, folder: str) -> dict:
             for name, row in zip(frames, pred, strict=True)}
 
 
+def _cross_row(label: str, doc: dict) -> dict:
+    """One run's networks in the cross table: x MAE on all frames and within near_m, R2 mean."""
+    return {"models": label, "data": doc["data"], "generator": doc["generator"],
+            "commit": doc["meta"]["commit"],
+            "nets": {name: {"x_all": r["mae"]["x"], "x_near": doc["near_rows"][name]["mae"]["x"],
+                            "r2_mean": r["r2"]["mean"]} for name, r in doc["rows"].items()}}
+
+
 def main(argv: list[str]) -> int:
     from branchguard.cli.camera import DEFAULT_REAL
 
@@ -96,7 +117,22 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--model", default="models/mbv2-8.bgm", help="the integer model file")
     ap.add_argument("--real", default=DEFAULT_REAL, help="folder of real frames")
     ap.add_argument("--json", required=True)
+    ap.add_argument("--label", default="shipped", help="these model files' name in --cross")
+    ap.add_argument("--previous", default=None, metavar="LABEL=FILE")
+    ap.add_argument("--cross", action="append", default=[], metavar="LABEL=FILE")
     args = ap.parse_args(argv)
+    others = {}
+    for spec in [args.previous] * (args.previous is not None) + args.cross:
+        label, _, path = spec.partition("=")
+        if not (label and path):
+            print(f"error: {spec!r}: expected LABEL=FILE", file=sys.stderr)
+            return 2
+        try:
+            with open(path) as f:
+                others[spec] = (label, json.load(f))
+        except (OSError, ValueError) as e:
+            print(f"error: {path}: {e}", file=sys.stderr)
+            return 2
     for path in (args.data, args.split_float, args.fallback_float, args.model):
         if not os.path.exists(path):
             print(f"error: {path}: no such file", file=sys.stderr)
@@ -123,11 +159,17 @@ def main(argv: list[str]) -> int:
            "split": ds.meta.get("ranges", {}).get("split"), "rows": rows, "real": real,
            "published": PUBLISHED, "near_m": NEAR_M, "near_rows": near,
            "spread": {"all": spread(ds, None), "near": spread(ds, NEAR_M)}}
-    if os.path.exists(args.json):  # an earlier model's rows, kept beside the new ones
+    if args.previous:
+        label, old = others[args.previous]
+        doc["previous"] = {"about": label, "rows": old["rows"], "commit": old["meta"]["commit"]}
+    elif os.path.exists(args.json):  # an earlier model's rows, kept beside the new ones
         with open(args.json) as f:
             old = json.load(f)
         if "previous" in old:
             doc["previous"] = old["previous"]
+    if args.cross:
+        doc["cross"] = [_cross_row(*others[spec]) for spec in args.cross] + [
+            _cross_row(args.label, doc)]
     with open(args.json, "w") as f:
         json.dump(doc, f, indent=1)
     for name, r in rows.items():

@@ -98,7 +98,25 @@ def models(doc: dict) -> str:
         for name, r in doc["previous"]["rows"].items():
             out.append(f"| {name} | " + " | ".join(f"{r['mae'][k]:.3f}" for k in POSE)
                        + f" | {r['r2']['mean']:.3f} | {r['seen_share']:.1%} |")
+    if "cross" in doc:
+        out += _models_cross(doc)
     return "\n".join(out + [""])
+
+
+def _models_cross(doc: dict) -> list[str]:
+    """Which people the networks were trained on against which they are tested on."""
+    out = ["", "Across person models: each pair's networks on each generator's held-out test "
+           f"split (the same seed, scenes and camera; capsule-and-sphere people in synth-5, "
+           f"anny's mesh people in synth-6). x MAE in m on all frames with the head in view / "
+           f"within x <= {doc['near_m']} m; R2 mean on all of them.", "",
+           "| models | test set | network | x MAE (all / near) | R2 mean | commit |",
+           "|---|---|---|---|---|---|"]
+    for row in doc["cross"]:
+        for name, n in row["nets"].items():
+            out.append(f"| {row['models']} | {row['generator']} | {name} | "
+                       f"{n['x_all']:.3f} / {n['x_near']:.3f} | {n['r2_mean']:.3f} | "
+                       f"`{row['commit']}` |")
+    return out
 
 
 def _models_near(doc: dict) -> list[str]:

@@ -78,3 +78,10 @@ def test_the_models_page_shows_every_row_and_the_published_one():
     assert "| this test set, x <= 3.5 m | 8 | 0.500 |" in page
     assert "| this test set, all frames with the head in view | 10 | 1.000 |" in page
     assert "| the real test set (ICRA'23 NAS, Table I) | - | 0.40 |" in page
+    doc["cross"] = [{"models": "new pair", "generator": "synth-6", "commit": "abc",
+                     "nets": {"A, float": {"x_all": 0.61, "x_near": 0.42, "r2_mean": 0.3}}},
+                    {"models": "old pair", "generator": "synth-5", "commit": "def",
+                     "nets": {"A, float": {"x_all": 0.71, "x_near": 0.52, "r2_mean": 0.2}}}]
+    page = results.models(doc)
+    assert "| new pair | synth-6 | A, float | 0.610 / 0.420 | 0.300 | `abc` |" in page
+    assert "| old pair | synth-5 | A, float | 0.710 / 0.520 | 0.200 | `def` |" in page

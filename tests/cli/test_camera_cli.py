@@ -20,7 +20,8 @@ def run(*args: str) -> subprocess.CompletedProcess:
 
 
 def test_calibrate_prints_the_real_frames_beside_simulated_ones(tmp_path):
-    r = run("camera", "calibrate", "--n", "3", "--json", str(tmp_path / "cal.json"))
+    r = run("camera", "calibrate", "--generator", "synth-5", "--n", "3", "--json",
+            str(tmp_path / "cal.json"))
     assert r.returncode in (0, 1), r.stderr      # 1: a statistic outside the span
     rows = [line for line in r.stdout.splitlines() if line.startswith("| mean ")]
     assert rows and "127.41" in rows[0] and "52.80" in rows[0]
@@ -35,10 +36,9 @@ def test_calibrate_prints_the_real_frames_beside_simulated_ones(tmp_path):
     assert bad.returncode == 2 and "synth-5 or synth-6" in bad.stderr
 
 
-def test_calibrate_synth6_names_its_generator(tmp_path):
+def test_calibrate_renders_synth6_by_default_and_names_it(tmp_path):
     pytest.importorskip("anny", reason="the people extra (anny) is not installed")
-    r = run("camera", "calibrate", "--generator", "synth-6", "--n", "2", "--json",
-            str(tmp_path / "cal.json"))
+    r = run("camera", "calibrate", "--n", "2", "--json", str(tmp_path / "cal.json"))
     assert r.returncode in (0, 1), r.stderr
     assert "2 synth-6 train frames" in r.stdout
     assert json.loads((tmp_path / "cal.json").read_text())["generator"] == "synth-6"

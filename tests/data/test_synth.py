@@ -66,16 +66,23 @@ def test_wrap_angle():
     assert np.allclose(wrap_angle(a), [0.0, 0.0, math.pi / 2])
 
 
-def test_same_seed_same_frames_any_worker_count():
-    a = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=1, chunk=5), strict=True)]
-    b = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=2, chunk=4), strict=True)]
-    c = [np.concatenate(x) for x in zip(*generate(12, seed=4, workers=1), strict=True)]
+@pytest.mark.parametrize("version", ["synth-5", "synth-6"])
+def test_same_seed_same_frames_any_worker_count(version):
+    if version == "synth-6":  # the default generator: mesh people
+        pytest.importorskip("anny", reason="the people extra (anny) is not installed")
+    a = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=1, chunk=5,
+                                                  version=version), strict=True)]
+    b = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=2, chunk=4,
+                                                  version=version), strict=True)]
+    c = [np.concatenate(x) for x in zip(*generate(12, seed=4, workers=1, version=version),
+                                        strict=True)]
     assert a[0].shape == (12, 96, 160) and a[0].dtype == np.uint8
     assert a[1].shape == (12, 4) and a[1].dtype == np.float32
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     assert not np.array_equal(a[0], c[0])
     assert np.all(a[1][:, 3] > -math.pi) and np.all(a[1][:, 3] <= math.pi)
-    assert metadata(12, 3)["seed"] == 3
+    assert metadata(12, 3, version=version)["seed"] == 3
+    assert metadata(12, 3)["generator"] == "synth-6"      # the default
 
 
 def test_synth_1_still_renders_its_old_bytes():

@@ -76,8 +76,8 @@ def calibrate(
     n: int = typer.Option(60, "--n", help="Simulated frames to compare."),
     seed: int = typer.Option(0, help="Seed of the simulated frames."),
     split: str = typer.Option("train", help="Split of the simulated frames: train or test."),
-    generator: str = typer.Option("synth-5", help="synth-5 (capsule people) or synth-6 (mesh "
-                                  "people: the people extra); the same camera."),
+    generator: str = typer.Option("synth-6", help="synth-6 (mesh people: the people extra) "
+                                  "or synth-5 (capsule people); the same camera."),
     widen: float = typer.Option(0.3, help="Widen the real frames' span by this share of its "
                                 "width (half each side) for the check."),
     json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),

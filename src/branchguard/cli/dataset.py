@@ -22,10 +22,10 @@ def synth(
     out: str = typer.Option("data/synth-train.h5", help="Output file (.h5 or .npz)."),
     workers: int = typer.Option(2, help="Rendering processes (1 = in this process)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
-    generator: str = typer.Option("synth-5", help="synth-5: procedural people in lab-like "
-                                  "rooms through the AI-deck camera model (docs/data.md); "
-                                  "synth-6: synth-5's scenes with anny's mesh people (needs "
-                                  "the 'people' extra); "
+    generator: str = typer.Option("synth-6", help="synth-6: people as anny's body meshes "
+                                  "in lab-like rooms through the AI-deck camera model "
+                                  "(docs/data.md; needs the 'people' extra); synth-5: the "
+                                  "same scenes with capsule-and-sphere people; "
                                   "synth-2: the states a follow-me flight visits in the first "
                                   "world; synth-3: synth-2 with a fifth of the subjects 3.5-8 m "
                                   "away; synth-4: synth-3 with patterned floors, walls, clutter "

@@ -30,7 +30,7 @@ from branchguard.data.world import (
 
 # the default: people in lab-like rooms through the AI-deck camera model (data/synth5.py);
 # the older generators still render their old bytes
-GENERATOR_VERSION = "synth-5"
+GENERATOR_VERSION = "synth-6"
 GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "synth-6")
 # the lab generators: synth-5 (capsule people) and synth-6 (the same scenes, anny's bodies)
 LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh"}
