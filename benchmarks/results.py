@@ -41,7 +41,8 @@ def camera(doc: dict) -> str:
     frames = list(doc["rows"][0]["real"])
     out = ["# Camera calibration: simulated frames beside real AI-deck frames", "",
            *_meta_lines(doc["meta"]),
-           f"{doc['n']} synth-5 {doc['split']} frames (seed {doc['seed']}) against the two "
+           f"{doc['n']} {doc.get('generator', 'synth-5')} {doc['split']} frames "
+           f"(seed {doc['seed']}) against the two "
            "real frames shipped in src/branchguard/data/realframes; the span is the real "
            f"frames' widened by {doc['widen']:.0%} of its width (half each side); docs/camera.md "
            "defines each statistic.", "",
