@@ -66,10 +66,10 @@ def test_wrap_angle():
     assert np.allclose(wrap_angle(a), [0.0, 0.0, math.pi / 2])
 
 
-@pytest.mark.parametrize("version", ["synth-5", "synth-6"])
-def test_same_seed_same_frames_any_worker_count(version):
-    if version == "synth-6":  # the default generator: mesh people
-        pytest.importorskip("anny", reason="the people extra (anny) is not installed")
+def test_same_seed_same_frames_any_worker_count():
+    """synth-5 here; synth-6 (the default, mesh people) across worker processes:
+    tests/data/test_meshpeople.py."""
+    version = "synth-5"
     a = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=1, chunk=5,
                                                   version=version), strict=True)]
     b = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=2, chunk=4,
