@@ -18,6 +18,8 @@ restart for the fog), fd counts at the first and last sample, frames/s, and the 
 and 99.9th percentile e2e latency. The model is the tests' tiny split model (a few hundred
 weights, so the run measures the system, not the network): ``--model`` takes another.
 Exit status 1 on a false alarm or on growth over the limits (1 MB per 10^5 frames, fds).
+The fog's logs go to a temporary directory, removed after a passing run and named after a
+failing one.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import argparse
 import json
 import multiprocessing as mp
 import os
+import shutil
 import sys
 import tempfile
 import threading
@@ -260,7 +263,12 @@ def main() -> None:
     out["growth_judged"] = judged
     if not judged:
         print(f"(growth not judged: fewer than {JUDGE_FROM:,} frames)")
-    sys.exit(1 if out["false_alarms"] or (judged and (grew or fds_grew)) else 0)
+    failed = bool(out["false_alarms"] or (judged and (grew or fds_grew)))
+    if failed:
+        print(f"the fog's logs and event files are kept in {work}")
+    else:  # a passing run leaves nothing behind in the temporary directory
+        shutil.rmtree(work, ignore_errors=True)
+    sys.exit(1 if failed else 0)
 
 
 if __name__ == "__main__":
