@@ -18,15 +18,22 @@ def quantize_command(
     calib: str = typer.Option(..., help="Calibration dataset file."),
     calib_frames: int = typer.Option(256, help="Frames of CALIB used to find activation ranges."),
     out: str = typer.Option(..., help="Output .bgm file."),
+    activations: str = typer.Option(
+        "per-tensor", help="Activation scales: per-tensor (one per tensor) or per-channel "
+        "(one per channel, folded into the next layer's weights; docs/models.md)."),
 ) -> None:
     """Post-training quantization to an integer model file (.bgm) with a fingerprint."""
     from branchguard.data.loaders import load_dataset
     from branchguard.engine import save_model
     from branchguard.quant import quantize_models
+    from branchguard.quant.ptq import ACTIVATIONS
     from branchguard.train.trainer import load_checkpoint
 
     if calib_frames < 1:
         raise BranchguardError(f"--calib-frames must be at least 1, got {calib_frames}")
+    if activations not in ACTIVATIONS:
+        raise BranchguardError(f"--activations must be one of {', '.join(ACTIVATIONS)}, "
+                               f"got {activations!r}")
     split, ckpt = load_checkpoint(model)
     if ckpt["model_config"].get("arch") != "mbv2":
         raise BranchguardError(f"{model}: the split model must be an mbv2 checkpoint")
@@ -43,6 +50,10 @@ def quantize_command(
                              {"split": ckpt["model_config"], "fallback": fb_cfg},
                              extra={"source": os.path.basename(model),
                                     "fallback_source": os.path.basename(fallback or ""),
-                                    "calib_frames": len(images)})
+                                    "calib_frames": len(images),
+                                    # absent: per-tensor (files from before the option)
+                                    **({"activations": activations}
+                                       if activations != "per-tensor" else {})},
+                             activations=activations)
     fp = save_model(qm, out)
     console.print(f"wrote {out} ({os.path.getsize(out):,} bytes), fingerprint {fp}")

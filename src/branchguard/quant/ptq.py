@@ -2,8 +2,9 @@
 
 Steps: fold BatchNorm into convolutions; run the float graph on calibration images to find
 each activation's range; quantize weights per output channel; derive every multiplier and
-shift as integers (docs/integer-spec.md). All branch outputs share one scale, so the
-head reads one int8 tensor.
+shift as integers (docs/integer-spec.md). Per tensor (the default): one scale per
+activation tensor, and all branch outputs share one so the head reads one int8 tensor;
+``activations="per-channel"``: one scale per channel (perchannel.py).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from branchguard.errors import BranchguardError
 
 INPUT_SCALE = 1.0 / 128.0  # int8 input = uint8 - 128 (spec section 1)
 PERCENTILE = 99.99          # activation range for outputs without a ReLU6 cap
+ACTIVATIONS = ("per-tensor", "per-channel")  # activation scales: quantize --activations
 
 
 # ---- float graph: the engine's op structure with float weights ---------------------------
@@ -44,12 +46,14 @@ class FConv:
     groups: int
     act: str | None           # "relu6", "relu" or None
     range: float = 0.0
+    ranges: np.ndarray | None = None  # per channel (perchannel.py)
 
 
 @dataclass(eq=False)
 class FResidual:
     body: list
     range: float = 0.0
+    ranges: np.ndarray | None = None  # per channel (perchannel.py)
 
 
 @dataclass(eq=False)
@@ -61,6 +65,7 @@ class FMaxPool:
 @dataclass(eq=False)
 class FGap:
     range: float = 0.0
+    ranges: np.ndarray | None = None  # per channel (perchannel.py)
     hw: int = 0               # pooled positions, seen during calibration
 
 
@@ -150,7 +155,20 @@ def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
                 k = max(1, int(round(len(sample) * PERCENTILE / 100.0)))
                 r = float(sample.kthvalue(k).values)
             op.range = max(op.range, r, 1e-6)
+            if not isinstance(op, FLinear):
+                rc = _channel_ranges(x, getattr(op, "act", None) == "relu6")
+                op.ranges = rc if op.ranges is None else np.maximum(op.ranges, rc)
     return x
+
+
+def _channel_ranges(x: torch.Tensor, relu6: bool) -> np.ndarray:
+    """Per channel (axis 1): the largest |value| after a ReLU6, else the PERCENTILE-th."""
+    a = x.abs().transpose(0, 1).reshape(x.shape[1], -1)
+    if relu6:
+        return a.max(dim=1).values.double().numpy()
+    a = a[:, ::max(1, a.shape[1] // 100_000)]
+    k = max(1, int(round(a.shape[1] * PERCENTILE / 100.0)))
+    return a.kthvalue(k, dim=1).values.double().numpy()
 
 
 # ---- integer constants -------------------------------------------------------------------
@@ -271,8 +289,11 @@ def _calibration_input(images: np.ndarray) -> torch.Tensor:
     return (torch.from_numpy(images).double().unsqueeze(1) - 128.0) / 128.0
 
 
-def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32) -> dict:
-    """Integer trunk, branches and head of a MultiBranchMobileNetV2 (eval mode)."""
+def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32,
+                  activations: str = "per-tensor") -> dict:
+    """Integer trunk, branches and head of a MultiBranchMobileNetV2 (eval mode); with
+    ``activations="per-channel"`` every activation's channels on their own scales
+    (perchannel.py)."""
     model = model.eval()
     trunk = _graph_of_sequence(list(model.trunk))
     branches = [_graph_of_sequence(list(b)) for b in model.branches]
@@ -286,6 +307,18 @@ def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32) -> dict
     in_shape = (1, *images.shape[1:])
     t_shape = _shape_of(trunk, in_shape)
     b_shape = _shape_of(branches[0], t_shape)
+    if activations == "per-channel":
+        from branchguard.quant import perchannel as pc
+
+        q_trunk, s_t, _ = pc.quantize_ops(trunk, pc.input_scales())
+        qb = [pc.quantize_ops(b, s_t) for b in branches]
+        q_head, _, extra = pc.quantize_ops(head, np.concatenate([b[1] for b in qb]))
+        q_branches = [b[0] for b in qb]
+        return {"trunk": _stage(q_trunk, in_shape, t_shape),
+                "branches": [_stage(b, t_shape, b_shape) for b in q_branches],
+                "head": _stage(q_head, (len(branches) * b_shape[0], *b_shape[1:]),
+                               (model.head.linear.out_features,), "int32"),
+                "head_scale": extra["out_scale"]}
     q_trunk, s_t, _ = _quantize_ops(trunk, INPUT_SCALE)
     # one shared scale for every branch output, so the concatenation is one tensor
     s_b = max(_act_scale(b[-1]) if isinstance(b[-1], FConv) else b[-1].range / 127.0
@@ -299,24 +332,36 @@ def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32) -> dict
             "head_scale": extra["out_scale"]}
 
 
-def quantize_frontnet(model: nn.Module, images: np.ndarray, batch: int = 64) -> dict:
+def quantize_frontnet(model: nn.Module, images: np.ndarray, batch: int = 64,
+                      activations: str = "per-tensor") -> dict:
     model = model.eval()
     ops = _graph_of_sequence(list(model.features) + [model.linear])
     with torch.no_grad():
         for s in range(0, len(images), batch):
             _fforward(ops, _calibration_input(images[s:s + batch]), record=True)
-    q, _, extra = _quantize_ops(ops, INPUT_SCALE)
+    if activations == "per-channel":
+        from branchguard.quant import perchannel as pc
+
+        q, _, extra = pc.quantize_ops(ops, pc.input_scales())
+    else:
+        q, _, extra = _quantize_ops(ops, INPUT_SCALE)
     return {"fallback": _stage(q, (1, *images.shape[1:]), (model.linear.out_features,), "int32"),
             "fallback_scale": extra["out_scale"]}
 
 
 def quantize_models(split_model: nn.Module, fallback: nn.Module | None, calib: np.ndarray,
-                    config: dict, extra: dict | None = None) -> IntegerModel:
-    """IntegerModel from a float MultiBranchMobileNetV2 and (optionally) a Frontnet."""
+                    config: dict, extra: dict | None = None,
+                    activations: str = "per-tensor") -> IntegerModel:
+    """IntegerModel from a float MultiBranchMobileNetV2 and (optionally) a Frontnet;
+    ``activations``: one scale per activation tensor ("per-tensor") or per channel."""
     if calib.ndim != 3 or calib.dtype != np.uint8 or len(calib) == 0:
         raise BranchguardError("calibration images must be a non-empty uint8 (n, H, W) array")
-    parts = quantize_mbv2(split_model, calib)
-    fb = quantize_frontnet(fallback, calib) if fallback is not None else {}
+    if activations not in ACTIVATIONS:
+        raise BranchguardError(f"activations must be one of {', '.join(ACTIVATIONS)}, "
+                               f"got {activations!r}")
+    parts = quantize_mbv2(split_model, calib, activations=activations)
+    fb = quantize_frontnet(fallback, calib, activations=activations) \
+        if fallback is not None else {}
     return IntegerModel(config=config, trunk=parts["trunk"], branches=parts["branches"],
                         head=parts["head"], head_scale=np.asarray(parts["head_scale"], np.float64),
                         fallback=fb.get("fallback"),
