@@ -40,6 +40,16 @@ def test_two_processes_fly_what_one_flies_and_resume_reuses_only_the_same_flight
     seen.clear()
     fly_all(cfgs, resume=True, on_done=lambda c, s, r: seen.append(r))
     assert seen == [True, False]
+    # mocap reads no model file: another model file is the same flight; for a network, not
+    other = tmp_path / "other.bgm"
+    other.write_bytes(b"another model")
+    assert finished(replace(cfgs[0], model=str(other))) is not None
+    with open(os.path.join(cfgs[0].out, DONE)) as f:
+        done = json.load(f)
+    done["config"]["predictor"] = "frontnet"
+    with open(os.path.join(cfgs[0].out, DONE), "w") as f:
+        json.dump(done, f)
+    assert finished(replace(cfgs[0], predictor="frontnet", model=str(other))) is None
 
 
 def test_mesh_world_flights_each_fly_in_a_process_of_their_own(tmp_path):

@@ -5,7 +5,8 @@ A finished flight's folder holds ``done.json``: the flight's configuration (as f
 records it) and the SHA-256 of its model file, written after everything else. With
 ``resume`` a flight whose folder has a ``done.json`` equal to what would be flown now is
 not flown again; its summary.json is read instead. Anything else (no marker, another
-option, another model file) is flown.
+option, another model file) is flown. A predictor that reads no model file (mocap,
+synthetic) flies the same with any, so for it the model file is not compared.
 """
 
 from __future__ import annotations
@@ -22,8 +23,11 @@ from branchguard.flightsim.flight import FlightConfig, config_dict, run_flight
 DONE = "done.json"
 
 
+READS_MODEL = ("frontnet", "mbv2")  # the predictors whose flights depend on --model
+
+
 def model_sha256(path: str) -> str | None:
-    """The model file's SHA-256 (None for a predictor flown without one)."""
+    """The model file's SHA-256 (None where there is no such file)."""
     if not os.path.isfile(path):
         return None
     h = hashlib.sha256()
@@ -53,7 +57,14 @@ def finished(cfg: FlightConfig) -> dict | None:
             summary = json.load(f)
     except (OSError, ValueError):
         return None
-    return summary if done == marker(cfg) else None
+    return summary if _compared(done, cfg) == _compared(marker(cfg), cfg) else None
+
+
+def _compared(mark: dict, cfg: FlightConfig) -> dict:
+    """What of a marker must match: all of it, less the model where the predictor reads none."""
+    if cfg.predictor in READS_MODEL or not isinstance(mark.get("config"), dict):
+        return mark
+    return {"config": {k: v for k, v in mark["config"].items() if k != "model"}}
 
 
 def _fly(cfg: FlightConfig) -> dict:
