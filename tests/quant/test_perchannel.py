@@ -139,3 +139,33 @@ def test_an_unknown_activation_mode_is_refused():
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "--activations must be one of" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_the_cli_quantizes_per_channel_unless_told_per_tensor(pair, tmp_path, noise_dataset):
+    """`branchguard quantize` defaults to per-channel and records it; --activations
+    per-tensor gives the ops of the library's default (the files made before the option)."""
+    from branchguard.engine import load_model
+
+    split = pair[0]
+    ckpt = tmp_path / "split.pt"
+    torch.save({"model_config": split.config, "model": split.state_dict()}, ckpt)
+    calib = noise_dataset(8)
+    made = {}
+    for extra in ([], ["--activations", "per-tensor"]):
+        out = tmp_path / f"m{len(extra)}.bgm"
+        r = subprocess.run([sys.executable, "-m", "branchguard", "quantize", "--model",
+                            str(ckpt), "--calib", str(calib), "--out", str(out), *extra],
+                           capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        made[extra[-1] if extra else "default"] = load_model(str(out))
+    assert made["default"].extra["activations"] == "per-channel"
+    assert "activations" not in made["per-tensor"].extra
+    from branchguard.data.loaders import load_dataset
+
+    images = load_dataset(str(calib)).images
+    lib = quantize_models(split, None, images, {"split": split.config, "fallback": None})
+    frames = images[:2]
+    assert np.array_equal(Engine(lib, "fast").infer(frames),
+                          Engine(made["per-tensor"], "fast").infer(frames))
+    assert not np.array_equal(Engine(lib, "fast").infer(frames),
+                              Engine(made["default"], "fast").infer(frames))

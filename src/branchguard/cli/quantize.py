@@ -19,8 +19,9 @@ def quantize_command(
     calib_frames: int = typer.Option(256, help="Frames of CALIB used to find activation ranges."),
     out: str = typer.Option(..., help="Output .bgm file."),
     activations: str = typer.Option(
-        "per-tensor", help="Activation scales: per-tensor (one per tensor) or per-channel "
-        "(one per channel, folded into the next layer's weights; docs/models.md)."),
+        "per-channel", help="Activation scales: per-channel (one per channel, folded into "
+        "the next layer's weights; docs/models.md) or per-tensor (one per tensor: the files "
+        "made before this option)."),
 ) -> None:
     """Post-training quantization to an integer model file (.bgm) with a fingerprint."""
     from branchguard.data.loaders import load_dataset
