@@ -26,9 +26,9 @@ lint: $(STAMP)
 
 # --dist loadfile: each test file runs on one worker, so a file's fixtures (a Ray cluster,
 # the exported C edge) are built once; --dist loadgroup would group by marks, but with
-# pytest 9.2 it silently does not (pytest-dev/pytest-xdist#1386)
+# pytest 9.2 it silently does not (pytest-dev/pytest-xdist#1386); the files' order: tests/conftest.py
 test: lint
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadfile --durations=25
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadfile --no-loadscope-reorder --durations=25
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache .ruff_cache

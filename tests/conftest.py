@@ -95,3 +95,19 @@ def start_fog(tmp_path):
     yield start
     for f in fogs:
         f.stop()
+
+
+# make test hands whole files to two xdist workers (--dist loadfile). xdist's default order is
+# by test count, largest first, which handed the Ray fleet module (5 tests, the longest file:
+# 80 s on a quiet machine, 5 min beside two busy processes) out last, to run alone at the end.
+# The Makefile turns that order off (--no-loadscope-reorder) and this hook restores it with the
+# files named here first, so they overlap everything else.
+SLOW_FIRST = ("tests/fleet/test_ray_pool.py",)
+
+
+def pytest_collection_modifyitems(config, items):
+    files: dict[str, list] = {}
+    for item in items:
+        files.setdefault(item.nodeid.split("::")[0], []).append(item)
+    order = sorted(files, key=lambda f: (f not in SLOW_FIRST, -len(files[f])))
+    items[:] = [item for f in order for item in files[f]]
