@@ -27,7 +27,7 @@ def quantize_command(
     from branchguard.data.loaders import load_dataset
     from branchguard.engine import save_model
     from branchguard.quant import quantize_models
-    from branchguard.quant.ptq import ACTIVATIONS
+    from branchguard.quant.quantize import ACTIVATIONS
     from branchguard.train.trainer import load_checkpoint
 
     if calib_frames < 1:

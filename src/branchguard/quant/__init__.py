@@ -1,5 +1,5 @@
 """Post-training quantization: trained float model -> IntegerModel (engine ops)."""
 
-from branchguard.quant.ptq import quantize_models
+from branchguard.quant.quantize import quantize_models
 
 __all__ = ["quantize_models"]
