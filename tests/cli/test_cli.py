@@ -77,6 +77,14 @@ def test_train_resume_takes_epochs_and_threads_but_keeps_the_recipe(tmp_path, no
     assert (cfg["epochs"], cfg["threads"], cfg["batch_size"]) == (2, 1, 16)
 
 
+def test_train_refuses_a_phi_weight_that_is_not_positive(tmp_path, noise_dataset):
+    out = tmp_path / "run"
+    r = run("train", "--arch", "frontnet", "--data", str(noise_dataset(8)), "--epochs", "1",
+            "--phi-weight", "0", "--out", str(out))
+    assert r.returncode == 2 and "phi_weight must be a positive number" in r.stderr
+    assert "Traceback" not in r.stderr and not out.exists()
+
+
 def test_dataset_flights_writes_labelled_frames_from_flown_trajectories(tmp_path):
     out = tmp_path / "f.h5"
     r = subprocess.run([sys.executable, "-m", "branchguard", "dataset", "flights",

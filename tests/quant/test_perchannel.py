@@ -77,7 +77,7 @@ def test_per_channel_scales_keep_a_narrow_channel_that_matters():
     frames = np.kron(rng.integers(0, 256, (40, 4, 4)), np.ones((4, 4))).astype(np.uint8)
     graph = _graph(0)
     with torch.no_grad():
-        _fforward(graph, _calibration_input(frames[:32]), record=True)
+        _fforward(graph, _calibration_input(frames[:32]), record=True, per_channel=True)
         want = _fforward(graph, _calibration_input(frames[32:]), record=False).numpy()
     err = {}
     for mode, (ops, _, extra) in (("per-tensor", _quantize_ops(graph, INPUT_SCALE)),

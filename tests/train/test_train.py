@@ -16,6 +16,7 @@ from branchguard.train.trainer import (
     load_checkpoint,
     model_config_of,
     summed_l1,
+    summed_l1_np,
     train,
 )
 
@@ -52,6 +53,24 @@ def test_frames_without_the_subject_add_nothing_to_the_pose_loss():
     visible = torch.tensor([1, 1, 0, 0], dtype=torch.uint8)
     assert summed_l1(pred, target, visible).item() == pytest.approx(1.0)
     assert summed_l1(pred, target, torch.zeros(4, dtype=torch.uint8)).item() == 0.0
+
+
+def test_phi_weight_scales_phi_s_term_alone_in_training_and_validation():
+    target = torch.zeros(3, 4)
+    pred = torch.tensor([[1.0, 0, 0, 0.5], [1.0, 0, 0, -0.5], [1.0, 0, 0, 0.5]])
+    assert summed_l1(pred, target).item() == pytest.approx(1.5)
+    assert summed_l1(pred, target, phi_weight=4.0).item() == pytest.approx(3.0)
+    visible = np.ones(3, np.uint8)
+    assert summed_l1_np(pred.numpy(), target.numpy(), visible, 4.0) == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("weight", [0.0, -1.0, float("nan")])
+def test_a_phi_weight_that_is_not_positive_is_refused(tmp_path, noise_dataset, weight):
+    cfg = TrainConfig(arch="frontnet", data=str(noise_dataset(8)), epochs=1,
+                      out=str(tmp_path / "run"), phi_weight=weight)
+    with pytest.raises(BranchguardError, match="phi_weight"):
+        train(cfg, progress=False)
+    assert not (tmp_path / "run").exists()                  # checked before any work
 
 
 def test_flip_negates_y_and_phi_and_mirrors_the_image():

@@ -40,6 +40,8 @@ def train_command(
     visibility: bool = typer.Option(False, help="A fifth output, 'subject in view' (a logit, "
                                                 "logistic loss); the pose loss leaves out "
                                                 "frames without the subject (docs/models.md)."),
+    phi_weight: float = typer.Option(1.0, help="Weight of phi's term in the summed L1 "
+                                               "(1: the Frontnet recipe; docs/models.md)."),
 ) -> None:
     """Train with the PULP-Frontnet recipe (docs/models.md)."""
     from branchguard.train.trainer import TrainConfig, train
@@ -51,7 +53,8 @@ def train_command(
     cfg = TrainConfig(arch=arch, branches=branches, trunk_cut=trunk_cut, head_cut=head_cut,
                       branch_width=branch_width, frontnet_config=config, data=data, val=val,
                       max_train=max_train, epochs=epochs, batch_size=batch_size, lr=lr,
-                      seed=seed, threads=threads, out=out, init=init, visibility=visibility)
+                      seed=seed, threads=threads, out=out, init=init, visibility=visibility,
+                      phi_weight=phi_weight)
     if resume and os.path.exists(saved_config):
         with open(saved_config) as f:
             saved = json.load(f)

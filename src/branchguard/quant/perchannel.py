@@ -26,8 +26,6 @@ multiplier grows without bound on a channel calibration saw (nearly) dead.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import torch
 
@@ -43,6 +41,7 @@ from branchguard.quant.ptq import (
     _bias,
     _weights,
     multiplier_shift,
+    residual_constants,
 )
 
 FLOOR = 1.0 / 256.0  # a channel's range at least this share of its tensor's widest channel's
@@ -74,15 +73,7 @@ def _conv(op: FConv, s_in: np.ndarray, s_out: np.ndarray | None):
 def _residual(op: FResidual, s_in: np.ndarray, s_out: np.ndarray | None):
     body, s_body, _ = quantize_ops(op.body, s_in)
     s_out = channel_scales(op) if s_out is None else s_out
-    mx, mb, sh = (np.zeros(len(s_out), np.int64) for _ in range(3))
-    for c, (rx, rb) in enumerate(zip(s_in / s_out, s_body / s_out, strict=True)):
-        s = 31 - max(math.frexp(rx)[1], math.frexp(rb)[1])
-        if max(round(rx * 2**s), round(rb * 2**s)) >= 2**31:
-            s -= 1
-        if not 1 <= s <= 62:
-            raise BranchguardError(f"residual factors {rx}, {rb} out of range")
-        mx[c], mb[c], sh[c] = round(rx * 2**s), round(rb * 2**s), s
-    return Residual(body, mx, mb, sh), s_out
+    return Residual(body, *residual_constants(s_in / s_out, s_body / s_out)), s_out
 
 
 def quantize_ops(ops: list, s_in: np.ndarray, out_scales: np.ndarray | None = None

@@ -127,7 +127,10 @@ def _graph_of_sequence(modules: list[nn.Module]) -> list:
     return ops
 
 
-def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
+def _fforward(ops: list, x: torch.Tensor, record: bool, per_channel: bool = False
+              ) -> torch.Tensor:
+    """The float graph on ``x``; ``record``: widen each op's calibrated range (``range``,
+    and with ``per_channel`` also ``ranges``, one per channel) by this batch's."""
     for op in ops:
         if isinstance(op, FConv):
             x = F.conv2d(x, op.weight, op.bias, op.stride, op.padding, 1, op.groups)
@@ -136,7 +139,7 @@ def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
             elif op.act == "relu":
                 x = x.clamp_min(0.0)
         elif isinstance(op, FResidual):
-            x = x + _fforward(op.body, x, record)
+            x = x + _fforward(op.body, x, record, per_channel)
         elif isinstance(op, FMaxPool):
             x = F.max_pool2d(x, op.kernel, op.stride)
         elif isinstance(op, FGap):
@@ -153,7 +156,7 @@ def _fforward(ops: list, x: torch.Tensor, record: bool) -> torch.Tensor:
                 k = max(1, int(round(len(sample) * PERCENTILE / 100.0)))
                 r = float(sample.kthvalue(k).values)
             op.range = max(op.range, r, 1e-6)
-            if not isinstance(op, FLinear):
+            if per_channel and not isinstance(op, FLinear):
                 rc = _channel_ranges(x, getattr(op, "act", None) == "relu6")
                 op.ranges = rc if op.ranges is None else np.maximum(op.ranges, rc)
     return x
@@ -170,6 +173,22 @@ def _channel_ranges(x: torch.Tensor, relu6: bool) -> np.ndarray:
 
 
 # ---- integer constants -------------------------------------------------------------------
+
+def residual_constants(rx: np.ndarray, rb: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per channel, a residual add's (mult_x, mult_b, shift): the two real factors (input
+    scale / output scale, body scale / output scale) on one shift, the largest that keeps
+    both multipliers below 2^31 (docs/integer-spec.md: residual add)."""
+    mx, mb, sh = (np.zeros(len(rx), np.int64) for _ in range(3))
+    for c, (x, b) in enumerate(zip(rx, rb, strict=True)):
+        s = 31 - max(math.frexp(x)[1], math.frexp(b)[1])
+        if max(round(x * 2**s), round(b * 2**s)) >= 2**31:
+            s -= 1
+        if not 1 <= s <= 62:
+            raise BranchguardError(f"residual factors {x}, {b} out of range")
+        mx[c], mb[c], sh[c] = round(x * 2**s), round(b * 2**s), s
+    return mx, mb, sh
+
 
 def multiplier_shift(real: np.ndarray, bits: int = 15) -> tuple[np.ndarray, np.ndarray]:
     """Integers (2^(bits-1) <= M < 2^bits, 1 <= S <= 62) with M / 2^S closest to ``real``.
@@ -234,16 +253,9 @@ def _quantize_ops(ops: list, s_in: float, out_override: float | None = None,
         elif isinstance(op, FResidual):
             body, s_body, _ = _quantize_ops(op.body, s_in)
             s_out = out_override if (last and out_override) else op.range / 127.0
-            rx, rb = s_in / s_out, s_body / s_out
-            e = max(math.frexp(rx)[1], math.frexp(rb)[1])
-            s = 31 - e
             c = body[-1].weight.shape[0]
-            mx, mb = int(round(rx * 2**s)), int(round(rb * 2**s))
-            if max(mx, mb) >= 2**31:
-                s -= 1
-                mx, mb = int(round(rx * 2**s)), int(round(rb * 2**s))
-            full = np.full(c, 0, np.int64)
-            out.append(Residual(body, full + mx, full + mb, full + s))
+            out.append(Residual(body, *residual_constants(np.full(c, s_in / s_out),
+                                                          np.full(c, s_body / s_out))))
         elif isinstance(op, FMaxPool):
             out.append(MaxPool(op.kernel, op.stride))
             s_out = s_in

@@ -31,35 +31,32 @@ def quantize_mbv2(model: nn.Module, images: np.ndarray, batch: int = 32,
     ``activations="per-channel"`` every activation's channels on their own scales
     (perchannel.py)."""
     model = model.eval()
+    per_channel = activations == "per-channel"
     trunk = _graph_of_sequence(list(model.trunk))
     branches = [_graph_of_sequence(list(b)) for b in model.branches]
     head = _graph_of_sequence(list(model.head.features) + [model.head.pool, model.head.linear])
     with torch.no_grad():
         for s in range(0, len(images), batch):
             x = _calibration_input(images[s:s + batch])
-            t = _fforward(trunk, x, record=True)
-            outs = [_fforward(b, t, record=True) for b in branches]
-            _fforward(head, torch.cat(outs, 1), record=True)
+            t = _fforward(trunk, x, True, per_channel)
+            outs = [_fforward(b, t, True, per_channel) for b in branches]
+            _fforward(head, torch.cat(outs, 1), True, per_channel)
     in_shape = (1, *images.shape[1:])
     t_shape = _shape_of(trunk, in_shape)
     b_shape = _shape_of(branches[0], t_shape)
-    if activations == "per-channel":
+    head_in = (len(branches) * b_shape[0], *b_shape[1:])
+    if per_channel:
         q_trunk, s_t, _ = pc.quantize_ops(trunk, pc.input_scales())
         qb = [pc.quantize_ops(b, s_t) for b in branches]
         q_head, _, extra = pc.quantize_ops(head, np.concatenate([b[1] for b in qb]))
         q_branches = [b[0] for b in qb]
-        return {"trunk": _stage(q_trunk, in_shape, t_shape),
-                "branches": [_stage(b, t_shape, b_shape) for b in q_branches],
-                "head": _stage(q_head, (len(branches) * b_shape[0], *b_shape[1:]),
-                               (model.head.linear.out_features,), "int32"),
-                "head_scale": extra["out_scale"]}
-    q_trunk, s_t, _ = _quantize_ops(trunk, INPUT_SCALE)
-    # one shared scale for every branch output, so the concatenation is one tensor
-    s_b = max(_act_scale(b[-1]) if isinstance(b[-1], FConv) else b[-1].range / 127.0
-              for b in branches)
-    q_branches = [_quantize_ops(b, s_t, out_override=s_b)[0] for b in branches]
-    head_in = (len(branches) * b_shape[0], *b_shape[1:])
-    q_head, _, extra = _quantize_ops(head, s_b, in_channels=head_in[0])
+    else:
+        q_trunk, s_t, _ = _quantize_ops(trunk, INPUT_SCALE)
+        # one shared scale for every branch output, so the concatenation is one tensor
+        s_b = max(_act_scale(b[-1]) if isinstance(b[-1], FConv) else b[-1].range / 127.0
+                  for b in branches)
+        q_branches = [_quantize_ops(b, s_t, out_override=s_b)[0] for b in branches]
+        q_head, _, extra = _quantize_ops(head, s_b, in_channels=head_in[0])
     return {"trunk": _stage(q_trunk, in_shape, t_shape),
             "branches": [_stage(b, t_shape, b_shape) for b in q_branches],
             "head": _stage(q_head, head_in, (model.head.linear.out_features,), "int32"),
@@ -72,7 +69,8 @@ def quantize_frontnet(model: nn.Module, images: np.ndarray, batch: int = 64,
     ops = _graph_of_sequence(list(model.features) + [model.linear])
     with torch.no_grad():
         for s in range(0, len(images), batch):
-            _fforward(ops, _calibration_input(images[s:s + batch]), record=True)
+            _fforward(ops, _calibration_input(images[s:s + batch]), True,
+                      activations == "per-channel")
     if activations == "per-channel":
         q, _, extra = pc.quantize_ops(ops, pc.input_scales())
     else:

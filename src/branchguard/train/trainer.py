@@ -50,6 +50,7 @@ class TrainConfig:
     init: str | None = None         # warm start: weights from this checkpoint, fresh optimizer
     visibility: bool = False        # a fifth output, "subject in view", with a logistic loss
     visibility_weight: float = 1.0  # its loss's weight beside the summed L1
+    phi_weight: float = 1.0         # phi's term in the summed L1 (1: the Frontnet recipe)
 
 
 def build_model(model_config: dict) -> nn.Module:
@@ -84,13 +85,16 @@ def flip_batch(x: torch.Tensor, y: torch.Tensor, mask: torch.Tensor) -> tuple[to
 
 
 def summed_l1(pred: torch.Tensor, target: torch.Tensor,
-              visible: torch.Tensor | None = None) -> torch.Tensor:
+              visible: torch.Tensor | None = None, phi_weight: float = 1.0) -> torch.Tensor:
     """Sum over (x, y, z, phi) of the mean absolute error, phi's wrapped onto the circle (a
-    prediction of +3.1 for -3.1 costs 0.08 rad, not 6.2), over the frames whose subject is
-    in view (``visible``; all when None): a frame without a head has no pose to learn."""
+    prediction of +3.1 for -3.1 costs 0.08 rad, not 6.2) and weighted by ``phi_weight``,
+    over the frames whose subject is in view (``visible``; all when None): a frame without
+    a head has no pose to learn."""
     d = pred[:, :4] - target
     d = torch.cat([d[:, :3], torch.remainder(d[:, 3:4] + math.pi, 2 * math.pi) - math.pi], 1)
     d = d.abs()
+    if phi_weight != 1.0:
+        d = d * d.new_tensor([1.0, 1.0, 1.0, phi_weight])
     if visible is None:
         return d.mean(dim=0).sum()
     w = visible.to(d.dtype)[:, None]
@@ -103,21 +107,23 @@ def visibility_loss(pred: torch.Tensor, visible: torch.Tensor) -> torch.Tensor:
 
 
 def training_loss(pred: torch.Tensor, target: torch.Tensor, visible: torch.Tensor,
-                  visibility_weight: float = 1.0) -> torch.Tensor:
+                  visibility_weight: float = 1.0, phi_weight: float = 1.0) -> torch.Tensor:
     """summed_l1 on the frames with the subject in view, plus the visibility loss where the
     model has a fifth output."""
-    loss = summed_l1(pred, target, visible)
+    loss = summed_l1(pred, target, visible, phi_weight)
     if pred.shape[1] == 5:
         loss = loss + visibility_weight * visibility_loss(pred, visible)
     return loss
 
 
-def summed_l1_np(pred: np.ndarray, target: np.ndarray, visible: np.ndarray) -> float:
+def summed_l1_np(pred: np.ndarray, target: np.ndarray, visible: np.ndarray,
+                 phi_weight: float = 1.0) -> float:
     """summed_l1 in NumPy, for validation."""
     keep = np.asarray(visible, bool)
     if not keep.any():
         return 0.0
-    return float(np.abs(residuals(target[keep], pred[keep])).mean(axis=0).sum())
+    mae = np.abs(residuals(target[keep], pred[keep])).mean(axis=0)
+    return float((mae * np.array([1.0, 1.0, 1.0, phi_weight])).sum())
 
 
 def predict(model: nn.Module, images: np.ndarray, batch_size: int = 256) -> np.ndarray:
@@ -163,6 +169,8 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
 
     if cfg.epochs < 1 or cfg.batch_size < 1:
         raise BranchguardError("epochs and batch_size must be at least 1")
+    if not (math.isfinite(cfg.phi_weight) and cfg.phi_weight > 0):
+        raise BranchguardError(f"phi_weight must be a positive number, got {cfg.phi_weight}")
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
     os.makedirs(cfg.out, exist_ok=True)
@@ -248,7 +256,8 @@ def _train_epoch(model: nn.Module, opt, train_ds: PoseDataset, order: np.ndarray
         flip = torch.rand(len(idx), generator=gen) < cfg.flip_probability
         x, y = flip_batch(x, y, flip)
         x = x.contiguous(memory_format=torch.channels_last)
-        loss = training_loss(model(x), y, seen_subject, cfg.visibility_weight)
+        loss = training_loss(model(x), y, seen_subject, cfg.visibility_weight,
+                             cfg.phi_weight)
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -261,7 +270,7 @@ def _train_epoch(model: nn.Module, opt, train_ds: PoseDataset, order: np.ndarray
 def _validate(model: nn.Module, val_ds: PoseDataset, cfg: TrainConfig) -> tuple[float, dict]:
     """(the loss early stopping and the schedule follow, the validation metrics)."""
     pred = predict(model, val_ds.images)
-    val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible)
+    val_loss = summed_l1_np(pred, val_ds.poses, val_ds.visible, cfg.phi_weight)
     metrics = pose_metrics(*visible_only(val_ds, pred))
     if cfg.visibility:
         metrics["visibility"] = visibility_metrics(val_ds.visible, pred[:, 4])
