@@ -15,6 +15,7 @@ STATS = {
     "saturated": "share of pixels at 255",
     "vignetting": "edge columns / centre columns, mean brightness",
     "edge_width_px": "median width of strong edges (step / steepest slope, px)",
+    "sharp_edge_px": "10th percentile of the same widths: the sharpest edges (px)",
     "noise_dn": "noise sd, Immerkaer's estimate on unclipped pixels (DN)",
     "high_freq": "share of spectral power above 1/4 cycle per pixel",
 }
@@ -32,10 +33,10 @@ def vignetting_ratio(img: np.ndarray) -> float:
     return float(edge / mid) if mid > 0 else 0.0
 
 
-def edge_width(img: np.ndarray, min_step: float = 40.0) -> float:
-    """Median over strong edges along rows and columns of (step height) / (steepest
-    slope): 1 px for a crisp step, 2.5 sigma for one blurred by a Gaussian of sd sigma.
-    NaN where the frame has no step of ``min_step`` DN."""
+def edge_widths(img: np.ndarray, min_step: float = 40.0) -> np.ndarray:
+    """Widths of the strong edges along rows (every second) and columns: (step height over
+    7 px) / (steepest slope), for steps of ``min_step`` DN or more with neither end clipped;
+    1 px for a crisp step, 2.5 sigma for one blurred by a Gaussian of sd sigma."""
     a = img.astype(np.float64)
     widths = []
     for arr in (a, a.T):
@@ -52,7 +53,13 @@ def edge_width(img: np.ndarray, min_step: float = 40.0) -> float:
                 clipped = min(row[lo], row[hi]) <= 0 or max(row[lo], row[hi]) >= 255
                 if step >= min_step and sign_ok and not clipped:
                     widths.append(step / s)
-    return float(np.median(widths)) if widths else math.nan
+    return np.asarray(widths, np.float64)
+
+
+def edge_width(img: np.ndarray, min_step: float = 40.0) -> float:
+    """Median of ``edge_widths``; NaN where the frame has no step of ``min_step`` DN."""
+    w = edge_widths(img, min_step)
+    return float(np.median(w)) if len(w) else math.nan
 
 
 def noise_sd(img: np.ndarray) -> float:
@@ -80,9 +87,12 @@ def high_frequency_share(img: np.ndarray) -> float:
 
 def frame_stats(img: np.ndarray) -> dict[str, float]:
     img = np.asarray(img, np.uint8)
+    w = edge_widths(img)
     return {"mean": float(img.mean()), "black": float((img == 0).mean()),
             "saturated": float((img == 255).mean()), "vignetting": vignetting_ratio(img),
-            "edge_width_px": edge_width(img), "noise_dn": noise_sd(img),
+            "edge_width_px": float(np.median(w)) if len(w) else math.nan,
+            "sharp_edge_px": float(np.percentile(w, 10)) if len(w) >= 10 else math.nan,
+            "noise_dn": noise_sd(img),
             "high_freq": high_frequency_share(img)}
 
 
