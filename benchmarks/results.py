@@ -58,7 +58,8 @@ def camera(doc: dict) -> str:
     out += ["", f"Vignette sd fitted to the real frames: {sig}.",
             "All checked statistics inside." if doc["all_inside"] else
             "Not all checked statistics are inside.", ""]
-    return "\n".join(out)
+    out += [f"- {note}" for note in doc.get("notes", [])]
+    return "\n".join(out + ([""] if doc.get("notes") else []))
 
 
 def models(doc: dict) -> str:
