@@ -42,7 +42,8 @@ def camera(doc: dict) -> str:
     out = ["# Camera calibration: simulated frames beside real AI-deck frames", "",
            *_meta_lines(doc["meta"]),
            f"{doc['n']} {doc.get('generator', 'synth-5')} {doc['split']} frames "
-           f"(seed {doc['seed']}) against the two "
+           f"(seed {doc['seed']}; lens blur sd {doc.get('blur_sigma_px', 1.2):g} px) "
+           "against the two "
            "real frames shipped in src/branchguard/data/realframes; the span is the real "
            f"frames' widened by {doc['widen']:.0%} of its width (half each side); docs/camera.md "
            "defines each statistic.", "",

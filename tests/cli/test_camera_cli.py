@@ -28,7 +28,17 @@ def test_calibrate_prints_the_real_frames_beside_simulated_ones(tmp_path):
     doc = json.loads((tmp_path / "cal.json").read_text())
     assert {row["statistic"] for row in doc["rows"]} >= {"mean", "black", "saturated",
                                                           "vignetting", "edge_width_px"}
-    assert doc["all_inside"] == (r.returncode == 0)
+    assert doc["all_inside"] == (r.returncode == 0) and doc["blur_sigma_px"] == 1.2
+    sharp = run("camera", "calibrate", "--generator", "synth-5", "--n", "3", "--blur-sigma", "0",
+                "--json", str(tmp_path / "sharp.json"))
+    assert sharp.returncode in (0, 1), sharp.stderr
+    assert "lens blur sd 0 px" in sharp.stdout
+    widths = {name: {row["statistic"]: row["sim_median"] for row in json.loads(
+        (tmp_path / name).read_text())["rows"]}["edge_width_px"]
+        for name in ("cal.json", "sharp.json")}
+    assert widths["sharp.json"] < widths["cal.json"]      # the same scenes, without lens blur
+    bad = run("camera", "calibrate", "--blur-sigma", "-1")
+    assert bad.returncode == 2 and "--blur-sigma must be a number >= 0" in bad.stderr
     bad = run("camera", "calibrate", "--real", str(tmp_path / "nowhere"))
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
     assert "no such folder" in bad.stderr

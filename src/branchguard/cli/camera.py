@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from dataclasses import replace
 
 import numpy as np
 import typer
@@ -83,6 +84,9 @@ def calibrate(
     json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),
     figure: str = typer.Option("", help="Also draw the real frames, simulated ones and "
                                "their brightness against the radius (PNG)."),
+    blur_sigma: float | None = typer.Option(None, help="Render with this lens blur sd "
+                                            "(binned px) in place of the profile's, to fit "
+                                            "it (docs/camera.md)."),
 ) -> None:
     """Image statistics of real frames beside simulated ones: one table, and whether each
     checked statistic's simulated median lies inside the real frames' widened span."""
@@ -97,6 +101,8 @@ def calibrate(
         raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
     if widen < 0:
         raise BranchguardError(f"--widen must be >= 0, got {widen}")
+    if blur_sigma is not None and not (math.isfinite(blur_sigma) and blur_sigma >= 0):
+        raise BranchguardError(f"--blur-sigma must be a number >= 0, got {blur_sigma}")
     from branchguard.data.synth import LAB_PEOPLE
 
     people = LAB_PEOPLE.get(generator)
@@ -110,6 +116,9 @@ def calibrate(
     real_stats = {k: st.frame_stats(v) for k, v in frames.items()}
     sigma = {k: st.fit_vignette_sigma(v) for k, v in frames.items()}
     rend = LabRenderer(seed, LabRanges(split=split), people=people)
+    if blur_sigma is not None:     # the same scenes and draws; only the lens's blur differs
+        rend.camera.profile = replace(rend.camera.profile, blur_sigma_px=blur_sigma)
+    blur = rend.camera.profile.blur_sigma_px
     images = [rend.render(i)[0] for i in tqdm(range(n), desc="rendering", unit="img",
                                               leave=False)]
     sims = [st.frame_stats(im) for im in images]
@@ -136,12 +145,13 @@ def calibrate(
     console.print("vignette sigma fitted to the real frames (px): "
                   + ", ".join(f"{k} {v:.1f}" for k, v in sigma.items()), highlight=False)
     console.print(f"{'all checked statistics inside' if ok_all else 'NOT all inside'} "
-                  f"({', '.join(st.CHECKED)}; {n} {generator} {split} frames, seed {seed})")
+                  f"({', '.join(st.CHECKED)}; {n} {generator} {split} frames, seed {seed}, "
+                  f"lens blur sd {blur:g} px)")
     if json_out:
         with open(json_out, "w") as f:
             json.dump({"rows": rows, "vignette_sigma_px": sigma, "n": n, "seed": seed,
                        "split": split, "generator": generator, "widen": widen,
-                       "all_inside": ok_all,
+                       "blur_sigma_px": blur, "all_inside": ok_all,
                        "meta": run_meta()}, f, indent=1)
     if figure:
         calibration_figure(frames, images, figure)
