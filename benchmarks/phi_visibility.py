@@ -1,10 +1,10 @@
 """Can a network see which way a synth-5 person faces? Each scene rendered twice, everything
 equal (room, light, drone, pose of the body, the sensor's noise) but the subject turned to face
 the drone (phi = 0) or away from it (phi = pi); measured on a crop around the head and
-shoulders:
+shoulders (or, --crop body, down the upper body):
 
     python benchmarks/phi_visibility.py --scenes 120 [--split test] [--people mesh] \
-        [--json out.json]
+        [--crop head|body] [--json out.json]
 
 - the pair's difference: mean |facing - away| in the crop (grey levels), beside the floor of
   the same scene rendered twice with another noise seed;
@@ -23,10 +23,12 @@ from dataclasses import replace
 
 import numpy as np
 
-CROP = (28, 28)            # rows, columns around the head centre (rows reach the shoulders)
+# crops (rows, columns, rows above the head centre): the head and shoulders, or the upper body
+# (head, shoulders, arms and torso: 64 rows reach the hips at 2 m, the chest at 1 m)
+CROPS = {"head": (28, 28, 28 // 3), "body": (64, 40, 6)}
 
 
-def _scene_pair(renderer, index: int):
+def _scene_pair(renderer, index: int, crop: tuple = CROPS["head"]):
     """(facing crop, away crop, noise-floor crop pair, subject) or None when the head is not
     well inside the frame at 1-2.5 m."""
     from branchguard.data.camera import project
@@ -53,10 +55,13 @@ def _scene_pair(renderer, index: int):
     v = np.asarray(head) - np.array([drone.x, drone.y, drone.z])
     col, row = project(renderer.camera.profile, sc["exposure"].row_offset, -float(left @ v),
                        -float(up @ v), float(fwd @ v))
-    r0, c0 = int(row) - CROP[0] // 3, int(col) - CROP[1] // 2
-    if r0 < 0 or c0 < 0 or r0 + CROP[0] > images[0].shape[0] or c0 + CROP[1] > images[0].shape[1]:
+    h, w, above = crop
+    if not (np.isfinite(row) and np.isfinite(col)):
         return None
-    crops = [im[r0:r0 + CROP[0], c0:c0 + CROP[1]] for im in images]
+    r0, c0 = int(row) - above, int(col) - w // 2
+    if r0 < 0 or c0 < 0 or r0 + h > images[0].shape[0] or c0 + w > images[0].shape[1]:
+        return None
+    crops = [im[r0:r0 + h, c0:c0 + w] for im in images]
     return crops[0], crops[1], crops[2], subj.person
 
 
@@ -87,6 +92,9 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--people", default="capsule", choices=("capsule", "mesh"),
                     help="capsule: synth-5's people; mesh: synth-6's (the people extra)")
+    ap.add_argument("--crop", default="head", choices=tuple(CROPS),
+                    help="head: 28 x 28 around the head and shoulders; body: 64 x 40 from "
+                         "just above the head down the body (arms and torso)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     if args.scenes < 10:
@@ -111,7 +119,7 @@ def main() -> int:
     pairs = []
     with threadpool_limits(1):
         for i in tqdm(range(args.scenes), desc="rendering pairs", unit="scene"):
-            got = _scene_pair(renderer, i)
+            got = _scene_pair(renderer, i, CROPS[args.crop])
             if got is not None:
                 pairs.append(got)
     renderer.world.close()
@@ -123,7 +131,7 @@ def main() -> int:
     away = np.stack([p[1] for p in pairs])
     again = np.stack([p[2] for p in pairs])
     who = np.array([p[3] for p in pairs])
-    x = np.empty((2 * len(pairs), CROP[0] * CROP[1]))
+    x = np.empty((2 * len(pairs), face[0].size))
     x[0::2], x[1::2] = face.reshape(len(pairs), -1), away.reshape(len(pairs), -1)
     y = np.tile([1.0, 0.0], len(pairs))
     rows = []
@@ -147,7 +155,8 @@ def main() -> int:
                              + " ".join(sys.argv[1:])}
         with open(args.json, "w") as f:
             json.dump({"meta": meta, "split": args.split, "seed": args.seed,
-                       "people": args.people, "crop": CROP,
+                       "people": args.people, "crop": list(CROPS[args.crop][:2]),
+                       "crop_kind": args.crop,
                        "rows": rows}, f, indent=1)
     return 0
 
