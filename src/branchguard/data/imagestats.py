@@ -56,12 +56,6 @@ def edge_widths(img: np.ndarray, min_step: float = 40.0) -> np.ndarray:
     return np.asarray(widths, np.float64)
 
 
-def edge_width(img: np.ndarray, min_step: float = 40.0) -> float:
-    """Median of ``edge_widths``; NaN where the frame has no step of ``min_step`` DN."""
-    w = edge_widths(img, min_step)
-    return float(np.median(w)) if len(w) else math.nan
-
-
 def noise_sd(img: np.ndarray) -> float:
     """Immerkaer's fast noise estimate (1996) over pixels whose 3x3 block is unclipped."""
     a = img.astype(np.float64)

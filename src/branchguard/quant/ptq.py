@@ -253,9 +253,9 @@ def _quantize_ops(ops: list, s_in: float, out_override: float | None = None,
         elif isinstance(op, FResidual):
             body, s_body, _ = _quantize_ops(op.body, s_in)
             s_out = out_override if (last and out_override) else op.range / 127.0
-            c = body[-1].weight.shape[0]
-            out.append(Residual(body, *residual_constants(np.full(c, s_in / s_out),
-                                                          np.full(c, s_body / s_out))))
+            c = body[-1].weight.shape[0]      # one factor pair for every channel
+            one = residual_constants(np.array([s_in / s_out]), np.array([s_body / s_out]))
+            out.append(Residual(body, *(np.repeat(k, c) for k in one)))
         elif isinstance(op, FMaxPool):
             out.append(MaxPool(op.kernel, op.stride))
             s_out = s_in
