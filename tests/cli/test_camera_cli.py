@@ -43,15 +43,16 @@ def test_calibrate_prints_the_real_frames_beside_simulated_ones(tmp_path):
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
     assert "no such folder" in bad.stderr
     bad = run("camera", "calibrate", "--generator", "synth-9")
-    assert bad.returncode == 2 and "synth-5 or synth-6" in bad.stderr
+    assert bad.returncode == 2 and "synth-5, synth-6 or synth-7" in bad.stderr
 
 
-def test_calibrate_renders_synth6_by_default_and_names_it(tmp_path):
+def test_calibrate_renders_synth7_by_default_through_profile_version_2(tmp_path):
     pytest.importorskip("anny", reason="the people extra (anny) is not installed")
     r = run("camera", "calibrate", "--n", "2", "--json", str(tmp_path / "cal.json"))
     assert r.returncode in (0, 1), r.stderr
-    assert "2 synth-6 train frames" in r.stdout
-    assert json.loads((tmp_path / "cal.json").read_text())["generator"] == "synth-6"
+    assert "2 synth-7 train frames" in r.stdout and "lens blur sd 0.6 px" in r.stdout
+    doc = json.loads((tmp_path / "cal.json").read_text())
+    assert doc["generator"] == "synth-7" and doc["blur_sigma_px"] == 0.6
 
 
 def test_evaluate_on_real_frames_reports_mae_bias_and_seen_share(tmp_path):

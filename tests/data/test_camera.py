@@ -38,18 +38,33 @@ def _exposure(p, **kw):
     return Exposure(**{**base, **kw})
 
 
-def test_every_number_of_the_profile_names_its_source():
+@pytest.mark.parametrize("name", ["aideck-hm01b0", "aideck-hm01b0-v2"])
+def test_every_number_of_the_profile_names_its_source(name):
     from branchguard.data.camera import PROFILE_DIR
 
-    with open(f"{PROFILE_DIR}/aideck-hm01b0.toml", "rb") as f:
+    with open(f"{PROFILE_DIR}/{name}.toml", "rb") as f:
         doc = tomllib.load(f)
     keys = {f"{section}.{k}" for section, table in doc.items() if section != "source"
             for k in table}
     assert keys and keys <= set(doc["source"]), sorted(keys - set(doc["source"]))
-    p = load_profile()
+    p = load_profile(name)
     assert p.full_well_e == pytest.approx(10 ** 3.87, rel=1e-9)        # SNR 38.7 dB
     assert p.read_noise_e == pytest.approx(p.full_well_e / 10 ** 3.2)  # DR 64 dB
     assert p.e_per_dn == pytest.approx(p.full_well_e / 255 / 2.0)      # 2x gain
+
+
+def test_version_2_refits_only_the_lens_blur():
+    """The default profile (version 2, synth-7): version 1's camera with the lens blur
+    halved and its augmentation reaching both real frames' own fits (0.3-0.9 px)."""
+    from dataclasses import asdict
+
+    v1, v2 = load_profile("aideck-hm01b0"), load_profile()
+    assert v2.name == "aideck-hm01b0-v2" and (v1.blur_sigma_px, v2.blur_sigma_px) == (1.2, 0.6)
+    lo, hi = (v2.blur_sigma_px * k for k in v2.augment["blur_sigma_scale"])
+    assert lo == pytest.approx(0.3) and hi == pytest.approx(0.9)
+    same = {k for k, v in asdict(v1).items() if asdict(v2)[k] == v}
+    assert set(asdict(v1)) - same == {"name", "blur_sigma_px", "augment", "sources"}
+    assert {k for k, v in v1.augment.items() if v2.augment[k] != v} == {"blur_sigma_scale"}
 
 
 def test_lens_is_equidistant_with_the_published_angles(cam):

@@ -1,5 +1,6 @@
-"""synth-6's mesh people (data/meshpeople.py): anny bodies for the 17 subjects, posed, reduced,
-dressed, and placed in the lab world; and the generator that renders them."""
+"""synth-6's and synth-7's mesh people (data/meshpeople.py): anny bodies for the 17
+subjects, posed, reduced, dressed, and placed in the lab world; and the generators that
+render them."""
 
 import math
 import sys
@@ -109,6 +110,25 @@ def test_synth6_renders_synth5s_scenes_with_mesh_people_reproducibly():
     assert not np.array_equal(a[0], c[0])                         # other bodies in the frame
     np.testing.assert_array_equal(a[1][:, 3], c[1][:, 3])         # the same scene: the same phi
     np.testing.assert_allclose(a[1][:, :2], c[1][:, :2], atol=0.3)  # the head where a head is
+
+
+def test_synth7_renders_synth6s_scenes_with_the_sharper_lens():
+    """synth-7 = synth-6's scenes (the same labels, draw for draw) through camera profile
+    version 2: the sharpest edges narrower in every frame; synth-6 keeps its own lens."""
+    from branchguard.data.imagestats import frame_stats
+    from branchguard.data.synth import generate, metadata
+
+    six = [np.concatenate(x) for x in zip(*generate(2, seed=50, version="synth-6"), strict=True)]
+    seven = [np.concatenate(x) for x in zip(*generate(2, seed=50, version="synth-7"),
+                                            strict=True)]
+    np.testing.assert_array_equal(six[1], seven[1])
+    np.testing.assert_array_equal(six[2], seven[2])
+    for a, b in zip(six[0], seven[0], strict=True):
+        assert frame_stats(b)["sharp_edge_px"] < frame_stats(a)["sharp_edge_px"]
+        assert abs(float(a.mean()) - float(b.mean())) < 8      # the same light
+    assert metadata(2, 50, version="synth-7")["camera_intrinsics"]["profile"] == \
+        "aideck-hm01b0-v2"
+    assert metadata(2, 50, version="synth-6")["camera_intrinsics"]["profile"] == "aideck-hm01b0"
 
 
 def test_a_scene_renders_alike_after_other_scenes_and_after_the_client_is_replaced(monkeypatch):

@@ -67,7 +67,7 @@ def test_wrap_angle():
 
 
 def test_same_seed_same_frames_any_worker_count():
-    """synth-5 here; synth-6 (the default, mesh people) across worker processes:
+    """synth-5 here; the mesh generators (synth-7, the default) across worker processes:
     tests/data/test_meshpeople.py."""
     version = "synth-5"
     a = [np.concatenate(x) for x in zip(*generate(12, seed=3, workers=1, chunk=5,
@@ -82,7 +82,7 @@ def test_same_seed_same_frames_any_worker_count():
     assert not np.array_equal(a[0], c[0])
     assert np.all(a[1][:, 3] > -math.pi) and np.all(a[1][:, 3] <= math.pi)
     assert metadata(12, 3, version=version)["seed"] == 3
-    assert metadata(12, 3)["generator"] == "synth-6"      # the default
+    assert metadata(12, 3)["generator"] == "synth-7"      # the default
 
 
 def test_synth_1_still_renders_its_old_bytes():

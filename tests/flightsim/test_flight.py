@@ -422,16 +422,27 @@ def test_the_lab_world_flies_a_held_out_person_through_the_camera_model(tmp_path
 
 
 def test_the_lab_mesh_world_flies_the_same_room_and_person_with_a_mesh_body(tmp_path):
-    """--world lab-mesh: lab's room, subject and camera for the same seed, synth-6's body."""
+    """--world lab-mesh: lab's room, subject and camera for the same seed, synth-6's body;
+    --world lab-7: the same through synth-7's camera."""
     pytest.importorskip("anny", reason="the people extra (anny) is not installed")
     from branchguard.flightsim.flight import Flight, FlightConfig, appearance
 
     for seed in range(3):
         a, b = appearance(seed, "lab"), appearance(seed, "lab-mesh")
-        assert a["person"] == b["person"] and a["room"] == b["room"]
+        c = appearance(seed, "lab-7")                 # synth-7's camera: only the lens differs
+        assert a["person"] == b["person"] == c["person"] and a["room"] == b["room"] == c["room"]
+        assert a["exposure"] == b["exposure"] != c["exposure"]
+        assert c["exposure"].blur_sigma_px == 0.6 and b["exposure"].blur_sigma_px == 1.2
     f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path),
                             progress=False, world="lab-mesh"))
     _first_image(f)
     assert f.world.world.people_kind == "mesh"
     assert f.last_image.shape == (96, 160) and f.last_image.std() > 5
+    assert f.world.camera.profile.name == "aideck-hm01b0"
+    f.close()
+    f = Flight(FlightConfig("mocap", seed=1, duration_s=0.3, out=str(tmp_path / "7"),
+                            progress=False, world="lab-7"))
+    f.reset()
+    assert f.world.camera.profile.name == "aideck-hm01b0-v2"
+    assert f.world.world.people_kind == "mesh"
     f.close()

@@ -77,8 +77,9 @@ def calibrate(
     n: int = typer.Option(60, "--n", help="Simulated frames to compare."),
     seed: int = typer.Option(0, help="Seed of the simulated frames."),
     split: str = typer.Option("train", help="Split of the simulated frames: train or test."),
-    generator: str = typer.Option("synth-6", help="synth-6 (mesh people: the people extra) "
-                                  "or synth-5 (capsule people); the same camera."),
+    generator: str = typer.Option("synth-7", help="synth-7 (mesh people: the people extra; "
+                                  "camera profile version 2), synth-6 (the same people, "
+                                  "version 1) or synth-5 (capsule people, version 1)."),
     widen: float = typer.Option(0.3, help="Widen the real frames' span by this share of its "
                                 "width (half each side) for the check."),
     json_out: str = typer.Option("", "--json", help="Also write the table as JSON."),
@@ -103,11 +104,11 @@ def calibrate(
         raise BranchguardError(f"--widen must be >= 0, got {widen}")
     if blur_sigma is not None and not (math.isfinite(blur_sigma) and blur_sigma >= 0):
         raise BranchguardError(f"--blur-sigma must be a number >= 0, got {blur_sigma}")
-    from branchguard.data.synth import LAB_PEOPLE
+    from branchguard.data.synth import LAB_PEOPLE, LAB_PROFILE
 
     people = LAB_PEOPLE.get(generator)
     if people is None:
-        raise BranchguardError(f"--generator {generator}: synth-5 or synth-6")
+        raise BranchguardError(f"--generator {generator}: synth-5, synth-6 or synth-7")
     if people == "mesh":
         from branchguard.data.meshpeople import require_anny
 
@@ -115,7 +116,8 @@ def calibrate(
     frames = read_frames(real)
     real_stats = {k: st.frame_stats(v) for k, v in frames.items()}
     sigma = {k: st.fit_vignette_sigma(v) for k, v in frames.items()}
-    rend = LabRenderer(seed, LabRanges(split=split), people=people)
+    rend = LabRenderer(seed, LabRanges(split=split), people=people,
+                       profile=LAB_PROFILE[generator])
     if blur_sigma is not None:     # the same scenes and draws; only the lens's blur differs
         rend.camera.profile = replace(rend.camera.profile, blur_sigma_px=blur_sigma)
     blur = rend.camera.profile.blur_sigma_px
@@ -197,7 +199,8 @@ def calibration_figure(real: dict[str, np.ndarray], sims: list[np.ndarray], path
 
 
 @app.command()
-def profile(name: str = typer.Argument("aideck-hm01b0", help="Profile name or .toml path.")
+def profile(name: str = typer.Argument("aideck-hm01b0-v2", help="Profile name or .toml path "
+                                       "(aideck-hm01b0: version 1, synth-5 and synth-6's).")
             ) -> None:
     """The camera profile's numbers and the source of each."""
     from branchguard.data.camera import load_profile

@@ -22,15 +22,17 @@ def synth(
     out: str = typer.Option("data/synth-train.h5", help="Output file (.h5 or .npz)."),
     workers: int = typer.Option(2, help="Rendering processes (1 = in this process)."),
     force: bool = typer.Option(False, help="Overwrite an existing output file."),
-    generator: str = typer.Option("synth-6", help="synth-6: people as anny's body meshes "
+    generator: str = typer.Option("synth-7", help="synth-7: people as anny's body meshes "
                                   "in lab-like rooms through the AI-deck camera model "
-                                  "(docs/data.md; needs the 'people' extra); synth-5: the "
-                                  "same scenes with capsule-and-sphere people; "
+                                  "(docs/data.md; needs the 'people' extra); synth-6: the "
+                                  "same scenes through version 1 of the camera profile (a "
+                                  "lens blur twice as wide); synth-5: synth-6's scenes with "
+                                  "capsule-and-sphere people; "
                                   "synth-2: the states a follow-me flight visits in the first "
                                   "world; synth-3: synth-2 with a fifth of the subjects 3.5-8 m "
                                   "away; synth-4: synth-3 with patterned floors, walls, clutter "
                                   "and clothes; synth-1: the first, uniform generator."),
-    split: str = typer.Option("train", help="synth-5 and synth-6: train (subjects 0-13, rooms "
+    split: str = typer.Option("train", help="synth-5 to synth-7: train (subjects 0-13, rooms "
                               "lab-a and lab-b) or test (held-out subjects 14-16 in room lab-c)."),
 ) -> None:
     """Render a synthetic follow-me dataset with pybullet (progress bar; both cores by default)."""
@@ -51,9 +53,9 @@ def synth(
     if split not in SPLITS:
         raise BranchguardError(f"--split {split}: one of {', '.join(SPLITS)}")
     if split != "train" and generator not in LAB_PEOPLE:
-        raise BranchguardError(f"--split {split}: only synth-5 and synth-6 have splits")
+        raise BranchguardError(f"--split {split}: only synth-5 to synth-7 have splits")
     ranges = default_ranges(generator, split)
-    if generator == "synth-6":
+    if LAB_PEOPLE.get(generator) == "mesh":
         from branchguard.data.meshpeople import require_anny
 
         require_anny()                       # before any work: one line, exit 2
@@ -122,7 +124,8 @@ def flights(
     world: str = typer.Option("lab:train", help="Where to fly: lab:train (training people "
                               "in a training-materials hall, through the camera model, as "
                               "synth-5), lab-mesh:train (the same with synth-6's mesh "
-                              "people), plain or textured (the first world)."),
+                              "people), lab-7:train (the same through synth-7's camera), "
+                              "plain or textured (the first world)."),
 ) -> None:
     """Frames rendered along flown trajectories, labelled with the true pose and whether the
     head is in view (docs/data.md: on-policy data)."""
@@ -131,7 +134,7 @@ def flights(
     from branchguard.data.loaders import save_dataset
     from branchguard.flightsim.flight import PREDICTORS, FlightConfig, run_flight
 
-    if world in ("lab", "lab-mesh"):
+    if world in ("lab", "lab-mesh", "lab-7"):
         raise BranchguardError(f"--world {world} is the held-out room and people: training "
                                f"data flies in {world}:train")
 

@@ -48,7 +48,8 @@ WORLD_HELP = ("plain: flat grey surfaces in the first world; textured: patterned
               "textured:C the same patterns at contrast C in (0, 1]; lab: a held-out person "
               "in the held-out lab lab-c through the AI-deck camera model; lab:train, a "
               "training person in a training-materials hall; lab-mesh and lab-mesh:train "
-              "the same with synth-6's mesh people (docs/flight.md).")
+              "the same with synth-6's mesh people; lab-7 and lab-7:train the same through "
+              "synth-7's camera (docs/flight.md).")
 GEOFENCE_HELP = ("Keep the drone this many metres inside the room's walls (its target clamped, "
                  "its speed towards a wall capped); 0: off, as nanocockpit; not nanocockpit's; "
                  "docs/flight.md.")

@@ -21,7 +21,9 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
 PROFILE_DIR = os.path.join(os.path.dirname(__file__), "profiles")
-DEFAULT_PROFILE = "aideck-hm01b0"
+# version 2 (synth-7): the lens blur refitted; version 1 (aideck-hm01b0) stays synth-5's and
+# synth-6's
+DEFAULT_PROFILE = "aideck-hm01b0-v2"
 # Sub-frame renders over one exposure: enough that the image moves about a pixel between
 # two of them, at most this many (docs/data.md, the camera).
 MAX_SUBFRAMES = 5

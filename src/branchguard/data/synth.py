@@ -30,10 +30,14 @@ from branchguard.data.world import (
 
 # the default: people in lab-like rooms through the AI-deck camera model (data/synth5.py);
 # the older generators still render their old bytes
-GENERATOR_VERSION = "synth-6"
-GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "synth-6")
-# the lab generators: synth-5 (capsule people) and synth-6 (the same scenes, anny's bodies)
-LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh"}
+GENERATOR_VERSION = "synth-7"
+GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "synth-6",
+                      "synth-7")
+# the lab generators: synth-5 (capsule people), synth-6 (the same scenes, anny's bodies) and
+# synth-7 (synth-6's scenes through version 2 of the camera profile: the lens blur refitted)
+LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh", "synth-7": "mesh"}
+LAB_PROFILE = {"synth-5": "aideck-hm01b0", "synth-6": "aideck-hm01b0",
+               "synth-7": "aideck-hm01b0-v2"}
 MESH_FRAMES_PER_PROCESS = 320
 
 
@@ -326,7 +330,7 @@ _worker = None
 def _init_worker(seed: int, ranges, version: str) -> None:
     global _worker
     if version in LAB_PEOPLE:
-        _worker = synth5.LabRenderer(seed, ranges, LAB_PEOPLE[version])
+        _worker = synth5.LabRenderer(seed, ranges, LAB_PEOPLE[version], LAB_PROFILE[version])
     else:
         _worker = SynthRenderer(seed, ranges, version)
 
@@ -342,15 +346,16 @@ def generate(n: int, seed: int, workers: int = 1, ranges: SynthRanges | FlightRa
              chunk: int = 32, version: str = GENERATOR_VERSION
              ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Yield (images, poses, visible) chunks in index order; ``workers`` > 1 renders in
-    processes. ``version`` picks the generator (docs/data.md): synth-6 (synth-5's scenes with
-    anny's mesh people), synth-5 (people in lab-like rooms through the camera model),
+    processes. ``version`` picks the generator (docs/data.md): synth-7 (synth-6's scenes with
+    the lens blur refitted), synth-6 (synth-5's scenes with anny's mesh people), synth-5
+    (people in lab-like rooms through the camera model),
     synth-2 to synth-4 (the flight distribution in the first world) or synth-1 (the first,
     uniform one)."""
     ranges = ranges or default_ranges(version)
     chunks = [range(s, min(s + chunk, n)) for s in range(0, n, chunk)]
-    # pybullet keeps a mesh shape's memory after its client is gone (~3 MB a synth-6 frame):
-    # synth-6 renders in processes that each retire after MESH_FRAMES_PER_PROCESS frames
-    mesh = version == "synth-6"
+    # pybullet keeps a mesh shape's memory after its client is gone (~3 MB a mesh frame):
+    # mesh people render in processes that each retire after MESH_FRAMES_PER_PROCESS frames
+    mesh = LAB_PEOPLE.get(version) == "mesh"
     if workers <= 1 and not (mesh and n > MESH_FRAMES_PER_PROCESS):
         _init_worker(seed, ranges, version)
         for c in chunks:
@@ -368,7 +373,7 @@ def metadata(n: int, seed: int, ranges=None, version: str = GENERATOR_VERSION) -
     if version in LAB_PEOPLE:
         from branchguard.data.camera import load_profile
 
-        prof = load_profile()
+        prof = load_profile(LAB_PROFILE[version])
         camera = {"profile": prof.name, "projection": "equidistant", "focal_px": prof.focal_px,
                   "width": prof.crop_px, "height": prof.rows, "row_offset": prof.row_offset}
     else:

@@ -15,7 +15,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from branchguard.data import people as ppl
-from branchguard.data.camera import AIDeckCamera, Exposure, draw_exposure, project, subframe_count
+from branchguard.data.camera import (
+    AIDeckCamera,
+    Exposure,
+    draw_exposure,
+    load_profile,
+    project,
+    subframe_count,
+)
 from branchguard.data.lab import (
     LAYOUTS,
     N_CURTAINS,
@@ -277,12 +284,14 @@ def head_in_image(camera: AIDeckCamera, exposure: Exposure, d: DroneState,
 class LabRenderer:
     """Renders synth-5 samples by index in one process (one pybullet client); with
     ``people="mesh"`` the same scenes with anny's bodies in place of the capsule people
-    (synth-6, data/meshpeople.py)."""
+    (synth-6, data/meshpeople.py); ``profile`` names the camera profile (synth-7: version 2,
+    data/profiles/)."""
 
-    def __init__(self, seed: int, ranges: LabRanges | None = None, people: str = "capsule"):
+    def __init__(self, seed: int, ranges: LabRanges | None = None, people: str = "capsule",
+                 profile: str = "aideck-hm01b0"):
         self.seed, self.ranges = seed, ranges or LabRanges()
         self.world = LabWorld(people)
-        self.camera = AIDeckCamera()
+        self.camera = AIDeckCamera(load_profile(profile))
 
     def scene(self, index: int) -> dict:
         return sample_lab_scene(self.seed, index, self.ranges, self.camera.profile)

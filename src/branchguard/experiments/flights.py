@@ -90,7 +90,9 @@ def fly_all(cfgs: list[FlightConfig], jobs: int = 1, resume: bool = False,
             todo.append(i)
     # pybullet keeps a mesh person's shapes after its client closes: mesh-world flights each
     # fly in a process of their own, which then retires
-    mesh = any(cfgs[i].world.startswith("lab-mesh") for i in todo)
+    from branchguard.flightsim.labworld import LAB_WORLDS
+
+    mesh = any(LAB_WORLDS.get(cfgs[i].world, ("", "", ""))[2] == "mesh" for i in todo)
     if (jobs <= 1 or len(todo) <= 1) and not (mesh and len(todo) > 1):
         for i in todo:
             out[i] = _fly(cfgs[i])

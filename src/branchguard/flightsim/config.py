@@ -13,7 +13,8 @@ from branchguard.flightsim.predictors import PREDICTORS, SplitOptions, Synthetic
 # flat grey surfaces, patterns from the flight's own bank (textured:C, C in (0, 1]: the
 # same patterns at contrast C, texture_bank), or the held-out lab through the camera model
 # (lab; lab:train, a training-materials hall for on-policy data: flightsim/labworld.py)
-WORLDS = ("plain", "textured", "lab", "lab:train", "lab-mesh", "lab-mesh:train")
+WORLDS = ("plain", "textured", "lab", "lab:train", "lab-mesh", "lab-mesh:train", "lab-7",
+          "lab-7:train")
 CRASH_RADIUS_M = 0.06       # the drone's half span with propellers
 
 

@@ -5,7 +5,9 @@ and rolling shutter from its own body rates and velocity and the subject's walk.
 `--world lab:train` flies the same way in "lab-d", a hall of the training rooms'
 materials with the training subjects, for on-policy training data (`dataset flights`).
 `--world lab-mesh` and `lab-mesh:train` fly the same rooms and people (the same seed: the
-same room, subject and camera) with synth-6's mesh people (data/meshpeople.py).
+same room, subject and camera) with synth-6's mesh people (data/meshpeople.py); `--world
+lab-7` and `lab-7:train` fly them through synth-7's camera (profile version 2, the lens
+blur refitted), the camera the synth-7 models learnt.
 """
 
 from __future__ import annotations
@@ -20,19 +22,23 @@ from branchguard.data.lab import LabWorld, PersonState
 from branchguard.data.synth5 import head_in_image, sample_room
 from branchguard.data.world import DroneState, SubjectState
 
-# world -> (room layout, subjects, people); flight seeds take turns through the subjects
-LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS, "capsule"),
-              "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS, "capsule"),
-              "lab-mesh": ("lab-c", ppl.TEST_SUBJECTS, "mesh"),
-              "lab-mesh:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh")}
+# world -> (room layout, subjects, people, camera profile); flight seeds take turns through
+# the subjects
+V1, V2 = "aideck-hm01b0", "aideck-hm01b0-v2"
+LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS, "capsule", V1),
+              "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS, "capsule", V1),
+              "lab-mesh": ("lab-c", ppl.TEST_SUBJECTS, "mesh", V1),
+              "lab-mesh:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", V1),
+              "lab-7": ("lab-c", ppl.TEST_SUBJECTS, "mesh", V2),
+              "lab-7:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", V2)}
 LAB_TAG = 0x1AB
 
 
 def lab_look(seed: int, world: str) -> dict:
     """The room, the subject and the camera unit of flight ``seed`` (its own stream,
     [LAB_TAG, seed]); subjects take turns by seed so eight seeds show all three."""
-    layout, pool, _ = LAB_WORLDS[world]
-    prof = load_profile()
+    layout, pool, _, profile = LAB_WORLDS[world]
+    prof = load_profile(profile)
     rng = np.random.default_rng([LAB_TAG, seed])
     room = sample_room(rng, layout, prof)
     exposure = draw_exposure(rng, prof, augment=False)
@@ -48,7 +54,7 @@ class FlightLab:
         self.world = LabWorld(LAB_WORLDS[look["world"]][2])
         self.world.set_room(look["room"])
         self.person, self.exposure = look["person"], look["exposure"]
-        self.camera = AIDeckCamera()
+        self.camera = AIDeckCamera(load_profile(LAB_WORLDS[look["world"]][3]))
         self.subject = SubjectState()
 
     def _person(self, s: SubjectState) -> PersonState:
