@@ -19,8 +19,9 @@ STATS = {
     "noise_dn": "noise sd, Immerkaer's estimate on unclipped pixels (DN)",
     "high_freq": "share of spectral power above 1/4 cycle per pixel",
 }
-# The acceptance's statistics: each must fall inside the real frames' span, widened.
-CHECKED = ("mean", "black", "saturated", "vignetting", "edge_width_px")
+# Each must fall inside the real frames' span, widened: the acceptance's five, and the
+# sharpest edges, which bound the lens's blur (docs/camera.md)
+CHECKED = ("mean", "black", "saturated", "vignetting", "edge_width_px", "sharp_edge_px")
 EDGE_COLUMNS, CENTRE_COLUMNS = 8, 32
 
 
