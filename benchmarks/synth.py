@@ -1,14 +1,14 @@
 """How long the data generator takes: the acceptance command, timed from the shell.
 
-    python benchmarks/synth.py                          # synth-5 and synth-6, 200 frames
+    python benchmarks/synth.py                          # synth-5 to synth-7, 200 frames
     python benchmarks/synth.py --generators synth-5 --n 2000 --no-record
 
 Runs ``branchguard dataset synth --n N --seed 5 --out FILE`` (the default 2 workers) as a
 new process per generator, so the wall time includes the interpreter's start, the imports,
-the worker processes and (synth-6) anny's cached model build, as a user sees it. A generator
-that fails (synth-6 without the `people` extra) gets its error line in the table. Records
-docs/results/data.json (section "Rendering speed") with the machine, commit and command
-unless ``--no-record``; then ``python benchmarks/results.py`` writes the page.
+the worker processes and (synth-6, synth-7) anny's cached model build, as a user sees it.
+A generator that fails (a mesh generator without the `people` extra) gets its error line in
+the table. Records docs/results/data.json (section "Rendering speed") with the machine,
+commit and command unless ``--no-record``; then ``python benchmarks/results.py`` writes the page.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def render(generator: str, n: int, workers: int, work: str) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--generators", default="synth-5,synth-6")
+    ap.add_argument("--generators", default="synth-5,synth-6,synth-7")
     ap.add_argument("--n", type=int, default=200)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--no-record", action="store_true")
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     sec = {"title": TITLE, "meta": meta,
            "text": [f"`branchguard dataset synth --n {args.n} --seed 5 --out FILE --generator G "
                     f"--workers {args.workers}`, each in a new process: the wall time includes "
-                    "the start, the imports, the worker processes and (synth-6) anny's cached "
+                    "the start, the imports, the worker processes and (mesh people) anny's cached "
                     "model build. The target: 200 frames in under a minute on 2 cores."],
            "tables": [{"columns": ["generator", "frames", "workers", "wall s", "frames/s",
                                    f"under {limit:.0f} s"], "rows": table}]}
