@@ -185,3 +185,5 @@ def test_evaluate_reports_visibility_and_wrapped_phi(vis_model, tmp_path):
     assert m["visibility"]["n"] == 6 and m["visibility"]["in_view"] == 4
     assert "visibility accuracy" in r.stdout and "wrapped" in r.stdout
     assert "subject seen on" in r.stdout and 0.0 <= m["seen_share"] <= 1.0
+    assert set(m["facing"]) == {"half_right", "facing_share", "backs", "backs_seen"}
+    assert "backs (|phi| > 2.3) seen as turned away" in r.stdout

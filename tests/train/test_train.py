@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from branchguard.errors import BranchguardError
-from branchguard.train.metrics import pose_metrics, r2_score, wrapped_r2
+from branchguard.train.metrics import facing_metrics, pose_metrics, r2_score, wrapped_r2
 from branchguard.train.trainer import (
     TrainConfig,
     build_model,
@@ -45,6 +45,18 @@ def test_phi_errors_are_wrapped_onto_the_circle():
     loss = summed_l1(torch.tensor(pred, dtype=torch.float32),
                      torch.tensor(truth, dtype=torch.float32))
     assert loss.item() == pytest.approx(m["mae"]["phi"], abs=1e-5)
+
+
+def test_facing_metrics_count_the_backs_a_constant_never_sees():
+    truth = np.array([0.1, -0.3, 2.5, -2.9, 3.1, 1.0])
+    const = facing_metrics(truth, np.zeros(6))
+    assert const["backs"] == 3 and const["backs_seen"] == 0.0
+    assert const["half_right"] == pytest.approx(3 / 6) == const["facing_share"]
+    right = facing_metrics(truth, truth + 2 * np.pi)          # wrapped: the same angles
+    assert right["backs_seen"] == 1.0 and right["half_right"] == 1.0
+    some = facing_metrics(truth, np.array([0.0, 0.0, -3.0, 0.2, 1.8, 2.0]))
+    assert some["backs_seen"] == pytest.approx(2 / 3) and some["half_right"] == pytest.approx(4 / 6)
+    assert np.isnan(facing_metrics(np.zeros(2), np.zeros(2))["backs_seen"])
 
 
 def test_frames_without_the_subject_add_nothing_to_the_pose_loss():

@@ -109,7 +109,12 @@ def evaluate_command(
     import numpy as np
 
     from branchguard.train.evaluate import predict_any, scatter_figure
-    from branchguard.train.metrics import pose_metrics, visibility_metrics, visible_only
+    from branchguard.train.metrics import (
+        facing_metrics,
+        pose_metrics,
+        visibility_metrics,
+        visible_only,
+    )
 
     if part not in ("split", "fallback"):
         raise BranchguardError(f"--part must be split or fallback, got {part!r}")
@@ -133,6 +138,8 @@ def evaluate_command(
             metrics[key].pop("phi")
             if "mean" in metrics[key]:
                 metrics[key]["mean"] = float(np.mean([metrics[key][k] for k in "xyz"]))
+    if has_phi:
+        metrics["facing"] = facing_metrics(truth[:, 3], pred[:, 3])
     metrics["frames_without_subject"] = int(len(ds) - len(truth))
     if seen is not None:
         metrics["visibility"] = seen
@@ -149,6 +156,11 @@ def evaluate_command(
         console.print(f"{key.upper():>4}: " + "  ".join(f"{k} {v:+.3f}" if key == "bias" else
                                                         f"{k} {v:.3f}"
                                                         for k, v in metrics[key].items()))
+    if has_phi:
+        f = metrics["facing"]
+        console.print(f"phi: facing or turned away right on {f['half_right']:.1%} (facing the "
+                      f"camera in {f['facing_share']:.1%}); {f['backs_seen']:.1%} of the "
+                      f"{f['backs']} backs (|phi| > 2.3) seen as turned away")
     if seen is not None:
         console.print(f"subject seen on {metrics['seen_share']:.1%} of the {len(truth)} frames "
                       f"that show it; visibility accuracy {seen['accuracy']:.3f} on "

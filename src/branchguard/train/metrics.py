@@ -68,6 +68,24 @@ def pose_metrics(y_true: np.ndarray, y_pred: np.ndarray) -> dict:
     return out
 
 
+# a subject whose back is to the camera: |phi| above this (132 deg: the face out of sight)
+BACK_RAD = 2.3
+
+
+def facing_metrics(true_phi: np.ndarray, pred_phi: np.ndarray) -> dict:
+    """What phi's MAE hides: the share of frames whose half (facing the camera, |phi| <
+    pi/2, or turned away) the prediction gets right, and of the frames showing the
+    subject's back (|phi| > BACK_RAD) the share predicted as turned away. A constant 0
+    scores the facing share on the first and 0 on the second."""
+    t = np.abs(wrap(true_phi))
+    p = np.abs(wrap(pred_phi))
+    back = t > BACK_RAD
+    return {"half_right": float(((t < math.pi / 2) == (p < math.pi / 2)).mean()) if len(t)
+            else 1.0, "facing_share": float((t < math.pi / 2).mean()) if len(t) else 1.0,
+            "backs": int(back.sum()),
+            "backs_seen": float((p[back] > math.pi / 2).mean()) if back.any() else float("nan")}
+
+
 def visible_only(ds, pred: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(true poses, predictions) of the frames of ``ds`` whose subject is in view: a pose
     error means nothing where there is no head to locate."""
