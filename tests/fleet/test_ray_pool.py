@@ -22,6 +22,9 @@ from branchguard.engine import load_model  # noqa: E402
 # a gateway's first Serve deployment: ~20 s on a quiet 2-core machine, but beside two busy
 # processes it ran past the launcher's default 120 s (CI, 2026-12-24); still bounded
 RAY_START_S = 300.0
+# Serve's replacement of a killed replica took 65 s beside two rendering processes on 2
+# cores (CI, 2026-12-24), past the 60 s this test once allowed; the frames wait this long
+REPLICA_BACK_S = 180.0
 from branchguard.runtime.edge import EdgeConfig, EdgeRuntime  # noqa: E402
 
 
@@ -91,7 +94,7 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
     # the kill lands asynchronously (a frame sent just after it may still be answered by the
     # dying replica), so serving has resumed when 10 frames in a row are served again
     recs, t_back, run = [], None, 0
-    for _ in range(600):  # bounded: at most ~60 s of frames
+    while time.monotonic() - t_kill < REPLICA_BACK_S:  # bounded in time
         rec = frames(edge, 1, 0.1)[0]
         recs.append(rec)
         run = run + 1 if rec.source == "fog" else 0
@@ -108,7 +111,7 @@ def test_ray_pool_serves_edges_and_survives_a_killed_replica(cluster, tiny_model
     assert all(r.pose is not None for r in every)  # a pose on every frame
     assert all(r.source == "fog" for r in after)
     lost = sum(r.source != "fog" for r in recs)
-    assert t_back is not None and t_back < 60, t_back  # back within the bounded loop's time
+    assert t_back is not None and t_back < REPLICA_BACK_S, t_back
     print(f"replica killed: {lost} frames without the fog, served again after {t_back:.1f} s")
     # the frames after the kill were served by a new replica of the same application
     apps = serve.status().applications
