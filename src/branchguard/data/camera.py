@@ -21,9 +21,10 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
 PROFILE_DIR = os.path.join(os.path.dirname(__file__), "profiles")
-# version 2 (synth-7): the lens blur refitted; version 1 (aideck-hm01b0) stays synth-5's and
-# synth-6's
-DEFAULT_PROFILE = "aideck-hm01b0-v2"
+# version 2 (synth-7): the lens blur refitted, the default; version 1 stays synth-5's and
+# synth-6's (docs/camera.md)
+PROFILE_V1, PROFILE_V2 = "aideck-hm01b0", "aideck-hm01b0-v2"
+DEFAULT_PROFILE = PROFILE_V2
 # Sub-frame renders over one exposure: enough that the image moves about a pixel between
 # two of them, at most this many (docs/data.md, the camera).
 MAX_SUBFRAMES = 5

@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from branchguard.data import synth5
+from branchguard.data.camera import PROFILE_V1, PROFILE_V2
 from branchguard.data.synth5 import draw_bearing_deg
 from branchguard.data.textures import N_TEXTURES
 from branchguard.data.world import (
@@ -36,8 +37,7 @@ GENERATOR_VERSIONS = ("synth-1", "synth-2", "synth-3", "synth-4", "synth-5", "sy
 # the lab generators: synth-5 (capsule people), synth-6 (the same scenes, anny's bodies) and
 # synth-7 (synth-6's scenes through version 2 of the camera profile: the lens blur refitted)
 LAB_PEOPLE = {"synth-5": "capsule", "synth-6": "mesh", "synth-7": "mesh"}
-LAB_PROFILE = {"synth-5": "aideck-hm01b0", "synth-6": "aideck-hm01b0",
-               "synth-7": "aideck-hm01b0-v2"}
+LAB_PROFILE = {"synth-5": PROFILE_V1, "synth-6": PROFILE_V1, "synth-7": PROFILE_V2}
 MESH_FRAMES_PER_PROCESS = 320
 
 

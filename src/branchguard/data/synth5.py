@@ -16,6 +16,7 @@ import numpy as np
 
 from branchguard.data import people as ppl
 from branchguard.data.camera import (
+    PROFILE_V1,
     AIDeckCamera,
     Exposure,
     draw_exposure,
@@ -288,7 +289,7 @@ class LabRenderer:
     data/profiles/)."""
 
     def __init__(self, seed: int, ranges: LabRanges | None = None, people: str = "capsule",
-                 profile: str = "aideck-hm01b0"):
+                 profile: str = PROFILE_V1):
         self.seed, self.ranges = seed, ranges or LabRanges()
         self.world = LabWorld(people)
         self.camera = AIDeckCamera(load_profile(profile))

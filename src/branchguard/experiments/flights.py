@@ -92,7 +92,8 @@ def fly_all(cfgs: list[FlightConfig], jobs: int = 1, resume: bool = False,
     # fly in a process of their own, which then retires
     from branchguard.flightsim.labworld import LAB_WORLDS
 
-    mesh = any(LAB_WORLDS.get(cfgs[i].world, ("", "", ""))[2] == "mesh" for i in todo)
+    mesh = any(cfgs[i].world in LAB_WORLDS and LAB_WORLDS[cfgs[i].world][2] == "mesh"
+               for i in todo)
     if (jobs <= 1 or len(todo) <= 1) and not (mesh and len(todo) > 1):
         for i in todo:
             out[i] = _fly(cfgs[i])

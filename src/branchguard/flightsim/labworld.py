@@ -17,20 +17,25 @@ import math
 import numpy as np
 
 from branchguard.data import people as ppl
-from branchguard.data.camera import AIDeckCamera, draw_exposure, load_profile
+from branchguard.data.camera import (
+    PROFILE_V1,
+    PROFILE_V2,
+    AIDeckCamera,
+    draw_exposure,
+    load_profile,
+)
 from branchguard.data.lab import LabWorld, PersonState
 from branchguard.data.synth5 import head_in_image, sample_room
 from branchguard.data.world import DroneState, SubjectState
 
 # world -> (room layout, subjects, people, camera profile); flight seeds take turns through
 # the subjects
-V1, V2 = "aideck-hm01b0", "aideck-hm01b0-v2"
-LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS, "capsule", V1),
-              "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS, "capsule", V1),
-              "lab-mesh": ("lab-c", ppl.TEST_SUBJECTS, "mesh", V1),
-              "lab-mesh:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", V1),
-              "lab-7": ("lab-c", ppl.TEST_SUBJECTS, "mesh", V2),
-              "lab-7:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", V2)}
+LAB_WORLDS = {"lab": ("lab-c", ppl.TEST_SUBJECTS, "capsule", PROFILE_V1),
+              "lab:train": ("lab-d", ppl.TRAIN_SUBJECTS, "capsule", PROFILE_V1),
+              "lab-mesh": ("lab-c", ppl.TEST_SUBJECTS, "mesh", PROFILE_V1),
+              "lab-mesh:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", PROFILE_V1),
+              "lab-7": ("lab-c", ppl.TEST_SUBJECTS, "mesh", PROFILE_V2),
+              "lab-7:train": ("lab-d", ppl.TRAIN_SUBJECTS, "mesh", PROFILE_V2)}
 LAB_TAG = 0x1AB
 
 
